@@ -1,0 +1,98 @@
+# cohesim: non-recursive build. `make` builds build/dem and build/sweep; `make test` runs every test;
+# `make bench` runs the benchmarks (timing lives only there). SANITIZE=address,undefined adds sanitizers,
+# WERROR=1 (set by CI) turns warnings into errors.
+#
+# Layout (wildcards, so a new module needs no Makefile edit):
+#   solver/*.c        -> build/solver/*.o ; build/dem links all of them (solver/main.c has main()).
+#   orchestrator/*.c  -> build/orch/*.o   ; build/sweep links all of them (orchestrator/main.c has main()).
+#   tests/solver/test_*.c -> build/tests/test_*, linked with the solver objects except main.o.
+#   tests/orch/test_*.c   -> build/tests/otest_*, linked with the orchestrator objects except main.o.
+#   tests/*/test_*.sh     shell tests, run by tests/run.sh.
+
+CC      ?= cc
+OPT     ?= -O3 -march=native
+CSTD    := -std=c11 -D_GNU_SOURCE
+WARN    := -Wall -Wextra -Wshadow -Wpointer-arith -Wstrict-prototypes -Wmissing-prototypes -Wvla
+ifeq ($(WERROR),1)
+WARN    += -Werror
+endif
+ifneq ($(SANITIZE),)
+SANFLAGS := -fsanitize=$(SANITIZE) -fno-omit-frame-pointer -g
+OPT      := -O1 -march=native
+endif
+BUILD   ?= build
+
+PKGS    := hdf5 sqlite3 yaml-0.1
+# Debian's HDF5 has no hdf5.pc for the serial flavour under that name on every release; fall back.
+HDF5_CFLAGS := $(shell pkg-config --cflags hdf5-serial 2>/dev/null || pkg-config --cflags hdf5 2>/dev/null || echo -I/usr/include/hdf5/serial)
+HDF5_LIBS   := $(shell pkg-config --libs hdf5-serial 2>/dev/null || pkg-config --libs hdf5 2>/dev/null || echo -L/usr/lib/x86_64-linux-gnu/hdf5/serial -lhdf5)
+YAML_CFLAGS := $(shell pkg-config --cflags yaml-0.1)
+YAML_LIBS   := $(shell pkg-config --libs yaml-0.1)
+SQL_CFLAGS  := $(shell pkg-config --cflags sqlite3)
+SQL_LIBS    := $(shell pkg-config --libs sqlite3)
+
+GIT_VERSION := $(shell git describe --always --dirty 2>/dev/null || echo unknown)
+VERSION     := 0.1.0
+PROVENANCE  := -DCOHESIM_VERSION='"$(VERSION)"' -DCOHESIM_GIT='"$(GIT_VERSION)"' \
+               -DCOHESIM_CC='"$(shell $(CC) --version | head -1)"' -DCOHESIM_CFLAGS='"$(OPT) $(SANFLAGS)"'
+
+CFLAGS_ALL := $(CSTD) $(OPT) $(WARN) $(SANFLAGS) -MMD -MP -Isolver -Iorchestrator -Itests \
+              $(HDF5_CFLAGS) $(YAML_CFLAGS) $(SQL_CFLAGS) $(CFLAGS)
+LDLIBS_SOLVER := $(HDF5_LIBS) $(YAML_LIBS) -lm
+LDLIBS_ORCH   := $(SQL_LIBS) $(YAML_LIBS) $(HDF5_LIBS) -lm
+
+SOLVER_SRC := $(wildcard solver/*.c)
+SOLVER_OBJ := $(SOLVER_SRC:solver/%.c=$(BUILD)/solver/%.o)
+SOLVER_LIB := $(filter-out $(BUILD)/solver/main.o,$(SOLVER_OBJ))
+ORCH_SRC   := $(wildcard orchestrator/*.c)
+ORCH_OBJ   := $(ORCH_SRC:orchestrator/%.c=$(BUILD)/orch/%.o)
+ORCH_LIB   := $(filter-out $(BUILD)/orch/main.o,$(ORCH_OBJ))
+TEST_SRC   := $(wildcard tests/solver/test_*.c)
+TEST_BIN   := $(TEST_SRC:tests/solver/%.c=$(BUILD)/tests/%)
+OTEST_SRC  := $(wildcard tests/orch/test_*.c)
+OTEST_BIN  := $(OTEST_SRC:tests/orch/test_%.c=$(BUILD)/tests/otest_%)
+
+BINS := $(BUILD)/dem
+ifneq ($(ORCH_SRC),)
+BINS += $(BUILD)/sweep
+endif
+
+.PHONY: all test test-unit bench clean format
+all: $(BINS) $(TEST_BIN) $(OTEST_BIN)
+
+$(BUILD)/solver/%.o: solver/%.c
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS_ALL) $(PROVENANCE) -c $< -o $@
+$(BUILD)/orch/%.o: orchestrator/%.c
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS_ALL) $(PROVENANCE) -c $< -o $@
+$(BUILD)/tests/%.o: tests/solver/%.c
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS_ALL) -c $< -o $@
+$(BUILD)/tests/o_%.o: tests/orch/%.c
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS_ALL) -c $< -o $@
+
+$(BUILD)/dem: $(SOLVER_OBJ)
+	$(CC) $(OPT) $(SANFLAGS) $^ -o $@ $(LDLIBS_SOLVER)
+$(BUILD)/sweep: $(ORCH_OBJ)
+	$(CC) $(OPT) $(SANFLAGS) $^ -o $@ $(LDLIBS_ORCH)
+$(BUILD)/tests/test_%: $(BUILD)/tests/test_%.o $(SOLVER_LIB)
+	$(CC) $(OPT) $(SANFLAGS) $^ -o $@ $(LDLIBS_SOLVER)
+$(BUILD)/tests/otest_%: $(BUILD)/tests/o_test_%.o $(ORCH_LIB)
+	$(CC) $(OPT) $(SANFLAGS) $^ -o $@ $(LDLIBS_ORCH)
+
+# The whole suite: unit binaries, then shell tests; ends with "N passed, N failed".
+test: all
+	@bash tests/run.sh $(BUILD)
+
+bench: all
+	@bash bench/run.sh $(BUILD)
+
+format:
+	clang-format -i solver/*.[ch] orchestrator/*.[ch] tests/*/*.[ch]
+
+clean:
+	rm -rf $(BUILD)
+
+-include $(wildcard $(BUILD)/*/*.d)
