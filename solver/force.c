@@ -1,0 +1,153 @@
+/* force.c: the pair loop, specialised per contact model by always-inline expansion (the switch on the
+ * model is taken once per call, never per pair). Method and order of evaluation: contact.h. */
+#include "force.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "sim.h"
+#include "util.h"
+
+static void record_pair(struct sim *s, int i, int j, double fx, double fy, double fz, double dz)
+{
+    if (s->nrec == s->reccap) {
+        s->reccap = s->reccap ? 2 * s->reccap : 4096;
+        s->rec_i = xrealloc(s->rec_i, (size_t)s->reccap * sizeof *s->rec_i);
+        s->rec_j = xrealloc(s->rec_j, (size_t)s->reccap * sizeof *s->rec_j);
+        s->rec_f = xrealloc(s->rec_f, (size_t)s->reccap * 3 * sizeof *s->rec_f);
+        s->rec_dz = xrealloc(s->rec_dz, (size_t)s->reccap * sizeof *s->rec_dz);
+    }
+    int64_t k = s->nrec++;
+    s->rec_i[k] = i;
+    s->rec_j[k] = j;
+    s->rec_f[3 * k] = fx;
+    s->rec_f[3 * k + 1] = fy;
+    s->rec_f[3 * k + 2] = fz;
+    s->rec_dz[k] = dz;
+}
+
+static inline __attribute__((always_inline)) void pair_loop(struct sim *restrict s, const int model,
+                                                            const int cohesive)
+{
+    const double *restrict x = s->x, *restrict y = s->y, *restrict z = s->z;
+    const double *restrict vx = s->vx, *restrict vy = s->vy, *restrict vz = s->vz;
+    const double *restrict wx = s->wx, *restrict wy = s->wy, *restrict wz = s->wz;
+    const double *restrict r = s->r, *restrict invm = s->invm;
+    double *restrict fx = s->fx, *restrict fy = s->fy, *restrict fz = s->fz;
+    double *restrict tx = s->tx, *restrict ty = s->ty, *restrict tz = s->tz;
+    const uint32_t *restrict entry = s->nb.entry;
+    struct contact_hist *restrict hist = s->nb.hist;
+    const int64_t *restrict start = s->nb.start;
+    const double *ox = s->nb.ox, *oy = s->nb.oy;
+    const double kn = s->cp.kn, ktr = s->cp.kt_ratio, gam = s->cp.gamma_n, mu = s->cp.mu, Nc = s->cp.Nc;
+    const double sknc2 = 2.0 * s->cp.sqrt_knNc, dt = s->dt;
+    const int record = s->record;
+    double max_ov = 0;
+    int64_t ncont = 0;
+
+    for (int i = 0; i < s->nm; i++) {
+        const double xi = x[i], yi = y[i], zi = z[i], ri = r[i], invmi = invm[i];
+        const double vxi = vx[i], vyi = vy[i], vzi = vz[i], wxi = wx[i], wyi = wy[i], wzi = wz[i];
+        double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0;
+        for (int64_t k = start[i]; k < start[i + 1]; k++) {
+            const uint32_t e = entry[k];
+            const int j = (int)(e & NEIGH_J_MASK), img = (int)(e >> NEIGH_IMG_SHIFT);
+            const double dx = xi - x[j] - ox[img], dy = yi - y[j] - oy[img], dz = zi - z[j];
+            const double rsum = ri + r[j], r2 = dx * dx + dy * dy + dz * dz;
+            struct contact_hist *h = &hist[k];
+            if (r2 >= rsum * rsum) { /* not in contact: the history of an opened contact is reset */
+                h->sx = h->sy = h->sz = 0;
+                continue;
+            }
+            ncont++;
+            const double rr = sqrt(r2), inv_r = 1.0 / rr, delta = rsum - rr;
+            const double nx = dx * inv_r, ny = dy * inv_r, nz = dz * inv_r;
+            const double ov = delta / (2.0 * fmin(ri, r[j]));
+            max_ov = ov > max_ov ? ov : max_ov;
+            const double meff = 1.0 / (invmi + invm[j]);
+            const double vrx = vxi - vx[j], vry = vyi - vy[j], vrz = vzi - vz[j];
+            const double vn = vrx * nx + vry * ny + vrz * nz;
+
+            /* normal force (repulsive positive) and the stiffness of the tangential spring */
+            double Nel, Nvis, Nad = 0, kt;
+            if (model == MODEL_HERTZ_DMT) {
+                const double sd = sqrt(delta);
+                Nel = kn * delta * sd;
+                Nvis = -gam * meff * sd * vn;
+                if (cohesive) Nad = Nc;
+                kt = ktr * kn * sd;
+            } else {
+                Nel = kn * delta;
+                Nvis = -gam * meff * vn;
+                if (cohesive) {
+                    if (model == MODEL_HOOKE_JKR) Nad = sknc2 * sqrt(delta);
+                    else Nad = vn > 0 ? Nc : 0.0; /* hysteretic: attraction only while detaching */
+                }
+                kt = ktr * kn;
+            }
+            const double Nn = Nel + Nvis - Nad;
+
+            /* tangential: relative velocity of the contact points, minus its normal part */
+            const double wsx = ri * wxi + r[j] * wx[j], wsy = ri * wyi + r[j] * wy[j], wsz = ri * wzi + r[j] * wz[j];
+            const double vtx = vrx - vn * nx - (wsy * nz - wsz * ny);
+            const double vty = vry - vn * ny - (wsz * nx - wsx * nz);
+            const double vtz = vrz - vn * nz - (wsx * ny - wsy * nx);
+            double sx = h->sx, sy = h->sy, sz = h->sz;
+            const double s2 = sx * sx + sy * sy + sz * sz;
+            if (s2 > 0) { /* 1. rotate the spring into the current tangent plane, keeping its length */
+                const double sn = sx * nx + sy * ny + sz * nz;
+                sx -= sn * nx, sy -= sn * ny, sz -= sn * nz;
+                const double p2 = sx * sx + sy * sy + sz * sz;
+                if (p2 > 0) {
+                    const double scale = sqrt(s2 / p2);
+                    sx *= scale, sy *= scale, sz *= scale;
+                }
+            }
+            sx += vtx * dt, sy += vty * dt, sz += vtz * dt; /* 2. accumulate the slip */
+            double ftx = -kt * sx, fty = -kt * sy, ftz = -kt * sz;
+            const double ft2 = ftx * ftx + fty * fty + ftz * ftz, fmax = mu * fabs(Nel + Nvis);
+            if (ft2 > fmax * fmax) { /* 3. Coulomb slider */
+                const double scale = fmax / sqrt(ft2);
+                ftx *= scale, fty *= scale, ftz *= scale;
+                if (kt > 0) sx = -ftx / kt, sy = -fty / kt, sz = -ftz / kt;
+            }
+            h->sx = sx, h->sy = sy, h->sz = sz;
+
+            /* 4. forces and torques */
+            const double Fx = Nn * nx + ftx, Fy = Nn * ny + fty, Fz = Nn * nz + ftz;
+            fxi += Fx, fyi += Fy, fzi += Fz;
+            fx[j] -= Fx, fy[j] -= Fy, fz[j] -= Fz;
+            const double cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;
+            txi -= ri * cx, tyi -= ri * cy, tzi -= ri * cz;
+            tx[j] -= r[j] * cx, ty[j] -= r[j] * cy, tz[j] -= r[j] * cz;
+            if (record) record_pair(s, i, j, Fx, Fy, Fz, dz);
+        }
+        fx[i] += fxi, fy[i] += fyi, fz[i] += fzi;
+        tx[i] += txi, ty[i] += tyi, tz[i] += tzi;
+    }
+    s->max_overlap = max_ov;
+    s->ncontacts = ncont;
+}
+
+void force_compute(struct sim *s)
+{
+    size_t bytes = (size_t)s->n * sizeof(double);
+    memset(s->fx, 0, bytes), memset(s->fy, 0, bytes), memset(s->fz, 0, bytes);
+    memset(s->tx, 0, bytes), memset(s->ty, 0, bytes), memset(s->tz, 0, bytes);
+    s->nrec = 0;
+    const int coh = s->cp.Nc > 0;
+    switch (s->cp.model) {
+    case MODEL_HOOKE_JKR:
+        if (coh) pair_loop(s, MODEL_HOOKE_JKR, 1);
+        else pair_loop(s, MODEL_HOOKE_JKR, 0);
+        break;
+    case MODEL_HERTZ_DMT:
+        if (coh) pair_loop(s, MODEL_HERTZ_DMT, 1);
+        else pair_loop(s, MODEL_HERTZ_DMT, 0);
+        break;
+    default:
+        if (coh) pair_loop(s, MODEL_HOOKE_DMT_HYST, 1);
+        else pair_loop(s, MODEL_HOOKE_DMT_HYST, 0);
+        break;
+    }
+}

@@ -1,0 +1,254 @@
+/* neigh.c: cell binning and the Verlet list with history transfer; see neigh.h. */
+#include "neigh.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "util.h"
+
+void neigh_init(struct neigh *nb, int nm_cap, int n_cap, double skin)
+{
+    memset(nb, 0, sizeof *nb);
+    nb->skin = skin;
+    nb->start = xcalloc((size_t)nm_cap + 1, sizeof *nb->start);
+    nb->old_start = xcalloc((size_t)nm_cap + 1, sizeof *nb->old_start);
+    nb->x0 = xcalloc((size_t)n_cap, sizeof(double));
+    nb->y0 = xcalloc((size_t)n_cap, sizeof(double));
+    nb->z0 = xcalloc((size_t)n_cap, sizeof(double));
+    nb->cell_of = xcalloc((size_t)n_cap, sizeof(int));
+    nb->cell_list = xcalloc((size_t)n_cap, sizeof(int));
+}
+
+void neigh_free(struct neigh *nb)
+{
+    if (!nb) return;
+    free(nb->entry);
+    free(nb->hist);
+    free(nb->start);
+    free(nb->old_entry);
+    free(nb->old_hist);
+    free(nb->old_start);
+    free(nb->x0);
+    free(nb->y0);
+    free(nb->z0);
+    free(nb->cell_of);
+    free(nb->cell_start);
+    free(nb->cell_list);
+    memset(nb, 0, sizeof *nb);
+}
+
+/* Grid geometry along one axis: ncell cells of width w starting at origin o. */
+struct axis {
+    int nc, periodic;
+    double o, w;
+};
+
+static int axis_setup(struct axis *a, int periodic, double L, double lo, double hi, double cs, int max_cells,
+                      const char *name, char **cause)
+{
+    a->periodic = periodic;
+    if (periodic) {
+        a->nc = (int)floor(L / cs);
+        if (a->nc < 3) {
+            *cause = xasprintf("periodic box length L%s = %g is too small: it must hold at least 3 cells of "
+                               "2 R_max + skin = %g d (L%s >= %g)",
+                               name, L, cs, name, 3 * cs);
+            return -1;
+        }
+        a->o = 0;
+        a->w = L / a->nc;
+    } else {
+        double span = hi - lo;
+        a->w = cs;
+        if (span / cs + 1 > max_cells) a->w = span / (max_cells - 1); /* a few far grains: coarser cells */
+        a->nc = (int)floor(span / a->w) + 1;
+        a->o = lo;
+    }
+    return 0;
+}
+
+static inline int axis_cell(const struct axis *a, double v)
+{
+    int c = (int)floor((v - a->o) / a->w);
+    return c < 0 ? 0 : (c >= a->nc ? a->nc - 1 : c);
+}
+
+static void bounds(const double *v, int n, double *lo, double *hi)
+{
+    double a = INFINITY, b = -INFINITY;
+    for (int i = 0; i < n; i++) {
+        if (v[i] < a) a = v[i];
+        if (v[i] > b) b = v[i];
+    }
+    *lo = a;
+    *hi = b;
+}
+
+static void ensure_entries(struct neigh *nb, int64_t need)
+{
+    if (need <= nb->cap) return;
+    int64_t cap = nb->cap ? nb->cap : 1024;
+    while (cap < need) cap *= 2;
+    nb->entry = xrealloc(nb->entry, (size_t)cap * sizeof *nb->entry);
+    nb->hist = xrealloc(nb->hist, (size_t)cap * sizeof *nb->hist);
+    nb->cap = cap;
+}
+
+/* Insertion sort of one grain's entries by j, carrying nothing else (history is attached afterwards). */
+static void sort_by_j(uint32_t *e, int64_t n)
+{
+    for (int64_t a = 1; a < n; a++) {
+        uint32_t v = e[a];
+        uint32_t key = v & NEIGH_J_MASK;
+        int64_t b = a - 1;
+        while (b >= 0 && (e[b] & NEIGH_J_MASK) > key) {
+            e[b + 1] = e[b];
+            b--;
+        }
+        e[b + 1] = v;
+    }
+}
+
+int neigh_build(struct neigh *nb, const struct neigh_input *in, char **cause)
+{
+    const int n = in->n, nm = in->nm;
+    double rmax = 0;
+    for (int i = 0; i < n; i++)
+        if (in->r[i] > rmax) rmax = in->r[i];
+    const double cs = 2 * rmax + nb->skin;
+    double xlo, xhi, ylo, yhi, zlo, zhi;
+    bounds(in->x, n, &xlo, &xhi);
+    bounds(in->y, n, &ylo, &yhi);
+    bounds(in->z, n, &zlo, &zhi);
+    struct axis ax, ay, az;
+    int maxc = 4 * n + 64;
+    if (axis_setup(&ax, in->periodic, in->Lx, xlo, xhi, cs, maxc, "x", cause) ||
+        axis_setup(&ay, in->periodic, in->Ly, ylo, yhi, cs, maxc, "y", cause))
+        return -1;
+    int maxz = (int)(maxc / ((double)ax.nc * ay.nc)) + 2;
+    axis_setup(&az, 0, 0, zlo, zhi, cs, maxz, "z", cause);
+    const int ncx = ax.nc, ncy = ay.nc, ncz = az.nc, ncells = ncx * ncy * ncz;
+
+    /* Counting sort of all grains into cells (stable: increasing index within a cell). */
+    if (ncells + 1 > nb->ncells_cap) {
+        nb->ncells_cap = ncells + 1;
+        nb->cell_start = xrealloc(nb->cell_start, (size_t)nb->ncells_cap * sizeof(int));
+    }
+    memset(nb->cell_start, 0, (size_t)(ncells + 1) * sizeof(int));
+    for (int i = 0; i < n; i++) {
+        int c = (axis_cell(&az, in->z[i]) * ncy + axis_cell(&ay, in->y[i])) * ncx + axis_cell(&ax, in->x[i]);
+        nb->cell_of[i] = c;
+        nb->cell_start[c + 1]++;
+    }
+    for (int c = 0; c < ncells; c++) nb->cell_start[c + 1] += nb->cell_start[c];
+    {
+        int *fill = nb->cell_list; /* place using a moving cursor per cell: reuse x0 as int scratch? no */
+        int *cursor = xmalloc((size_t)ncells * sizeof(int));
+        memcpy(cursor, nb->cell_start, (size_t)ncells * sizeof(int));
+        for (int i = 0; i < n; i++) fill[cursor[nb->cell_of[i]]++] = i;
+        free(cursor);
+    }
+
+    /* Keep the old list for the history transfer. */
+    {
+        uint32_t *te = nb->old_entry;
+        struct contact_hist *th = nb->old_hist;
+        int64_t *ts = nb->old_start, tc = nb->old_cap;
+        nb->old_entry = nb->entry;
+        nb->old_hist = nb->hist;
+        nb->old_start = nb->start;
+        nb->old_cap = nb->cap;
+        nb->entry = te;
+        nb->hist = th;
+        nb->start = ts;
+        nb->cap = tc;
+    }
+    const int have_old = nb->builds > 0;
+
+    for (int k = 0; k < 9; k++) {
+        nb->ox[k] = (k / 3 - 1) * in->Lx;
+        nb->oy[k] = (k % 3 - 1) * in->Ly;
+    }
+    int64_t ne = 0;
+    for (int i = 0; i < nm; i++) {
+        nb->start[i] = ne;
+        ensure_entries(nb, ne + 512);
+        const double xi = in->x[i], yi = in->y[i], zi = in->z[i], ri = in->r[i] + nb->skin;
+        const int ci = nb->cell_of[i];
+        const int cx = ci % ncx, cy = (ci / ncx) % ncy, cz = ci / (ncx * ncy);
+        for (int dz = -1; dz <= 1; dz++) {
+            int zz = cz + dz;
+            if (zz < 0 || zz >= ncz) continue;
+            for (int dy = -1; dy <= 1; dy++) {
+                int yy = cy + dy, sy = 0;
+                if (ay.periodic) {
+                    if (yy < 0) yy += ncy, sy = -1;
+                    else if (yy >= ncy) yy -= ncy, sy = 1;
+                } else if (yy < 0 || yy >= ncy) continue;
+                for (int dx = -1; dx <= 1; dx++) {
+                    int xx = cx + dx, sx = 0;
+                    if (ax.periodic) {
+                        if (xx < 0) xx += ncx, sx = -1;
+                        else if (xx >= ncx) xx -= ncx, sx = 1;
+                    } else if (xx < 0 || xx >= ncx) continue;
+                    const int img = (sx + 1) * 3 + (sy + 1);
+                    const double oxv = sx * in->Lx, oyv = sy * in->Ly;
+                    const int c = (zz * ncy + yy) * ncx + xx;
+                    for (int q = nb->cell_start[c]; q < nb->cell_start[c + 1]; q++) {
+                        const int j = nb->cell_list[q];
+                        if (j <= i) continue;
+                        double ddx = xi - in->x[j] - oxv, ddy = yi - in->y[j] - oyv, ddz = zi - in->z[j];
+                        double cut = ri + in->r[j];
+                        if (ddx * ddx + ddy * ddy + ddz * ddz < cut * cut) {
+                            if (ne >= nb->cap) ensure_entries(nb, ne + 512);
+                            nb->entry[ne++] = (uint32_t)j | ((uint32_t)img << NEIGH_IMG_SHIFT);
+                        }
+                    }
+                }
+            }
+        }
+        sort_by_j(nb->entry + nb->start[i], ne - nb->start[i]);
+        /* History: merge with the old sorted list of i. */
+        int64_t a = nb->start[i], b = have_old ? nb->old_start[i] : 0, bend = have_old ? nb->old_start[i + 1] : 0;
+        for (; a < ne; a++) {
+            uint32_t j = nb->entry[a] & NEIGH_J_MASK;
+            while (b < bend && (nb->old_entry[b] & NEIGH_J_MASK) < j) b++;
+            if (b < bend && (nb->old_entry[b] & NEIGH_J_MASK) == j) nb->hist[a] = nb->old_hist[b];
+            else nb->hist[a] = (struct contact_hist){0, 0, 0};
+        }
+    }
+    nb->start[nm] = ne;
+    nb->nentries = ne;
+    memcpy(nb->x0, in->x, (size_t)n * sizeof(double));
+    memcpy(nb->y0, in->y, (size_t)n * sizeof(double));
+    memcpy(nb->z0, in->z, (size_t)n * sizeof(double));
+    nb->builds++;
+    return 0;
+}
+
+int64_t neigh_brute(const struct neigh_input *in, double skin, uint32_t **out_i, uint32_t **out_entry)
+{
+    int64_t cnt = 0, cap = 1024;
+    uint32_t *oi = xmalloc((size_t)cap * sizeof *oi), *oe = xmalloc((size_t)cap * sizeof *oe);
+    int ns = in->periodic ? 1 : 0;
+    for (int i = 0; i < in->nm; i++)
+        for (int j = i + 1; j < in->n; j++)
+            for (int sx = -ns; sx <= ns; sx++)
+                for (int sy = -ns; sy <= ns; sy++) {
+                    double dx = in->x[i] - in->x[j] - sx * in->Lx, dy = in->y[i] - in->y[j] - sy * in->Ly;
+                    double dz = in->z[i] - in->z[j], cut = in->r[i] + in->r[j] + skin;
+                    if (dx * dx + dy * dy + dz * dz < cut * cut) {
+                        if (cnt == cap) {
+                            cap *= 2;
+                            oi = xrealloc(oi, (size_t)cap * sizeof *oi);
+                            oe = xrealloc(oe, (size_t)cap * sizeof *oe);
+                        }
+                        oi[cnt] = (uint32_t)i;
+                        oe[cnt++] = (uint32_t)j | ((uint32_t)((sx + 1) * 3 + (sy + 1)) << NEIGH_IMG_SHIFT);
+                    }
+                }
+    *out_i = oi;
+    *out_entry = oe;
+    return cnt;
+}

@@ -1,0 +1,58 @@
+/* neigh.h: cell lists plus a Verlet neighbour list with a skin, and the contact history that lives on it.
+ *
+ * The list is a half list in CSR form: for each mobile grain i, start[i] .. start[i+1]-1 index entries
+ * with j > i (mobile) or j frozen (frozen grains come after the mobile ones, so j > i holds too), sorted by
+ * j, for every pair closer than R_i + R_j + skin at the time of the build. Frozen-frozen pairs are never
+ * listed. Each entry packs j and its periodic image code: entry = j | (img << NEIGH_IMG_SHIFT); the image
+ * offset of j is (ox[img], oy[img]), so the branch vector is r_i - r_j - (ox, oy).
+ *
+ * The list is rebuilt when some mobile grain has moved more than skin/2 since the last build (then no pair
+ * can have come into contact unseen). Rebuilding carries the history (contact_hist) of every pair present
+ * in both lists: the sorted per-i lists are merged, so the cost is linear. Building is O(N): counting sort of
+ * the grains into cells of side >= 2 R_max + skin, and a 27-cell stencil.
+ * Service module over the visible struct; the caller owns the grain arrays. */
+#ifndef COHESIM_NEIGH_H
+#define COHESIM_NEIGH_H
+#include <stdint.h>
+
+#include "contact.h"
+
+#define NEIGH_IMG_SHIFT 28
+#define NEIGH_J_MASK ((1u << NEIGH_IMG_SHIFT) - 1u)
+
+struct neigh {
+    int64_t nentries, cap;
+    uint32_t *entry;            /* j | img << 28 */
+    struct contact_hist *hist;  /* parallel to entry */
+    int64_t *start;             /* nm + 1 */
+    double ox[9], oy[9];        /* image offsets */
+    double skin;
+    /* positions at the last build, for the displacement test */
+    double *x0, *y0, *z0;
+    int64_t builds;
+    /* scratch (cells, old list for history transfer) */
+    int *cell_of, *cell_start, *cell_list;
+    int ncells_cap;
+    uint32_t *old_entry;
+    struct contact_hist *old_hist;
+    int64_t *old_start;
+    int64_t old_cap;
+};
+
+struct neigh_input {
+    int n, nm;
+    const double *x, *y, *z, *r;
+    int periodic;
+    double Lx, Ly;
+};
+
+void neigh_init(struct neigh *nb, int nm_cap, int n_cap, double skin);
+void neigh_free(struct neigh *nb);
+/* Build the list for the current positions, carrying history from the previous list. Returns 0, or -1
+ * with *cause when the periodic box is too small for the cell stencil (fewer than 3 cells across). */
+int neigh_build(struct neigh *nb, const struct neigh_input *in, char **cause);
+/* Reference O(N^2) search for tests: fills (i, j, img) triples of every pair closer than R_i + R_j + skin
+ * (same rules as neigh_build). Returns the count; *out is allocated. */
+int64_t neigh_brute(const struct neigh_input *in, double skin, uint32_t **out_i, uint32_t **out_entry);
+
+#endif

@@ -1,0 +1,350 @@
+/* params.c: the parameter table and its parser; see params.h. */
+#include "params.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stddef.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "util.h"
+
+enum ptype { T_DOUBLE, T_INT, T_CHOICE };
+#define SC_COLL (1u << SCENE_COLLISION)
+#define SC_INCL (1u << SCENE_INCLINE)
+#define SC_RAMP (1u << SCENE_RAMP)
+#define SC_PILE (1u << SCENE_PILE)
+#define SC_FLOW (SC_INCL | SC_RAMP | SC_PILE)
+#define SC_ALL (SC_COLL | SC_FLOW)
+
+static const char *scene_names[SCENE_COUNT] = {"collision", "incline", "ramp", "pile"};
+static const char *model_names[MODEL_COUNT] = {"hooke_jkr", "hertz_dmt", "hooke_dmt_hyst"};
+
+struct pdef {
+    const char *name;
+    int type;
+    size_t offset;
+    const char *unit;
+    double def;
+    double min, max;   /* allowed range */
+    int min_open;      /* 1: the minimum itself is excluded (value must be > min) */
+    unsigned scenes;   /* bitmask of scenes accepting it */
+    const char *help;
+};
+
+#define F(field) offsetof(struct params, field)
+/* The table. Ranges are physical or practical limits; a value outside is refused with exit status 2. */
+static const struct pdef table[] = {
+    {"model", T_CHOICE, F(model), "-", MODEL_HOOKE_JKR, 0, MODEL_COUNT - 1, 0, SC_ALL,
+     "contact law: hooke_jkr | hertz_dmt | hooke_dmt_hyst"},
+    {"Nc", T_DOUBLE, F(Nc), "m g", 0, 0, 1e6, 0, SC_ALL, "pull-off (adhesion) force N_c"},
+    {"kn", T_DOUBLE, F(kn), "m g/d", 2e5, 0, 1e12, 1, SC_ALL,
+     "normal stiffness k_n (m g/d^3/2 for hertz_dmt)"},
+    {"Q", T_DOUBLE, F(Q), "-", 8.70, 0, INFINITY, 1, SC_ALL,
+     "quality factor Q = sqrt(k_n/m)/gamma_n (inf: no damping)"},
+    {"mu", T_DOUBLE, F(mu), "-", 0.5, 0, 100, 0, SC_ALL, "interparticle friction coefficient mu_p"},
+    {"theta", T_DOUBLE, F(theta), "deg", 29, 0, 90, 0, SC_INCL | SC_RAMP, "inclination of the base"},
+    {"polydispersity", T_DOUBLE, F(polydispersity), "-", 0.2, 0, 0.5, 0, SC_FLOW,
+     "diameters uniform in [1-p, 1+p] d"},
+    {"Lx", T_DOUBLE, F(Lx), "d", 20, 0, 1e4, 1, SC_FLOW, "periodic box length along x (downslope)"},
+    {"Ly", T_DOUBLE, F(Ly), "d", 20, 0, 1e4, 1, SC_FLOW, "periodic box width along y"},
+    {"H", T_DOUBLE, F(H), "d", 20, 0, 1e4, 1, SC_FLOW, "pile height (grain volume / (phi_0 Lx Ly))"},
+    {"base-thickness", T_DOUBLE, F(base_thickness), "d", 1.8, 0, 20, 1, SC_FLOW,
+     "thickness of the rough base of frozen grains"},
+    {"dt-factor", T_DOUBLE, F(dt_factor), "-", 50, 10, 1e6, 0, SC_ALL,
+     "n in dt = t_c/n, t_c the collision time of the lightest pair"},
+    {"dt", T_DOUBLE, F(dt), "(d/g)^1/2", 0, 0, 1, 0, SC_ALL,
+     "explicit time step (0: t_c/dt-factor); refused beyond the stability bound"},
+    {"skin", T_DOUBLE, F(skin), "d", 0.1, 0, 2, 1, SC_ALL, "Verlet neighbour-list skin"},
+    {"t-max", T_DOUBLE, F(t_max), "(d/g)^1/2", 2000, 0, 1e9, 1, SC_ALL, "simulated time limit"},
+    {"seed", T_INT, F(seed), "-", 1, 0, 9.0e15, 0, SC_ALL, "random seed"},
+    {"threads", T_INT, F(threads), "-", 1, 1, 1024, 0, SC_ALL, "threads within the run"},
+    {"overlap-limit", T_DOUBLE, F(overlap_limit), "-", 0.1, 0, 0.5, 1, SC_ALL,
+     "largest overlap allowed, fraction of the smaller diameter (beyond: exit 3)"},
+    {"checkpoint-every", T_DOUBLE, F(checkpoint_every), "(d/g)^1/2", 50, 0, 1e9, 1, SC_ALL,
+     "simulated time between checkpoints"},
+    {"checkpoint-wall", T_DOUBLE, F(checkpoint_wall), "s", 600, 0, 1e9, 1, SC_ALL,
+     "wall-clock seconds between checkpoints"},
+    {"snapshot-every", T_DOUBLE, F(snapshot_every), "(d/g)^1/2", 0, 0, 1e9, 0, SC_ALL,
+     "simulated time between ParaView snapshots (0: none)"},
+    {"v", T_DOUBLE, F(v), "(g d)^1/2", 0.5, 0, 1e4, 1, SC_COLL, "relative normal impact speed"},
+    {"d1", T_DOUBLE, F(d1), "d", 1, 0.05, 20, 0, SC_COLL, "diameter of grain 1"},
+    {"d2", T_DOUBLE, F(d2), "d", 1, 0.05, 20, 0, SC_COLL, "diameter of grain 2"},
+    {"b", T_DOUBLE, F(b), "d", 0, 0, 40, 0, SC_COLL, "impact parameter (0: head-on)"},
+    {"theta0", T_DOUBLE, F(theta0), "deg", 45, 0, 89, 0, SC_INCL, "angle of the initial collapse stage"},
+    {"t-collapse", T_DOUBLE, F(t_collapse), "(d/g)^1/2", 10, 0, 1e6, 0, SC_INCL,
+     "duration of the collapse stage at theta0"},
+    {"window", T_DOUBLE, F(window), "(d/g)^1/2", 50, 0, 1e6, 1, SC_FLOW,
+     "length of a steady-state window"},
+    {"steady-tol", T_DOUBLE, F(steady_tol), "-", 0.02, 0, 1, 1, SC_FLOW,
+     "relative tolerance of the steady-state test"},
+    {"t-avg", T_DOUBLE, F(t_avg), "(d/g)^1/2", 200, 0, 1e9, 1, SC_INCL | SC_PILE,
+     "averaging time once steady"},
+    {"sample-every", T_DOUBLE, F(sample_every), "(d/g)^1/2", 0.5, 0, 1e6, 1, SC_FLOW,
+     "time between coarse-graining snapshots"},
+    {"cg-width", T_DOUBLE, F(cg_width), "d", 0.5, 0, 10, 1, SC_FLOW, "coarse-graining kernel width c"},
+    {"dtheta", T_DOUBLE, F(dtheta), "deg", 0.2, 0, 10, 1, SC_RAMP, "ramp step of theta"},
+    {"ke-threshold", T_DOUBLE, F(ke_threshold), "m g d", 0.1, 0, 1e6, 1, SC_RAMP,
+     "ramp: flow starts when the kinetic energy per grain exceeds this"},
+    {"t-step", T_DOUBLE, F(t_step), "(d/g)^1/2", 20, 0, 1e6, 1, SC_RAMP, "ramp: minimum hold per step"},
+};
+#undef F
+#define NTABLE (sizeof table / sizeof table[0])
+
+/* Per-scene defaults that differ from the table's. */
+static const struct {
+    int scene;
+    const char *name;
+    double value;
+} overrides[] = {
+    {SCENE_COLLISION, "t-max", 2.0},
+    {SCENE_COLLISION, "dt-factor", 50},
+    {SCENE_INCLINE, "t-max", 3000},
+    {SCENE_RAMP, "t-max", 20000},
+    {SCENE_RAMP, "theta", 15},
+    {SCENE_PILE, "t-max", 1000},
+    {SCENE_PILE, "t-avg", 50},
+};
+
+const char *params_scene_name(int scene) { return scene >= 0 && scene < SCENE_COUNT ? scene_names[scene] : "?"; }
+const char *params_model_name(int model) { return model >= 0 && model < MODEL_COUNT ? model_names[model] : "?"; }
+
+int params_scene_from_name(const char *name)
+{
+    for (int s = 0; s < SCENE_COUNT; s++)
+        if (strcmp(name, scene_names[s]) == 0) return s;
+    return -1;
+}
+
+static double *dfield(struct params *p, const struct pdef *d) { return (double *)((char *)p + d->offset); }
+static int64_t *ifield(struct params *p, const struct pdef *d) { return (int64_t *)((char *)p + d->offset); }
+static int *cfield(struct params *p, const struct pdef *d) { return (int *)((char *)p + d->offset); }
+
+static double get_value(const struct params *p, const struct pdef *d)
+{
+    struct params *q = (struct params *)p;
+    switch (d->type) {
+    case T_DOUBLE: return *dfield(q, d);
+    case T_INT: return (double)*ifield(q, d);
+    default: return (double)*cfield(q, d);
+    }
+}
+
+static double default_for(const struct pdef *d, int scene)
+{
+    for (size_t k = 0; k < sizeof overrides / sizeof overrides[0]; k++)
+        if (overrides[k].scene == scene && strcmp(overrides[k].name, d->name) == 0) return overrides[k].value;
+    return d->def;
+}
+
+void params_defaults(struct params *p, int scene)
+{
+    memset(p, 0, sizeof *p);
+    p->scene = scene;
+    for (size_t k = 0; k < NTABLE; k++) {
+        const struct pdef *d = &table[k];
+        double v = default_for(d, scene);
+        if (d->type == T_DOUBLE) *dfield(p, d) = v;
+        else if (d->type == T_INT) *ifield(p, d) = (int64_t)v;
+        else *cfield(p, d) = (int)v;
+    }
+}
+
+static const struct pdef *lookup(int scene, const char *name)
+{
+    for (size_t k = 0; k < NTABLE; k++)
+        if ((table[k].scenes & (1u << scene)) && strcmp(table[k].name, name) == 0) return &table[k];
+    return NULL;
+}
+
+static void range_text(const struct pdef *d, char *buf, size_t n)
+{
+    if (d->type == T_CHOICE) {
+        size_t used = 0;
+        for (int m = 0; m < MODEL_COUNT; m++)
+            used += (size_t)snprintf(buf + used, n - used, "%s%s", m ? " | " : "", model_names[m]);
+        return;
+    }
+    snprintf(buf, n, "%s%g, %g]", d->min_open ? "(" : "[", d->min, d->max);
+}
+
+static int check_range(const struct pdef *d, double v, const char *text, char **cause)
+{
+    char r[96];
+    range_text(d, r, sizeof r);
+    if (isnan(v) || (d->min_open ? v <= d->min : v < d->min) || v > d->max) {
+        *cause = xasprintf("--%s = %s: out of range; allowed %s (%s)", d->name, text, r, d->unit);
+        return EXIT_BADINPUT;
+    }
+    return 0;
+}
+
+int params_set(struct params *p, const char *name, const char *text, char **cause)
+{
+    const struct pdef *d = lookup(p->scene, name);
+    if (!d) {
+        *cause = xasprintf("unknown parameter --%s for scene %s (see dem %s --help)", name,
+                           params_scene_name(p->scene), params_scene_name(p->scene));
+        return EXIT_BADINPUT;
+    }
+    if (d->type == T_CHOICE) {
+        for (int m = 0; m < MODEL_COUNT; m++)
+            if (strcmp(text, model_names[m]) == 0) {
+                *cfield(p, d) = m;
+                return 0;
+            }
+        char r[96];
+        range_text(d, r, sizeof r);
+        *cause = xasprintf("--%s = %s: unknown value; allowed %s", d->name, text, r);
+        return EXIT_BADINPUT;
+    }
+    char *end = NULL;
+    errno = 0;
+    double v = strtod(text, &end);
+    if (end == text || *end != '\0' || (errno == ERANGE && isinf(v))) {
+        *cause = xasprintf("--%s = '%s': not a number (%s, in %s)", d->name, text,
+                           d->type == T_INT ? "an integer" : "a real number", d->unit);
+        return EXIT_BADINPUT;
+    }
+    if (isinf(v) && !isinf(d->max)) return check_range(d, v, text, cause);
+    if (d->type == T_INT && v != floor(v)) {
+        *cause = xasprintf("--%s = %s: must be an integer", d->name, text);
+        return EXIT_BADINPUT;
+    }
+    int rc = check_range(d, v, text, cause);
+    if (rc) return rc;
+    if (d->type == T_INT) *ifield(p, d) = (int64_t)v;
+    else *dfield(p, d) = v;
+    return 0;
+}
+
+int params_parse(struct params *p, int scene, int argc, char **argv, char *mode, char **out_dir,
+                 char **cause)
+{
+    params_defaults(p, scene);
+    *mode = 0;
+    *out_dir = NULL;
+    for (int k = 0; k < argc; k++) {
+        const char *a = argv[k];
+        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) { *mode = 'h'; continue; }
+        if (strcmp(a, "--describe") == 0) { *mode = 'd'; continue; }
+        if (strcmp(a, "--check") == 0) { *mode = 'c'; continue; }
+        if (strncmp(a, "--", 2) != 0) {
+            *cause = xasprintf("unexpected argument '%s' (parameters are --key value)", a);
+            return EXIT_BADINPUT;
+        }
+        const char *key = a + 2, *eq = strchr(key, '=');
+        char name[64];
+        const char *val;
+        if (eq) {
+            size_t n = (size_t)(eq - key);
+            if (n >= sizeof name) n = sizeof name - 1;
+            memcpy(name, key, n);
+            name[n] = '\0';
+            val = eq + 1;
+        } else {
+            snprintf(name, sizeof name, "%s", key);
+            if (k + 1 >= argc) {
+                *cause = xasprintf("--%s: missing value", name);
+                return EXIT_BADINPUT;
+            }
+            val = argv[++k];
+        }
+        if (strcmp(name, "out") == 0) {
+            *out_dir = (char *)val;
+            continue;
+        }
+        int rc = params_set(p, name, val, cause);
+        if (rc) return rc;
+    }
+    return params_validate(p, cause);
+}
+
+int params_validate(const struct params *p, char **cause)
+{
+    for (size_t k = 0; k < NTABLE; k++) {
+        const struct pdef *d = &table[k];
+        if (!(d->scenes & (1u << p->scene))) continue;
+        double v = get_value(p, d);
+        char text[64];
+        snprintf(text, sizeof text, "%.17g", v);
+        int rc = check_range(d, v, text, cause);
+        if (rc) return rc;
+    }
+    /* Cross-parameter rules. */
+    if (p->scene == SCENE_INCLINE && p->theta >= 90) {
+        *cause = xasprintf("--theta = %g: must be below 90 deg", p->theta);
+        return EXIT_BADINPUT;
+    }
+    return 0;
+}
+
+static void value_text(const struct params *p, const struct pdef *d, char *buf, size_t n)
+{
+    if (d->type == T_CHOICE) snprintf(buf, n, "%s", model_names[*cfield((struct params *)p, d)]);
+    else if (d->type == T_INT) snprintf(buf, n, "%lld", (long long)*ifield((struct params *)p, d));
+    else snprintf(buf, n, "%.17g", *dfield((struct params *)p, d));
+}
+
+void params_visit(const struct params *p, params_visit_fn fn, void *ctx)
+{
+    for (size_t k = 0; k < NTABLE; k++) {
+        const struct pdef *d = &table[k];
+        if (!(d->scenes & (1u << p->scene))) continue;
+        char text[64];
+        value_text(p, d, text, sizeof text);
+        fn(ctx, d->name, d->unit, get_value(p, d), text);
+    }
+}
+
+void params_write(const struct params *p, FILE *f)
+{
+    fprintf(f, "# dem parameters (units: length d, time (d/g)^1/2, force m g, angles deg)\n");
+    fprintf(f, "scene: %s\n", params_scene_name(p->scene));
+    for (size_t k = 0; k < NTABLE; k++) {
+        const struct pdef *d = &table[k];
+        if (!(d->scenes & (1u << p->scene))) continue;
+        char text[64];
+        value_text(p, d, text, sizeof text);
+        fprintf(f, "%s: %s\n", d->name, text);
+    }
+}
+
+void params_describe(int scene, FILE *f)
+{
+    fprintf(f, "scene: %s\ndem_version: \"%s\"\nparams:\n", params_scene_name(scene), COHESIM_VERSION);
+    for (size_t k = 0; k < NTABLE; k++) {
+        const struct pdef *d = &table[k];
+        if (!(d->scenes & (1u << scene))) continue;
+        static const char *tn[] = {"double", "int", "choice"};
+        fprintf(f, "  - name: %s\n    type: %s\n    unit: \"%s\"\n", d->name, tn[d->type], d->unit);
+        double def = default_for(d, scene);
+        if (d->type == T_CHOICE) {
+            fprintf(f, "    default: %s\n    choices: [", model_names[(int)def]);
+            for (int m = 0; m < MODEL_COUNT; m++) fprintf(f, "%s%s", m ? ", " : "", model_names[m]);
+            fprintf(f, "]\n");
+        } else {
+            fprintf(f, "    default: %.17g\n    min: %.17g\n", def, d->min);
+            if (d->min_open) fprintf(f, "    min_exclusive: true\n");
+            if (isinf(d->max)) fprintf(f, "    max: .inf\n");
+            else fprintf(f, "    max: %.17g\n", d->max);
+        }
+        fprintf(f, "    help: \"%s\"\n", d->help);
+    }
+}
+
+void params_help(int scene, FILE *f)
+{
+    fprintf(f, "usage: dem %s --out RUN_DIR [--key value ...]\n", params_scene_name(scene));
+    fprintf(f, "units: length d, time (d/g)^1/2, force m g, angles deg\n\n");
+    for (size_t k = 0; k < NTABLE; k++) {
+        const struct pdef *d = &table[k];
+        if (!(d->scenes & (1u << scene))) continue;
+        char r[96], dv[64];
+        range_text(d, r, sizeof r);
+        double def = default_for(d, scene);
+        if (d->type == T_CHOICE) snprintf(dv, sizeof dv, "%s", model_names[(int)def]);
+        else snprintf(dv, sizeof dv, "%g", def);
+        fprintf(f, "  --%-17s %s\n  %-19s default %s, range %s, unit %s\n", d->name, d->help, "", dv, r, d->unit);
+    }
+}

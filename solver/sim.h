@@ -1,0 +1,89 @@
+/* sim.h: the one owning simulation context (struct sim) and its life cycle.
+ *
+ * Hot particle data is a visible structure of arrays (kernels index it in inner loops). Grains
+ * [0, nm) are mobile, [nm, n) are frozen base grains (never integrated, zero velocity). Built in
+ * dependency order: parameters -> grains (sim_add_grain) -> sim_prepare (time step, cells, neighbour list,
+ * first forces) -> steps; destroyed in reverse by sim_destroy.
+ *
+ * Integrator: velocity Verlet with a predicted-velocity dashpot. Per step, for every mobile grain
+ *   x += dt v + dt^2/2 a_old ;  v_pred = v + dt a_old   (forces are evaluated with v_pred)
+ *   a_new = F(x, v_pred)/m + g ;  v = v_pred + dt/2 (a_new - a_old)
+ * which is exactly velocity Verlet when forces do not depend on velocity (so energy is conserved to
+ * O(dt^2) at Q = inf), and evaluates the dashpot and tangential slip with a full-step velocity instead of
+ * the half-step one (REFERENCE 3.4: ~10x more accurate restitution at low Q). Spin likewise, with the
+ * moment of inertia of a solid sphere, I = 2/5 m R^2.
+ * Units: d, (d/g)^1/2, m g; m = 1 is the mean grain mass. */
+#ifndef COHESIM_SIM_H
+#define COHESIM_SIM_H
+#include <stdint.h>
+
+#include "contact.h"
+#include "neigh.h"
+#include "params.h"
+#include "rng.h"
+
+struct sim {
+    struct params p;
+    struct contact_params cp;
+
+    /* grains (structure of arrays, capacity cap) */
+    int n, nm, cap;
+    double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz;
+    double *fx, *fy, *fz, *tx, *ty, *tz;       /* contact forces and torques of this step */
+    double *ofx, *ofy, *ofz, *otx, *oty, *otz; /* those of the previous step (a_old) */
+    double *r, *m, *invm, *invI;
+    int64_t *id;
+    double *ext; /* optional external force, 3 per grain (NULL: none); tests and scenes set it */
+
+    /* box: periodic in x and y when periodic != 0 (lengths Lx, Ly), open in z */
+    int periodic;
+    double Lx, Ly;
+    double g[3]; /* gravity vector (sin theta, 0, -cos theta) for inclines, 0 for collisions */
+
+    double dt, time;
+    int64_t step;
+    struct rng rng;
+    struct neigh nb;
+
+    /* per-step diagnostics (force loop) */
+    double max_overlap;     /* largest delta / (2 min(R_i, R_j)) of the step */
+    int64_t ncontacts;      /* pairs with delta > 0 */
+    double ke_last;         /* kinetic energy (translational + rotational) after the step */
+    double ke_check;        /* KE at the last blow-up check */
+
+    /* optional record of the pair forces of one step (sim_record_pairs before sim_step) */
+    int record;
+    int64_t nrec, reccap;
+    int32_t *rec_i, *rec_j;
+    double *rec_f;  /* 3 per pair: force on i from j */
+    double *rec_dz; /* z_i - z_j */
+
+    char *error; /* message of the last failure (sim_step returned EXIT_UNSTABLE) */
+};
+
+struct sim *sim_create(const struct params *p);
+void sim_destroy(struct sim *s);
+/* Append a grain (mobile grains must all be added before frozen ones). Returns its index. */
+int sim_add_grain(struct sim *s, double x, double y, double z, double d, int frozen);
+/* Mass of a grain of diameter d for polydispersity p: m = d^3/(1+p^2), so a uniform diameter law on
+ * [1-p, 1+p] has mean mass 1 (E[d^3] = 1 + p^2). */
+double sim_mass_of_diameter(double d, double polydispersity);
+/* Choose dt (from dt-factor or the explicit --dt, refusing unstable ones with EXIT_BADINPUT and a message
+ * in *cause), build cells and the neighbour list, and evaluate the first forces. */
+int sim_prepare(struct sim *s, char **cause);
+/* Advance nsteps steps. Returns 0, or EXIT_UNSTABLE with s->error naming the cause and the step. */
+int sim_run(struct sim *s, int64_t nsteps);
+/* Kinetic energy (translational + rotational) of the mobile grains, m g d. */
+double sim_kinetic_energy(const struct sim *s);
+/* Potential energy stored in the contacts (conservative part of the normal law only), m g d. */
+double sim_contact_energy(const struct sim *s);
+/* Collision time of the lightest pair of the run. */
+double sim_tc_min(const struct sim *s);
+/* Arrange for the next step to record every contact force (rec_* arrays). */
+void sim_record_pairs(struct sim *s, int on);
+/* Set gravity for an inclination theta (degrees): g = (sin theta, 0, -cos theta). */
+void sim_set_theta(struct sim *s, double theta_deg);
+/* Wrap mobile positions into the periodic box and rebuild the neighbour list (history kept). */
+void sim_rebuild(struct sim *s);
+
+#endif
