@@ -62,7 +62,7 @@ static inline __attribute__((always_inline)) void pair_loop(struct sim *restrict
             ncont++;
             const double rr = sqrt(r2), inv_r = 1.0 / rr, delta = rsum - rr;
             const double nx = dx * inv_r, ny = dy * inv_r, nz = dz * inv_r;
-            const double ov = delta / (2.0 * fmin(ri, r[j]));
+            const double rmin = ri < r[j] ? ri : r[j], ov = delta / (2.0 * rmin);
             max_ov = ov > max_ov ? ov : max_ov;
             const double meff = 1.0 / (invmi + invm[j]);
             const double vrx = vxi - vx[j], vry = vyi - vy[j], vrz = vzi - vz[j];
@@ -129,6 +129,13 @@ static inline __attribute__((always_inline)) void pair_loop(struct sim *restrict
     s->ncontacts = ncont;
 }
 
+/* The optional external force (tests, scenes) is part of F so that a_old and a_new both contain it. */
+static void add_external(struct sim *s)
+{
+    const double *e = s->ext;
+    for (int i = 0; i < s->nm; i++) s->fx[i] += e[3 * i], s->fy[i] += e[3 * i + 1], s->fz[i] += e[3 * i + 2];
+}
+
 void force_compute(struct sim *s)
 {
     size_t bytes = (size_t)s->n * sizeof(double);
@@ -150,4 +157,5 @@ void force_compute(struct sim *s)
         else pair_loop(s, MODEL_HOOKE_DMT_HYST, 0);
         break;
     }
+    if (s->ext) add_external(s);
 }

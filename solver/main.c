@@ -7,6 +7,7 @@
 #include <sys/stat.h>
 
 #include "params.h"
+#include "bench.h"
 #include "run.h"
 #include "util.h"
 
@@ -41,6 +42,16 @@ int main(int argc, char **argv)
             return EXIT_BADINPUT;
         }
         return run_resume(argv[2], argc - 3, argv + 3);
+    }
+    if (strcmp(argv[1], "bench") == 0) { /* incline parameters; see bench.c */
+        struct params p;
+        char mode = 0, *out = NULL, *cause = NULL;
+        int rc = params_parse(&p, SCENE_INCLINE, argc - 2, argv + 2, &mode, &out, &cause);
+        if (rc) {
+            fprintf(stderr, "dem: %s\n", cause);
+            return rc;
+        }
+        return bench_chute(&p);
     }
     int scene = params_scene_from_name(argv[1]);
     if (scene < 0) {

@@ -208,50 +208,79 @@ static void swap_forces(struct sim *s)
 #undef SWAP
 }
 
+/* Drift with the old acceleration and predict the full-step velocity (first half of the step).
+ * Returns 1 when some grain moved more than half the skin since the last neighbour-list build (or has a
+ * non-finite position), so the list must be rebuilt. Local restrict pointers
+ * let the compiler vectorise the loop (the arrays never alias). */
+static int drift(struct sim *s)
+{
+    const double half_skin2 = 0.25 * s->nb.skin * s->nb.skin;
+    const int nm = s->nm;
+    const double dt = s->dt, hdt2 = 0.5 * dt * dt, gx = s->g[0], gy = s->g[1], gz = s->g[2];
+    double *restrict x = s->x, *restrict y = s->y, *restrict z = s->z;
+    double *restrict vx = s->vx, *restrict vy = s->vy, *restrict vz = s->vz;
+    double *restrict wx = s->wx, *restrict wy = s->wy, *restrict wz = s->wz;
+    const double *restrict fx = s->ofx, *restrict fy = s->ofy, *restrict fz = s->ofz;
+    const double *restrict tx = s->otx, *restrict ty = s->oty, *restrict tz = s->otz;
+    const double *restrict invm = s->invm, *restrict invI = s->invI;
+    const double *restrict x0 = s->nb.x0, *restrict y0 = s->nb.y0, *restrict z0 = s->nb.z0;
+    int moved = 0;
+#pragma GCC ivdep
+    for (int i = 0; i < nm; i++) {
+        const double im = invm[i], iI = invI[i];
+        double ax = fx[i] * im + gx, ay = fy[i] * im + gy, az = fz[i] * im + gz;
+        x[i] += dt * vx[i] + hdt2 * ax;
+        y[i] += dt * vy[i] + hdt2 * ay;
+        z[i] += dt * vz[i] + hdt2 * az;
+        vx[i] += dt * ax, vy[i] += dt * ay, vz[i] += dt * az;
+        wx[i] += dt * tx[i] * iI, wy[i] += dt * ty[i] * iI, wz[i] += dt * tz[i] * iI;
+        const double ddx = x[i] - x0[i], ddy = y[i] - y0[i], ddz = z[i] - z0[i];
+        const double d2 = ddx * ddx + ddy * ddy + ddz * ddz;
+        moved |= !(d2 <= half_skin2); /* true for NaN too */
+    }
+    return moved;
+}
+
+/* Second half of the step: v = v_pred + dt/2 (a_new - a_old); gravity and the external force cancel. */
+static void correct(struct sim *s)
+{
+    const int nm = s->nm;
+    const double hdt = 0.5 * s->dt;
+    double *restrict vx = s->vx, *restrict vy = s->vy, *restrict vz = s->vz;
+    double *restrict wx = s->wx, *restrict wy = s->wy, *restrict wz = s->wz;
+    const double *restrict fx = s->fx, *restrict fy = s->fy, *restrict fz = s->fz;
+    const double *restrict tx = s->tx, *restrict ty = s->ty, *restrict tz = s->tz;
+    const double *restrict ofx = s->ofx, *restrict ofy = s->ofy, *restrict ofz = s->ofz;
+    const double *restrict otx = s->otx, *restrict oty = s->oty, *restrict otz = s->otz;
+    const double *restrict invm = s->invm, *restrict invI = s->invI;
+#pragma GCC ivdep
+    for (int i = 0; i < nm; i++) {
+        const double im = invm[i] * hdt, iI = invI[i] * hdt;
+        vx[i] += (fx[i] - ofx[i]) * im;
+        vy[i] += (fy[i] - ofy[i]) * im;
+        vz[i] += (fz[i] - ofz[i]) * im;
+        wx[i] += (tx[i] - otx[i]) * iI;
+        wy[i] += (ty[i] - oty[i]) * iI;
+        wz[i] += (tz[i] - otz[i]) * iI;
+    }
+}
+
 int sim_run(struct sim *s, int64_t nsteps)
 {
-    const double dt = s->dt, hdt2 = 0.5 * dt * dt, hdt = 0.5 * dt;
-    const double gx = s->g[0], gy = s->g[1], gz = s->g[2];
-    const double half_skin2 = 0.25 * s->nb.skin * s->nb.skin;
     for (int64_t st = 0; st < nsteps; st++) {
         swap_forces(s); /* o* = forces of the previous step */
-        const int nm = s->nm;
-        const double *ext = s->ext;
-        double maxd2 = 0;
-        /* drift with the old acceleration; predicted full-step velocity for the force evaluation */
-        for (int i = 0; i < nm; i++) {
-            const double im = s->invm[i], iI = s->invI[i];
-            double ax = s->ofx[i] * im + gx, ay = s->ofy[i] * im + gy, az = s->ofz[i] * im + gz;
-            if (ext) ax += ext[3 * i] * im, ay += ext[3 * i + 1] * im, az += ext[3 * i + 2] * im;
-            s->x[i] += dt * s->vx[i] + hdt2 * ax;
-            s->y[i] += dt * s->vy[i] + hdt2 * ay;
-            s->z[i] += dt * s->vz[i] + hdt2 * az;
-            s->vx[i] += dt * ax, s->vy[i] += dt * ay, s->vz[i] += dt * az;
-            s->wx[i] += dt * s->otx[i] * iI, s->wy[i] += dt * s->oty[i] * iI, s->wz[i] += dt * s->otz[i] * iI;
-            double ddx = s->x[i] - s->nb.x0[i], ddy = s->y[i] - s->nb.y0[i], ddz = s->z[i] - s->nb.z0[i];
-            double d2 = ddx * ddx + ddy * ddy + ddz * ddz;
-            maxd2 = d2 > maxd2 ? d2 : maxd2;
-        }
-        if (!(maxd2 <= half_skin2)) { /* also catches NaN positions */
-            if (!isfinite(maxd2)) {
-                s->step++;
-                return trouble(s, "a grain position is not finite (NaN or inf)", maxd2);
-            }
+        if (drift(s)) {
+            for (int i = 0; i < s->nm; i++)
+                if (!isfinite(s->x[i] + s->y[i] + s->z[i])) {
+                    s->step++;
+                    return trouble(s, "a grain position is not finite (NaN or inf)", s->x[i] + s->y[i] + s->z[i]);
+                }
             sim_rebuild(s);
         }
-        s->time += dt;
+        s->time += s->dt;
         s->step++;
         force_compute(s);
-        /* correct the velocity: v = v_pred + dt/2 (a_new - a_old) (gravity and ext cancel) */
-        for (int i = 0; i < nm; i++) {
-            const double im = s->invm[i] * hdt, iI = s->invI[i] * hdt;
-            s->vx[i] += (s->fx[i] - s->ofx[i]) * im;
-            s->vy[i] += (s->fy[i] - s->ofy[i]) * im;
-            s->vz[i] += (s->fz[i] - s->ofz[i]) * im;
-            s->wx[i] += (s->tx[i] - s->otx[i]) * iI;
-            s->wy[i] += (s->ty[i] - s->oty[i]) * iI;
-            s->wz[i] += (s->tz[i] - s->otz[i]) * iI;
-        }
+        correct(s);
         if (s->max_overlap > s->p.overlap_limit)
             return trouble(s, "overlap beyond --overlap-limit (fraction of a diameter)", s->max_overlap);
         if ((s->step & 127) == 0) {
@@ -259,7 +288,7 @@ int sim_run(struct sim *s, int64_t nsteps)
             if (!isfinite(ke)) return trouble(s, "kinetic energy is not finite", ke);
             /* energy blow-up: a tenfold jump within 128 steps from a state that already moves (KE per
              * grain above 1 m g d) is not physics at these time steps */
-            if (ke > 10.0 * s->ke_check && ke > 1.0 * nm)
+            if (ke > 10.0 * s->ke_check && ke > 1.0 * s->nm)
                 return trouble(s, "energy blow-up: kinetic energy jumped more than tenfold in 128 steps", ke);
             s->ke_check = ke;
         }
