@@ -30,6 +30,7 @@ int bench_chute(const struct params *p)
     char *cause = NULL;
     struct sim *s = sim_create(p);
     flow_build(s);
+    s->sort_every = 20;
     sim_set_theta(s, p->theta);
     int rc = sim_prepare(s, &cause);
     if (rc) {
@@ -41,8 +42,9 @@ int bench_chute(const struct params *p)
     rc = sim_run(s, warm);
     double t1 = wall_seconds();
     int64_t builds0 = s->nb.builds;
+    double c1 = cpu_seconds();
     if (!rc) rc = sim_run(s, timed);
-    double t2 = wall_seconds();
+    double t2 = wall_seconds(), c2 = cpu_seconds();
     if (rc) {
         fprintf(stderr, "dem: %s\n", s->error);
         sim_destroy(s);
@@ -55,6 +57,7 @@ int bench_chute(const struct params *p)
     printf("warm_steps: %lld\nwarm_wall_s: %.3f\ntimed_steps: %lld\ntimed_wall_s: %.3f\n", (long long)warm,
            t1 - t0, (long long)timed, t2 - t1);
     printf("particle_steps_per_s: %.4g\nns_per_particle_step: %.2f\n", ps, 1e9 / ps);
+    printf("timed_cpu_s: %.3f\nparticle_steps_per_cpu_s: %.4g\n", c2 - c1, (double)s->nm * (double)timed / (c2 - c1));
     printf("contacts_per_grain: %.3f\nneighbours_per_grain: %.3f\n", 2.0 * s->ncontacts / s->nm,
            (double)s->nb.nentries / s->nm);
     printf("ke_per_grain: %.5g\nrebuilds_timed: %lld\npeak_rss_kb: %ld\n", s->ke_last / s->nm,

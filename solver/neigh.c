@@ -252,3 +252,58 @@ int64_t neigh_brute(const struct neigh_input *in, double skin, uint32_t **out_i,
     *out_entry = oe;
     return cnt;
 }
+
+void neigh_permute(struct neigh *nb, int nm, const int *new_of_old)
+{
+    /* Count the pairs with a live spring per new lower index. */
+    int64_t *start = xcalloc((size_t)nm + 1, sizeof *start);
+    for (int i = 0; i < nm; i++)
+        for (int64_t k = nb->start[i]; k < nb->start[i + 1]; k++) {
+            const struct contact_hist *h = &nb->hist[k];
+            if (h->sx == 0 && h->sy == 0 && h->sz == 0) continue;
+            int a = new_of_old[i], b = new_of_old[nb->entry[k] & NEIGH_J_MASK];
+            start[(a < b ? a : b) + 1]++;
+        }
+    for (int i = 0; i < nm; i++) start[i + 1] += start[i];
+    int64_t total = start[nm];
+    uint32_t *entry = xmalloc((size_t)(total ? total : 1) * sizeof *entry);
+    struct contact_hist *hist = xmalloc((size_t)(total ? total : 1) * sizeof *hist);
+    int64_t *fill = xmalloc((size_t)nm * sizeof *fill);
+    memcpy(fill, start, (size_t)nm * sizeof *fill);
+    for (int i = 0; i < nm; i++)
+        for (int64_t k = nb->start[i]; k < nb->start[i + 1]; k++) {
+            struct contact_hist h = nb->hist[k];
+            if (h.sx == 0 && h.sy == 0 && h.sz == 0) continue;
+            int a = new_of_old[i], b = new_of_old[nb->entry[k] & NEIGH_J_MASK];
+            if (b < a) { /* roles swap: the spring of (j, i) is minus that of (i, j) */
+                int t = a;
+                a = b, b = t;
+                h.sx = -h.sx, h.sy = -h.sy, h.sz = -h.sz;
+            }
+            int64_t q = fill[a]++;
+            entry[q] = (uint32_t)b;
+            hist[q] = h;
+        }
+    for (int i = 0; i < nm; i++) /* sort each list by j, carrying the history */
+        for (int64_t a = start[i] + 1; a < start[i + 1]; a++) {
+            uint32_t e = entry[a];
+            struct contact_hist h = hist[a];
+            int64_t b = a - 1;
+            while (b >= start[i] && entry[b] > e) {
+                entry[b + 1] = entry[b];
+                hist[b + 1] = hist[b];
+                b--;
+            }
+            entry[b + 1] = e;
+            hist[b + 1] = h;
+        }
+    free(fill);
+    free(nb->entry);
+    free(nb->hist);
+    free(nb->start);
+    nb->entry = entry;
+    nb->hist = hist;
+    nb->start = start;
+    nb->cap = total ? total : 1;
+    nb->nentries = total;
+}

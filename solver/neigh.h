@@ -51,6 +51,10 @@ void neigh_free(struct neigh *nb);
 /* Build the list for the current positions, carrying history from the previous list. Returns 0, or -1
  * with *cause when the periodic box is too small for the cell stencil (fewer than 3 cells across). */
 int neigh_build(struct neigh *nb, const struct neigh_input *in, char **cause);
+/* Renumber the mobile grains: new_of_old[i] is the new index of old grain i (frozen grains map to
+ * themselves). Rewrites the current list into the new numbering, keeping only the pairs with a live
+ * tangential spring (the others carry no state), so that the next neigh_build carries every history. */
+void neigh_permute(struct neigh *nb, int nm, const int *new_of_old);
 /* Reference O(N^2) search for tests: fills (i, j, img) triples of every pair closer than R_i + R_j + skin
  * (same rules as neigh_build). Returns the count; *out is allocated. */
 int64_t neigh_brute(const struct neigh_input *in, double skin, uint32_t **out_i, uint32_t **out_entry);

@@ -119,10 +119,68 @@ static int build(struct sim *s, char **cause)
     return neigh_build(&s->nb, &in, cause);
 }
 
+/* Spatial sort of the mobile grains (cells of side 2 R_max + skin, z-major then y then x, stable), so that
+ * neighbours are close in memory. Every per-grain array is permuted; the contact history follows through
+ * neigh_permute. Deterministic: depends only on the positions. */
+static void reorder(struct sim *s)
+{
+    const int nm = s->nm, n = s->n;
+    double rmax = 0, zlo = INFINITY;
+    for (int i = 0; i < n; i++) rmax = fmax(rmax, s->r[i]), zlo = fmin(zlo, s->z[i]);
+    const double cs = 2 * rmax + s->nb.skin;
+    const int ncx = (int)fmax(1, floor(s->Lx / cs)), ncy = (int)fmax(1, floor(s->Ly / cs));
+    int64_t *key = xmalloc((size_t)nm * sizeof *key), kmax = 0;
+    for (int i = 0; i < nm; i++) {
+        int cx = (int)(s->x[i] / s->Lx * ncx), cy = (int)(s->y[i] / s->Ly * ncy);
+        cx = cx < 0 ? 0 : (cx >= ncx ? ncx - 1 : cx);
+        cy = cy < 0 ? 0 : (cy >= ncy ? ncy - 1 : cy);
+        int64_t cz = (int64_t)((s->z[i] - zlo) / cs);
+        if (cz > 4 * nm) cz = 4 * nm; /* far-flung grains share the last z cell */
+        key[i] = (cz * ncy + cy) * ncx + cx;
+        if (key[i] > kmax) kmax = key[i];
+    }
+    int64_t *count = xcalloc((size_t)kmax + 2, sizeof *count);
+    for (int i = 0; i < nm; i++) count[key[i] + 1]++;
+    for (int64_t k = 0; k <= kmax; k++) count[k + 1] += count[k];
+    int *new_of_old = xmalloc((size_t)n * sizeof *new_of_old), *old_of_new = xmalloc((size_t)nm * sizeof(int));
+    for (int i = 0; i < nm; i++) {
+        int q = (int)count[key[i]]++;
+        new_of_old[i] = q;
+        old_of_new[q] = i;
+    }
+    for (int i = nm; i < n; i++) new_of_old[i] = i;
+    double *arrs[] = {s->x,  s->y,  s->z,  s->vx,  s->vy,  s->vz,  s->wx,  s->wy,  s->wz, s->fx,
+                      s->fy, s->fz, s->tx, s->ty,  s->tz,  s->ofx, s->ofy, s->ofz, s->otx, s->oty,
+                      s->otz, s->r, s->m,  s->invm, s->invI};
+    double *tmp = xmalloc((size_t)nm * 3 * sizeof *tmp);
+    for (size_t a = 0; a < sizeof arrs / sizeof arrs[0]; a++) {
+        for (int q = 0; q < nm; q++) tmp[q] = arrs[a][old_of_new[q]];
+        memcpy(arrs[a], tmp, (size_t)nm * sizeof *tmp);
+    }
+    int64_t *itmp = xmalloc((size_t)nm * sizeof *itmp);
+    for (int q = 0; q < nm; q++) itmp[q] = s->id[old_of_new[q]];
+    memcpy(s->id, itmp, (size_t)nm * sizeof *itmp);
+    if (s->ext) {
+        for (int q = 0; q < nm; q++)
+            for (int c = 0; c < 3; c++) tmp[3 * q + c] = s->ext[3 * old_of_new[q] + c];
+        memcpy(s->ext, tmp, (size_t)nm * 3 * sizeof *tmp);
+    }
+    neigh_permute(&s->nb, nm, new_of_old);
+    free(itmp);
+    free(tmp);
+    free(new_of_old);
+    free(old_of_new);
+    free(count);
+    free(key);
+}
+
 void sim_rebuild(struct sim *s)
 {
     char *cause = NULL;
-    if (build(s, &cause)) die(EXIT_BADINPUT, "%s", cause); /* geometry was validated at sim_prepare */
+    wrap_positions(s);
+    if (s->sort_every > 0 && s->nb.builds > 0 && s->nb.builds % s->sort_every == 0) reorder(s);
+    struct neigh_input in = {s->n, s->nm, s->x, s->y, s->z, s->r, s->periodic, s->Lx, s->Ly};
+    if (neigh_build(&s->nb, &in, &cause)) die(EXIT_BADINPUT, "%s", cause); /* validated at sim_prepare */
 }
 
 int sim_prepare(struct sim *s, char **cause)

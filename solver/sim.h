@@ -40,6 +40,8 @@ struct sim {
     double Lx, Ly;
     double g[3]; /* gravity vector (sin theta, 0, -cos theta) for inclines, 0 for collisions */
 
+    int sort_every; /* spatially re-sort the mobile grains every this many list builds (0: never; grain
+                       indices then change, ids do not) */
     double dt, time;
     int64_t step;
     struct rng rng;

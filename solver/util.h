@@ -15,5 +15,7 @@ char *xasprintf(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 void die(int status, const char *fmt, ...) __attribute__((format(printf, 2, 3), noreturn));
 /* wall clock in seconds (monotonic). */
 double wall_seconds(void);
+/* CPU time of this process in seconds (all threads). */
+double cpu_seconds(void);
 
 #endif
