@@ -21,6 +21,13 @@ static void grow(struct sim *s, int cap)
     s->cap = cap;
 }
 
+void sim_reserve(struct sim *s, int n)
+{
+    int cap = s->cap;
+    while (cap < n) cap *= 2;
+    if (cap > s->cap) grow(s, cap);
+}
+
 struct sim *sim_create(const struct params *p)
 {
     struct sim *s = xcalloc(1, sizeof *s);

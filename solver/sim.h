@@ -65,6 +65,8 @@ struct sim {
 
 struct sim *sim_create(const struct params *p);
 void sim_destroy(struct sim *s);
+/* Make room for n grains (arrays of capacity >= n; contents of new slots zero). */
+void sim_reserve(struct sim *s, int n);
 /* Append a grain (mobile grains must all be added before frozen ones). Returns its index. */
 int sim_add_grain(struct sim *s, double x, double y, double z, double d, int frozen);
 /* Mass of a grain of diameter d for polydispersity p: m = d^3/(1+p^2), so a uniform diameter law on

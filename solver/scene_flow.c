@@ -1,0 +1,432 @@
+/* scene_flow.c: the incline, ramp and pile scenes; protocol and state in scene_flow.h. */
+#include "scene_flow.h"
+
+#include <math.h>
+#include <stddef.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cg.h"
+#include "flow.h"
+#include "measure.h"
+#include "scene.h"
+#include "sim.h"
+#include "util.h"
+
+#define WIN_STEADY 3           /* windows compared by the steady test */
+#define KE_ARREST 1e-6         /* KE per grain (m g d) below which a flow has stopped */
+#define RAMP_REST_FRAC 1e-3    /* ramp: at rest below this fraction of ke-threshold */
+#define PILE_KE_REST 1e-8      /* pile: settled (ACCEPTANCE C3) */
+#define REST_SAMPLES 4
+#define RAMP_MAX_EXT 10
+#define CHUNK_STEPS 2000       /* steps between checks of stop requests and checkpoint times */
+
+static int64_t samples_of(const struct flow *f, double t)
+{
+    double ts = f->st.n_sample * f->s->dt;
+    int64_t k = (int64_t)llround(t / ts);
+    return k < 1 ? 1 : k;
+}
+
+double flow_nc_eff(const struct params *p);
+double flow_nc_eff(const struct params *p)
+{
+    if (p->Nc <= 0) return 0;
+    if (p->model == MODEL_HERTZ_DMT) return p->Nc * cbrt(p->Nc / p->kn) / pow(p->Q, 0.75);
+    return p->Nc * sqrt(p->Nc / p->kn) / pow(p->Q, 0.25); /* Hookean-JKR (paper Eq. 2); hyst likewise */
+}
+
+static void set_theta(struct flow *f, double theta)
+{
+    f->st.theta_now = theta;
+    sim_set_theta(f->s, theta);
+}
+
+int flow_cg_setup(struct flow *f, char **cause)
+{
+    struct cg_config cfg;
+    cg_config_default(&cfg);
+    cfg.z0 = f->st.cg_z0;
+    cfg.dz = f->st.cg_dz;
+    cfg.nz = (int)f->st.cg_nz;
+    cfg.width = f->s->p.cg_width;
+    cfg.area = f->s->Lx * f->s->Ly;
+    double pd = f->s->p.polydispersity;
+    cfg.rho_p = 6.0 / (M_PI * (1.0 + pd * pd)); /* mass d^3/(1+p^2) in volume pi d^3/6 */
+    cg_destroy(f->cg);
+    cg_destroy(f->cg_last);
+    f->cg = cg_create(&cfg, cause);
+    f->cg_last = f->cg ? cg_create(&cfg, cause) : NULL;
+    return f->cg && f->cg_last ? 0 : EXIT_BADINPUT;
+}
+
+/* Fix the CG grid from the present heights: from below the base to 4 kernel supports above the highest
+ * grain (the pile only settles from here on). */
+static int cg_grid_now(struct flow *f, char **cause)
+{
+    double zmax = 0;
+    for (int i = 0; i < f->s->nm; i++) zmax = fmax(zmax, f->s->z[i]);
+    f->st.cg_z0 = 0;
+    f->st.cg_dz = fmin(0.1, 0.25 * f->s->p.cg_width);
+    f->st.cg_nz = (int64_t)ceil((zmax + 2.0 + 12.0 * f->s->p.cg_width) / f->st.cg_dz) + 1;
+    return flow_cg_setup(f, cause);
+}
+
+struct flow *flow_create(const struct params *p, int *rc, char **cause)
+{
+    struct flow *f = xcalloc(1, sizeof *f);
+    f->s = sim_create(p);
+    flow_build(f->s);
+    f->s->sort_every = 20;
+    double theta0 = p->scene == SCENE_INCLINE ? (p->t_collapse > 0 ? p->theta0 : p->theta)
+                                              : (p->scene == SCENE_RAMP ? p->theta : 0.0);
+    set_theta(f, theta0);
+    *rc = sim_prepare(f->s, cause);
+    if (*rc) {
+        flow_destroy(f);
+        return NULL;
+    }
+    f->st.n_sample = (int64_t)fmax(1, llround(p->sample_every / f->s->dt));
+    for (int i = 0; i < f->s->nm; i++) f->st.mass += f->s->m[i];
+    f->st.base_top = flow_base_top(f->s);
+    f->st.theta_start = NAN;
+    f->st.base_sigma_meas = f->st.base_tau_meas = NAN;
+    if (p->scene == SCENE_INCLINE) f->st.stage = p->t_collapse > 0 ? ST_COLLAPSE : ST_SEEK;
+    else f->st.stage = ST_SETTLE;
+    if (p->scene == SCENE_INCLINE && f->st.stage == ST_SEEK && (*rc = cg_grid_now(f, cause))) {
+        flow_destroy(f);
+        return NULL;
+    }
+    return f;
+}
+
+void flow_destroy(struct flow *f)
+{
+    if (!f) return;
+    sim_destroy(f->s);
+    free(f->win);
+    free(f->ts);
+    cg_destroy(f->cg);
+    cg_destroy(f->cg_last);
+    free(f);
+}
+
+/* One coarse-graining snapshot of the present state into acc: flowing grains (mass, volume, velocity) and
+ * the net contact force of every grain, base included (cg_add_net_forces: exact method-of-planes stress). */
+static int cg_snapshot(struct flow *f, struct cg *acc)
+{
+    struct sim *s = f->s;
+    const int n = s->n, nm = s->nm;
+    const double pd = s->p.polydispersity, vfac = M_PI / 6.0 * (1.0 + pd * pd);
+    double *vol = xmalloc((size_t)nm * sizeof *vol), *F = xmalloc((size_t)n * 3 * sizeof *F);
+    for (int i = 0; i < nm; i++) vol[i] = s->m[i] * vfac; /* pi d^3/6 = m (1+p^2) pi/6 */
+    for (int i = 0; i < n; i++) F[3 * i] = s->fx[i], F[3 * i + 1] = s->fy[i], F[3 * i + 2] = s->fz[i];
+    int rc = cg_add_grains(acc, (size_t)nm, s->z, s->m, vol, s->vx, s->vy, s->vz, 0);
+    if (!rc) rc = cg_add_net_forces(acc, (size_t)n, s->z, F);
+    cg_end_snapshot(acc);
+    free(vol);
+    free(F);
+    return rc;
+}
+
+static void push_window(struct flow *f, double ke, double bx, double bz)
+{
+    if (f->nwin == f->wincap) {
+        f->wincap = f->wincap ? 2 * f->wincap : 64;
+        f->win = xrealloc(f->win, (size_t)f->wincap * 3 * sizeof *f->win);
+    }
+    double *w = f->win + 3 * f->nwin++;
+    w[0] = ke, w[1] = bx, w[2] = bz;
+}
+
+static void push_series(struct flow *f, double ke, double bx, double bz)
+{
+    if (f->nts == f->tscap) {
+        f->tscap = f->tscap ? 2 * f->tscap : 1024;
+        f->ts = xrealloc(f->ts, (size_t)f->tscap * 5 * sizeof *f->ts);
+    }
+    double *t = f->ts + 5 * f->nts++;
+    t[0] = f->s->time, t[1] = f->st.theta_now, t[2] = ke, t[3] = bx, t[4] = bz;
+}
+
+/* Base traction, the force of the flow on the base, in units of the pile weight components:
+ * bx = F_x/(M g sin theta) and bz = -F_z/(M g cos theta), both 1 in steady uniform flow (ACCEPTANCE C5).
+ * At theta = 0, bx = F_x/(M g). */
+static void base_traction(const struct flow *f, double *bx, double *bz)
+{
+    const struct sim *s = f->s;
+    double Fx = 0, Fz = 0;
+    for (int i = s->nm; i < s->n; i++) Fx += s->fx[i], Fz += s->fz[i];
+    double t = f->st.theta_now * M_PI / 180.0, sn = sin(t), cs = cos(t);
+    *bx = Fx / (f->st.mass * (sn > 1e-12 ? sn : 1.0));
+    *bz = -Fz / (f->st.mass * cs);
+}
+
+static int steady_now(struct flow *f)
+{
+    if (f->nwin < WIN_STEADY) return 0;
+    double ke[WIN_STEADY];
+    for (int k = 0; k < WIN_STEADY; k++) ke[k] = f->win[3 * (f->nwin - WIN_STEADY + k)];
+    double tol = f->s->p.steady_tol;
+    const double *last = f->win + 3 * (f->nwin - 1);
+    return measure_steady(WIN_STEADY, ke, WIN_STEADY, tol, NULL) == 1 && fabs(last[1] - 1) < tol &&
+           fabs(last[2] - 1) < tol;
+}
+
+static void next_stage(struct flow *f, int stage)
+{
+    f->st.stage = stage;
+    f->st.stage_samples = 0;
+    f->st.win_samples = 0;
+    f->st.win_ke = f->st.win_bx = f->st.win_bz = 0;
+}
+
+static int sample_incline(struct flow *f, double ke, double bx, double bz, char **cause)
+{
+    const struct params *p = &f->s->p;
+    struct flow_scalars *st = &f->st;
+    if (st->stage == ST_COLLAPSE) {
+        if (st->stage_samples >= samples_of(f, p->t_collapse)) {
+            set_theta(f, p->theta);
+            next_stage(f, ST_SEEK);
+            return cg_grid_now(f, cause);
+        }
+        return 0;
+    }
+    if (st->stage == ST_SEEK) {
+        st->win_ke += ke, st->win_bx += bx, st->win_bz += bz, st->win_samples++;
+        int rc = cg_snapshot(f, f->cg);
+        if (rc) return rc;
+        if (st->win_samples < samples_of(f, p->window)) return 0;
+        double w = (double)st->win_samples;
+        push_window(f, st->win_ke / w, st->win_bx / w, st->win_bz / w);
+        struct cg *t = f->cg_last; /* the window just completed becomes "last" */
+        f->cg_last = f->cg, f->cg = t;
+        cg_reset(f->cg);
+        st->win_samples = 0;
+        st->win_ke = st->win_bx = st->win_bz = 0;
+        if (f->win[3 * (f->nwin - 1)] < KE_ARREST) st->arrested = 1, st->steady = 1;
+        else if (steady_now(f)) st->steady = 1;
+        if (st->steady) {
+            cg_reset(f->cg);
+            next_stage(f, ST_AVERAGE);
+        }
+        return 0;
+    }
+    if (st->stage == ST_AVERAGE) {
+        int rc = cg_snapshot(f, f->cg);
+        if (rc) return rc;
+        st->hold_bx += bx, st->hold_bz += bz, st->hold_n++;
+        if (st->stage_samples >= samples_of(f, p->t_avg)) next_stage(f, ST_DONE), st->done = 1;
+    }
+    return 0;
+}
+
+/* The pile held at theta_now without flowing: keep its measured base stresses, go up one step. */
+static void ramp_step_up(struct flow *f)
+{
+    struct flow_scalars *st = &f->st;
+    double w = st->hold_n > 0 ? (double)st->hold_n : 1.0;
+    double A = f->s->Lx * f->s->Ly, t = st->theta_now * M_PI / 180.0;
+    st->base_sigma_meas = st->hold_bz / w * st->mass * cos(t) / A;
+    st->base_tau_meas = st->hold_bx / w * st->mass * sin(t) / A;
+    st->hold_bx = st->hold_bz = 0, st->hold_n = 0;
+    st->extensions = 0;
+    set_theta(f, st->theta_now + f->s->p.dtheta);
+    next_stage(f, ST_HOLD);
+}
+
+static int sample_ramp(struct flow *f, double ke, double bx, double bz)
+{
+    const struct params *p = &f->s->p;
+    struct flow_scalars *st = &f->st;
+    const double rest = RAMP_REST_FRAC * p->ke_threshold;
+    st->rest_run = ke < rest ? st->rest_run + 1 : 0;
+    if (st->stage == ST_SETTLE) {
+        if (st->rest_run >= REST_SAMPLES) {
+            st->settled = 1;
+            ramp_step_up(f);
+        }
+        return 0;
+    }
+    /* ST_HOLD */
+    if (ke > p->ke_threshold) {
+        st->flow_started = 1;
+        st->theta_start = st->theta_now;
+        next_stage(f, ST_DONE);
+        st->done = 1;
+        return 0;
+    }
+    st->hold_bx += bx, st->hold_bz += bz, st->hold_n++;
+    if (st->stage_samples < samples_of(f, p->t_step)) return 0;
+    if (st->rest_run > 0 || st->extensions >= RAMP_MAX_EXT) {
+        if (st->theta_now + p->dtheta >= 90) {
+            next_stage(f, ST_DONE);
+            st->done = 1;
+            return 0;
+        }
+        ramp_step_up(f);
+    } else { /* still creeping: hold longer */
+        st->extensions++;
+        st->stage_samples = 0;
+    }
+    return 0;
+}
+
+static int sample_pile(struct flow *f, double ke, char **cause)
+{
+    struct flow_scalars *st = &f->st;
+    if (st->stage == ST_SETTLE) {
+        st->rest_run = ke < PILE_KE_REST ? st->rest_run + 1 : 0;
+        if (st->rest_run >= REST_SAMPLES) {
+            st->settled = 1;
+            next_stage(f, ST_AVERAGE);
+            return cg_grid_now(f, cause);
+        }
+        return 0;
+    }
+    int rc = cg_snapshot(f, f->cg);
+    if (rc) return rc;
+    if (st->stage_samples >= samples_of(f, f->s->p.t_avg)) next_stage(f, ST_DONE), st->done = 1;
+    return 0;
+}
+
+static int take_sample(struct flow *f, char **cause)
+{
+    double ke = sim_kinetic_energy(f->s) / f->s->nm, bx, bz;
+    base_traction(f, &bx, &bz);
+    push_series(f, ke, bx, bz);
+    f->st.stage_samples++;
+    switch (f->s->p.scene) {
+    case SCENE_INCLINE: return sample_incline(f, ke, bx, bz, cause);
+    case SCENE_RAMP: return sample_ramp(f, ke, bx, bz);
+    default: return sample_pile(f, ke, cause);
+    }
+}
+
+int flow_advance(struct flow *f, double checkpoint_due_time, double wall_deadline)
+{
+    struct sim *s = f->s;
+    const int64_t max_steps = (int64_t)ceil(s->p.t_max / s->dt - 1e-9);
+    while (!f->st.done) {
+        if (s->step >= max_steps) {
+            f->st.timed_out = 1;
+            return 0;
+        }
+        f->st.timed_out = 0;
+        int64_t to_sample = f->st.n_sample - s->step % f->st.n_sample;
+        int64_t chunk = to_sample < CHUNK_STEPS ? to_sample : CHUNK_STEPS;
+        if (chunk > max_steps - s->step) chunk = max_steps - s->step;
+        int rc = sim_run(s, chunk);
+        if (rc) return rc;
+        if (s->step % f->st.n_sample == 0) {
+            char *cause = NULL;
+            if ((rc = take_sample(f, &cause))) {
+                free(s->error);
+                s->error = cause ? cause : xstrdup("coarse-graining failed");
+                return EXIT_UNSTABLE;
+            }
+        }
+        if (f->stop && *f->stop) return EXIT_STOPPED;
+        if (s->time >= checkpoint_due_time || wall_seconds() >= wall_deadline) return 1;
+    }
+    return 0;
+}
+
+void flow_visit_scalars(struct flow *f, flow_scalar_fn fn, void *ctx)
+{
+    struct flow_scalars *st = &f->st;
+#define I64(x) fn(ctx, #x, &st->x, 0)
+#define F64(x) fn(ctx, #x, &st->x, 1)
+    I64(stage), I64(stage_samples), I64(n_sample), I64(win_samples), F64(win_ke), F64(win_bx), F64(win_bz);
+    F64(theta_now), I64(steady), I64(arrested), I64(settled), I64(flow_started), I64(rest_run);
+    I64(extensions), F64(theta_start), F64(base_sigma_meas), F64(base_tau_meas), F64(hold_bx), F64(hold_bz);
+    I64(hold_n), F64(mass), F64(base_top), F64(cg_z0), F64(cg_dz), I64(cg_nz), I64(timed_out), I64(done);
+    F64(wall_s);
+#undef I64
+#undef F64
+}
+
+static void add_common(struct flow *f, struct results *res)
+{
+    struct sim *s = f->s;
+    results_add(res, "n_grains", s->nm);
+    results_add(res, "n_base", s->n - s->nm);
+    results_add(res, "steps", (double)s->step);
+    results_add(res, "sim_time", s->time);
+    results_add(res, "dt", s->dt);
+    results_add(res, "Nc_eff", flow_nc_eff(&s->p));
+    results_add(res, "base_top", f->st.base_top);
+    results_add(res, "timed_out", (double)f->st.timed_out);
+}
+
+int flow_results(struct flow *f, struct results *res, struct cg_profile **profile, char **cause)
+{
+    struct sim *s = f->s;
+    const struct params *p = &s->p;
+    add_common(f, res);
+    *profile = NULL;
+    if (p->scene == SCENE_RAMP) {
+        double A = s->Lx * s->Ly, t = f->st.theta_start * M_PI / 180.0;
+        results_add(res, "theta_start", f->st.theta_start);
+        results_add(res, "base_sigma", f->st.mass * cos(t) / A);
+        results_add(res, "base_tau", f->st.mass * sin(t) / A);
+        results_add(res, "base_sigma_measured", f->st.base_sigma_meas);
+        results_add(res, "base_tau_measured", f->st.base_tau_meas);
+        results_add(res, "flow_started", (double)f->st.flow_started);
+        results_add(res, "settled", (double)f->st.settled);
+        results_add(res, "H_pile", f->st.mass / (A * 6.0 / M_PI * 0.6));
+        return 0;
+    }
+    /* profile: the averaging accumulator when the run got there, else the last complete window */
+    struct cg *acc = (f->st.stage == ST_DONE || f->st.stage == ST_AVERAGE) && cg_snapshots(f->cg) > 0 ? f->cg
+                                                                                                    : f->cg_last;
+    int have = acc && cg_snapshots(acc) > 0;
+    struct measure_all m;
+    memset(&m, 0, sizeof m);
+    int mrc = -1;
+    if (have) {
+        *profile = cg_profile_create((size_t)f->st.cg_nz);
+        if (cg_get_profile(acc, flow_nc_eff(p), *profile)) {
+            *cause = xasprintf("profile: %s", cg_errmsg(acc));
+            return EXIT_UNSTABLE;
+        }
+        struct measure_opts o;
+        measure_opts_default(&o);
+        o.z_base = f->st.base_top;
+        mrc = measure_profile(*profile, &o, &m, NULL);
+    }
+    int surf_ok = have && (mrc == 0 || m.surf.n_bulk > 0);
+    results_add(res, "phi_bulk", surf_ok ? m.surf.phi_bulk : NAN);
+    results_add(res, "z_surface", surf_ok ? m.surf.z_s : NAN);
+    if (p->scene == SCENE_PILE) {
+        results_add(res, "settled", (double)f->st.settled);
+        return 0;
+    }
+    int arrested = (int)f->st.arrested;
+    double thick = surf_ok ? m.surf.z_s - f->st.base_top : NAN;
+    results_add(res, "v_s", surf_ok ? (arrested ? 0.0 : m.surf.v_s) : NAN);
+    if (arrested) { /* the whole layer is a plug; no yield point inside it */
+        results_add(res, "h_c", thick);
+        results_add(res, "yield_z", NAN);
+        results_add(res, "yield_tau", NAN);
+        results_add(res, "yield_sigma", NAN);
+    } else {
+        int plug_ok = surf_ok && mrc == 0;
+        results_add(res, "h_c", plug_ok ? m.plug.h_c : NAN);
+        results_add(res, "yield_z", plug_ok && m.plug.has_plug ? m.plug.z_y : NAN);
+        results_add(res, "yield_tau", plug_ok && m.plug.has_plug ? m.plug.tau_y : NAN);
+        results_add(res, "yield_sigma", plug_ok && m.plug.has_plug ? m.plug.sigma_y : NAN);
+    }
+    results_add(res, "has_plug", arrested ? 1.0 : (mrc == 0 ? m.plug.has_plug : 0));
+    results_add(res, "steady", (double)f->st.steady);
+    results_add(res, "arrested", (double)arrested);
+    results_add(res, "bagnold_A", have && m.bagnold_status == 0 ? m.bag.A : NAN);
+    results_add(res, "bagnold_H", have && m.bagnold_status == 0 ? m.bag.H : NAN);
+    results_add(res, "bagnold_r2", have && m.bagnold_status == 0 ? m.bag.r2 : NAN);
+    double w = f->st.hold_n > 0 ? (double)f->st.hold_n : NAN;
+    results_add(res, "base_balance_x", f->st.hold_bx / w);
+    results_add(res, "base_balance_z", f->st.hold_bz / w);
+    results_add(res, "windows", (double)f->nwin);
+    return 0;
+}

@@ -1,0 +1,86 @@
+/* scene_flow.h: the flow scenes (incline, ramp, pile) as resumable state machines.
+ *
+ * Time is counted in samples: every n_sample = round(sample_every/dt) steps (global step multiples) the
+ * scene takes a sample (kinetic energy, base traction, and in averaging stages a coarse-graining snapshot)
+ * and advances its stage logic. Everything the logic needs lives in struct flow (scalars in `st`, arrays
+ * beside it), so a checkpoint taken at ANY step (checkpoint.c) restores the run bit for bit.
+ *
+ * incline: COLLAPSE at theta0 for t-collapse, then SEEK at theta: windows of `window` time units; steady
+ *   when the window means of the kinetic energy of the last 3 windows agree within steady-tol and the
+ *   base traction of the last window balances gravity within steady-tol in x and z (ACCEPTANCE F1, C5);
+ *   arrested when the window-mean KE per grain is below 1e-6 m g d. Then AVERAGE for t-avg (CG snapshots
+ *   every sample) and DONE. If t-max comes first: steady = 0 and the profiles are those of the last
+ *   complete window (reported, flagged unsteady).
+ * ramp: SETTLE at theta until KE per grain < 1e-3 ke-threshold for 4 consecutive samples; then HOLD steps
+ *   of dtheta: each held at least t-step; flow starts (theta_start) when KE per grain exceeds ke-threshold
+ *   at any sample of a hold; a hold that ends with the pile still moving (KE per grain above the rest
+ *   level) is extended by t-step, at most 10 times. base_sigma = M g cos(theta_start)/A and
+ *   base_tau = M g sin(theta_start)/A (M the mass of the pile: exact for the static pile at the angle
+ *   where it yields), with the measured base traction of the last static hold beside them.
+ * pile: SETTLE at theta = 0 until KE per grain < 1e-8 m g d (ACCEPTANCE C3) for 4 samples, then AVERAGE
+ *   for t-avg and DONE. */
+#ifndef COHESIM_SCENE_FLOW_H
+#define COHESIM_SCENE_FLOW_H
+#include <signal.h>
+#include <stdint.h>
+
+#include "params.h"
+
+struct sim;
+struct cg;
+struct cg_profile;
+struct results;
+
+enum flow_stage {
+    ST_COLLAPSE, ST_SEEK, ST_AVERAGE, ST_SETTLE, ST_HOLD, ST_DONE
+};
+
+/* Scalar state, all saved in the checkpoint (table in scene_flow.c). */
+struct flow_scalars {
+    int64_t stage;          /* enum flow_stage */
+    int64_t stage_samples;  /* samples taken in this stage */
+    int64_t n_sample;       /* steps per sample */
+    int64_t win_samples;    /* samples in the current window */
+    double win_ke, win_bx, win_bz; /* sums over the current window */
+    double theta_now;       /* current inclination (deg) */
+    int64_t steady, arrested, settled, flow_started, rest_run, extensions;
+    double theta_start, base_sigma_meas, base_tau_meas;
+    double hold_bx, hold_bz; int64_t hold_n; /* base traction sums over the current hold */
+    double mass;            /* mass of the mobile grains */
+    double cg_z0, cg_dz; int64_t cg_nz; /* CG grid (fixed when the first accumulator is made) */
+    int64_t timed_out;      /* t-max reached before the scene finished */
+    double base_top;        /* z of the base top */
+    int64_t done;
+    double wall_s;          /* wall time of all invocations so far (s) */
+};
+
+struct flow {
+    struct sim *s;
+    struct flow_scalars st;
+    /* window means (ke per grain, bx, bz), 3 per window */
+    int64_t nwin, wincap;
+    double *win;
+    /* time series per sample: t, theta, ke per grain, bx, bz (5 per sample) */
+    int64_t nts, tscap;
+    double *ts;
+    struct cg *cg;      /* averaging accumulator (AVERAGE stage, or the current window in SEEK) */
+    struct cg *cg_last; /* incline: the last complete window's accumulator (profiles if never steady) */
+    volatile sig_atomic_t *stop; /* when non-NULL and set (by a signal handler): stop at the next chunk */
+};
+
+/* Build a new flow scene for p (geometry of flow.h). NULL with *cause and *rc on failure. */
+struct flow *flow_create(const struct params *p, int *rc, char **cause);
+void flow_destroy(struct flow *f);
+/* Create the CG accumulators for the geometry of f (used by flow_create and on resume). */
+int flow_cg_setup(struct flow *f, char **cause);
+/* Run until done, t-max, a stop request, or the next checkpoint time (then returns 1 so the caller writes
+ * a checkpoint and calls again). Returns 0 when done or at t-max, 1 for a checkpoint, EXIT_STOPPED after
+ * a stop request, EXIT_UNSTABLE with f->s->error. */
+int flow_advance(struct flow *f, double checkpoint_due_time, double wall_deadline);
+/* Scalar results of the finished (or timed-out) scene into res, profiles kept for result.h5. */
+int flow_results(struct flow *f, struct results *res, struct cg_profile **profile, char **cause);
+/* Scalar-state table for checkpoints: visit name, pointer, is_double. */
+typedef void (*flow_scalar_fn)(void *ctx, const char *name, void *ptr, int is_double);
+void flow_visit_scalars(struct flow *f, flow_scalar_fn fn, void *ctx);
+
+#endif
