@@ -1,4 +1,4 @@
-/* harness.h: a tiny test harness (header only). Each test binary calls CHECK*/REPORT and ends with
+/* harness.h: a tiny test harness (header only). Each test binary calls CHECK / CHECK_REL and ends with
  * test_report(), which prints "N passed, N failed" and returns the exit status. tests/run.sh sums them. */
 #ifndef COHESIM_HARNESS_H
 #define COHESIM_HARNESS_H
