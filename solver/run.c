@@ -15,6 +15,7 @@
 #include "scene.h"
 #include "scene_flow.h"
 #include "sim.h"
+#include "summary.h"
 #include "util.h"
 
 #include <signal.h>
@@ -89,24 +90,21 @@ static int write_params(const struct params *p, const char *dir, char **cause)
     return rc;
 }
 
-/* summary.yaml: flat key: value, written atomically and last (its presence means the run finished). */
+/* summary.yaml: flat key: value (summary.h: libyaml emitter, atomic), written last: its presence means the
+ * run finished. */
 static int write_summary(const struct results *res, const char *dir, char **cause)
 {
-    char *buf = NULL;
-    size_t n = 0;
-    FILE *f = open_memstream(&buf, &n);
-    fprintf(f, "# dem summary; units: length d, time (d/g)^1/2, force m g, angles deg\n");
+    summary *sm = summary_create();
     for (int k = 0; k < res->n; k++) {
-        const struct result_kv *kv = &res->kv[k];
-        if (kv->is_text) fprintf(f, "%s: %s\n", kv->key, kv->text);
-        else if (isfinite(kv->value)) fprintf(f, "%s: %.17g\n", kv->key, kv->value);
-        else fprintf(f, "%s: %s\n", kv->key, isnan(kv->value) ? ".nan" : (kv->value > 0 ? ".inf" : "-.inf"));
+        if (res->kv[k].is_text) summary_set_str(sm, res->kv[k].key, res->kv[k].text);
+        else if (res->kv[k].value == floor(res->kv[k].value) && fabs(res->kv[k].value) < 1e15)
+            summary_set_i64(sm, res->kv[k].key, (int64_t)res->kv[k].value); /* counts and 0/1 flags */
+        else summary_set_f64(sm, res->kv[k].key, res->kv[k].value);
     }
-    fclose(f);
     char *path = xasprintf("%s/summary.yaml", dir);
-    int rc = atomic_write_file(path, buf, n, cause);
+    int rc = summary_write(sm, path, cause);
     free(path);
-    free(buf);
+    summary_destroy(sm);
     return rc;
 }
 
