@@ -1,0 +1,45 @@
+/* jobs.h: a campaign's jobs in the database: insertion (idempotent, content-addressed), the dry-run plan,
+ * and the small vocabulary shared by the commands (job states, N_c^eff).
+ * Functions over a struct db handle; errors as -1 with the message on the handle. */
+#ifndef SWEEP_JOBS_H
+#define SWEEP_JOBS_H
+#include <stddef.h>
+#include <stdio.h>
+
+#include "campaign.h"
+#include "db.h"
+
+enum job_state { JS_PENDING, JS_RUNNING, JS_DONE, JS_FAILED, JS_CANCELLED, JS_NSTATES };
+const char *job_state_name(int s);
+int job_state_parse(const char *s); /* -1 when unknown */
+
+/* Provenance recorded with each application of a campaign. */
+struct jobs_prov {
+    const char *command_line;
+    const char *dem_path;
+    const char *dem_version;
+    const char *dem_sha256; /* may be NULL */
+};
+
+struct jobs_counts {
+    size_t n_jobs;                 /* the campaign's jobs */
+    size_t n_new;                  /* not in the database before */
+    size_t by_state[JS_NSTATES];   /* of the jobs that were already there */
+    long long campaign_id;
+};
+
+/* jobs_apply: in one transaction, register the campaign and its text, add missing parameter columns, insert
+ * the jobs that are new (a job already present, from this or another campaign, is only linked) and refresh
+ * max_attempts/time_limit/grace/threads of the campaign's jobs that are not running or done. */
+int jobs_apply(struct db *db, struct campaign *c, const struct jobs_prov *prov, struct jobs_counts *counts);
+/* jobs_plan: what jobs_apply would do, without writing; db may be NULL (no database yet). verbose lists every
+ * job on out with its state and axis values. */
+int jobs_plan(struct db *db, struct campaign *c, int verbose, FILE *out, struct jobs_counts *counts);
+
+/* nc_eff: N_c^eff = N_c (N_c/k_n)^1/2 / Q^1/4 for hooke_jkr and N_c (N_c/k_n)^1/3 / Q^3/4 for hertz_dmt
+ * (d = 1; DESIGN.md, paper Eq. for the effective adhesion). Returns 0 when undefined for the model or the
+ * values (then *v is untouched). */
+int nc_eff(const char *model, double Nc, double kn, double Q, double *v);
+/* jobs_run_dir: "<db stem>.runs/<first 16 hex digits of the hash>" relative to the database directory. */
+char *jobs_run_dir(const char *db_path, const char *hash);
+#endif

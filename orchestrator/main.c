@@ -1,0 +1,450 @@
+/* main.c: the `sweep` command line. Each command opens what it needs in dependency order (solver path,
+ * campaign, database, lease, runner) and releases it in reverse. Exit status:
+ *   0 every job of the run is done / the command worked;  1 some jobs failed or could not start;
+ *   2 usage error or invalid campaign (nothing written);  3 database error (locked, full, wrong schema);
+ *   4 the database is being run by another live sweep;    75 interrupted by a signal (`sweep resume`). */
+#include <errno.h>
+#include <limits.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "campaign.h"
+#include "cores.h"
+#include "db.h"
+#include "demdesc.h"
+#include "jobs.h"
+#include "proc.h"
+#include "report.h"
+#include "runner.h"
+#include "sha256.h"
+#include "shim.h"
+#include "xalloc.h"
+
+enum { EX_OK = 0, EX_FAILED = 1, EX_USAGE = 2, EX_DB = 3, EX_OWNED = 4, EX_INTERRUPTED = 75 };
+
+static const char usage_text[] =
+    "usage: sweep COMMAND [options]\n"
+    "  sweep run CAMPAIGN.yaml [--db FILE] [-j N] [--dem PATH]   add the campaign's jobs and run them\n"
+    "  sweep plan CAMPAIGN.yaml [--db FILE] [-v] [--dem PATH]    what run would add, what is done/running\n"
+    "  sweep resume [--db FILE] [-j N] [--dem PATH] [--campaign NAME]   continue after any interruption\n"
+    "  sweep status [--db FILE] [-v]                             counts, progress per axis, running, ETA\n"
+    "  sweep cancel [--db FILE] (--all | JOB...)                 JOB: id or hash prefix\n"
+    "  sweep retry [--db FILE] (--failed | --cancelled | JOB...)  back to pending\n"
+    "  sweep cores                                               the cores this process may use, and why\n"
+    "  sweep schema [VERSION]                                    print the embedded SQL schema\n"
+    "  sweep --version | --help\n"
+    "options: --db FILE (default: $SWEEP_DB or ./campaign.db), -j N (default: the cores this process may use),\n"
+    "  --dem PATH (default: $COHESIM_DEM, else the dem next to this sweep binary), -q/--quiet, --no-progress\n";
+
+struct opts {
+    const char *cmd;
+    const char *db;
+    const char *dem;
+    const char *campaign_name;
+    int jobs;
+    int verbose, quiet, no_progress;
+    int all, failed, cancelled;
+    char **args;
+    int nargs;
+};
+
+static int usage(const char *msg)
+{
+    if (msg) fprintf(stderr, "sweep: %s\n", msg);
+    fputs(usage_text, stderr);
+    return EX_USAGE;
+}
+
+static int parse(int argc, char **argv, struct opts *o)
+{
+    memset(o, 0, sizeof *o);
+    o->args = xcalloc((size_t)argc + 1, sizeof *o->args);
+    if (argc < 2) return -1;
+    o->cmd = argv[1];
+    for (int i = 2; i < argc; i++) {
+        const char *a = argv[i];
+        const char *val = NULL;
+#define TAKE(name)                                                                                                     \
+    (!strncmp(a, name "=", strlen(name) + 1) ? (val = a + strlen(name) + 1, 1)                                       \
+                                               : (!strcmp(a, name) && i + 1 < argc ? (val = argv[++i], 1) : 0))
+        if (TAKE("--db"))
+            o->db = val;
+        else if (TAKE("--dem"))
+            o->dem = val;
+        else if (TAKE("--campaign"))
+            o->campaign_name = val;
+        else if (TAKE("-j") || TAKE("--jobs")) {
+            char *end;
+            long n = strtol(val, &end, 10);
+            if (*end || n < 1 || n > 100000) {
+                fprintf(stderr, "sweep: -j %s: expected a whole number of processes >= 1\n", val);
+                return -1;
+            }
+            o->jobs = (int)n;
+        } else if (!strncmp(a, "-j", 2) && a[2]) {
+            o->jobs = atoi(a + 2);
+            if (o->jobs < 1) return -1;
+        } else if (!strcmp(a, "-v") || !strcmp(a, "--verbose"))
+            o->verbose = 1;
+        else if (!strcmp(a, "-q") || !strcmp(a, "--quiet"))
+            o->quiet = 1;
+        else if (!strcmp(a, "--no-progress"))
+            o->no_progress = 1;
+        else if (!strcmp(a, "--all"))
+            o->all = 1;
+        else if (!strcmp(a, "--failed"))
+            o->failed = 1;
+        else if (!strcmp(a, "--cancelled"))
+            o->cancelled = 1;
+        else if (a[0] == '-' && a[1]) {
+            fprintf(stderr, "sweep: unknown option %s\n", a);
+            return -1;
+        } else
+            o->args[o->nargs++] = argv[i];
+#undef TAKE
+    }
+    return 0;
+}
+
+static char *command_line(int argc, char **argv)
+{
+    struct sbuf b = {0};
+    for (int i = 0; i < argc; i++) {
+        if (i) sbuf_addc(&b, ' ');
+        sbuf_add_shell_word(&b, argv[i]);
+    }
+    return sbuf_take(&b);
+}
+
+static const char *db_path_of(const struct opts *o)
+{
+    if (o->db) return o->db;
+    const char *e = getenv("SWEEP_DB");
+    return e && *e ? e : "campaign.db";
+}
+
+/* --dem, $COHESIM_DEM, or dem in the directory of this binary; absolute and executable */
+static char *find_dem(const struct opts *o, char **cause)
+{
+    char *cand = NULL;
+    const char *from;
+    if (o->dem) {
+        cand = xstrdup(o->dem);
+        from = "--dem";
+    } else if (getenv("COHESIM_DEM") && *getenv("COHESIM_DEM")) {
+        cand = xstrdup(getenv("COHESIM_DEM"));
+        from = "COHESIM_DEM";
+    } else {
+        char *self = proc_self_exe();
+        if (!self) {
+            set_cause(cause, "cannot locate this sweep binary to find dem next to it; use --dem PATH");
+            return NULL;
+        }
+        char *dir = path_dirname(self);
+        cand = path_join(dir, "dem");
+        free(dir);
+        free(self);
+        from = "the directory of sweep";
+    }
+    char real[PATH_MAX];
+    if (!realpath(cand, real) || access(real, X_OK) != 0) {
+        set_cause(cause, "no executable dem at %s (from %s): %s; build it (make) or give --dem PATH", cand, from,
+                  strerror(errno));
+        free(cand);
+        return NULL;
+    }
+    free(cand);
+    return xstrdup(real);
+}
+
+/* describe provider for campaigns: runs `dem SCENE --describe` once per scene */
+struct describer {
+    const char *dem;
+    struct demdesc **d;
+    int n;
+};
+
+static const struct demdesc *describe(void *ctx, const char *scene, char **cause)
+{
+    struct describer *ds = ctx;
+    for (int i = 0; i < ds->n; i++)
+        if (!strcmp(ds->d[i]->scene, scene)) return ds->d[i];
+    struct demdesc *d = NULL;
+    if (demdesc_load(ds->dem, scene, &d, cause) != 0) return NULL;
+    if (strcmp(d->scene, scene) != 0) {
+        set_cause(cause, "dem %s --describe describes scene '%s'", scene, d->scene);
+        demdesc_destroy(d);
+        return NULL;
+    }
+    ds->d = xreallocarray(ds->d, (size_t)ds->n + 1, sizeof *ds->d);
+    ds->d[ds->n++] = d;
+    return d;
+}
+
+static void describer_free(struct describer *ds)
+{
+    for (int i = 0; i < ds->n; i++) demdesc_destroy(ds->d[i]);
+    free(ds->d);
+}
+
+static void print_counts(const char *what, const struct jobs_counts *c)
+{
+    printf("%s: %zu jobs: %zu new, %zu done, %zu running, %zu pending, %zu failed, %zu cancelled\n", what, c->n_jobs,
+           c->n_new, c->by_state[JS_DONE], c->by_state[JS_RUNNING], c->by_state[JS_PENDING], c->by_state[JS_FAILED],
+           c->by_state[JS_CANCELLED]);
+}
+
+static int cmd_plan(struct opts *o)
+{
+    if (o->nargs != 1) return usage("plan needs one campaign file");
+    char *cause = NULL, *errors = NULL;
+    struct describer ds = {0};
+    struct campaign *c = NULL;
+    struct db *db = NULL;
+    int rc = EX_USAGE;
+    ds.dem = find_dem(o, &cause);
+    if (!ds.dem) {
+        fprintf(stderr, "sweep: %s\n", cause);
+        goto done;
+    }
+    if (campaign_load(o->args[0], describe, &ds, &c, &errors) != 0) {
+        fputs(errors, stderr);
+        goto done;
+    }
+    const char *path = db_path_of(o);
+    struct stat st;
+    if (stat(path, &st) == 0 && db_open(path, DB_READONLY, &db, &cause) != 0) {
+        fprintf(stderr, "sweep: %s\n", cause);
+        rc = EX_DB;
+        goto done;
+    }
+    struct jobs_counts counts;
+    if (o->verbose) printf("campaign %s (%s), database %s%s\n", campaign_name(c), o->args[0], path,
+                           db ? "" : " (does not exist yet)");
+    if (jobs_plan(db, c, o->verbose, stdout, &counts) != 0) {
+        fprintf(stderr, "sweep: %s\n", db_errmsg(db));
+        rc = EX_DB;
+        goto done;
+    }
+    char what[300];
+    snprintf(what, sizeof what, "plan for campaign %s", campaign_name(c));
+    print_counts(what, &counts);
+    printf("would add %zu job(s); %zu already done; %zu running; %zu to run again or continue\n", counts.n_new,
+           counts.by_state[JS_DONE], counts.by_state[JS_RUNNING], counts.by_state[JS_PENDING]);
+    rc = EX_OK;
+done:
+    db_close(db);
+    campaign_destroy(c);
+    describer_free(&ds);
+    free((char *)ds.dem);
+    free(cause);
+    free(errors);
+    return rc;
+}
+
+/* run and resume share everything after the campaign is applied */
+static int run_common(struct opts *o, int argc, char **argv, const char *campaign_file)
+{
+    char *cause = NULL, *errors = NULL, *cmdline = command_line(argc, argv), *version = NULL, *self = NULL;
+    struct describer ds = {0};
+    struct campaign *c = NULL;
+    struct db *db = NULL;
+    long long runner_id = 0;
+    int rc = EX_USAGE, have_lease = 0;
+    ds.dem = find_dem(o, &cause);
+    if (!ds.dem) {
+        fprintf(stderr, "sweep: %s\n", cause);
+        goto done;
+    }
+    version = dem_version_line(ds.dem, &cause);
+    if (!version) {
+        fprintf(stderr, "sweep: %s\n", cause);
+        goto done;
+    }
+    self = proc_self_exe();
+    if (!self) {
+        fprintf(stderr, "sweep: cannot find its own executable (/proc/self/exe)\n");
+        goto done;
+    }
+    if (campaign_file && campaign_load(campaign_file, describe, &ds, &c, &errors) != 0) {
+        fputs(errors, stderr);
+        goto done; /* nothing written: the database is not even opened */
+    }
+    struct cores_info ci;
+    cores_detect("/sys/fs/cgroup", "/proc/self/cgroup", &ci);
+    int slots = o->jobs > 0 ? o->jobs : ci.cores;
+    const char *path = db_path_of(o);
+    rc = EX_DB;
+    if (db_open(path, DB_CREATE, &db, &cause) != 0) {
+        fprintf(stderr, "sweep: %s\n", cause);
+        goto done;
+    }
+    struct db_owner owner;
+    int took = 0;
+    int lr = db_lease_acquire(db, slots, ci.cores, cmdline, &runner_id, &owner, &took);
+    if (lr < 0) {
+        fprintf(stderr, "sweep: %s\n", db_errmsg(db));
+        goto done;
+    }
+    if (lr == 1) {
+        fprintf(stderr, "sweep: %s is being run by pid %d on host %s (heartbeat %.0f s ago); refusing to run it "
+                        "twice. Use `sweep status --db %s` to watch it.\n",
+                path, owner.pid, owner.host, owner.heartbeat_age, path);
+        rc = EX_OWNED;
+        goto done;
+    }
+    have_lease = 1;
+    if (took)
+        fprintf(stderr, "sweep: the previous runner (pid %d on %s, last heartbeat %.0f s ago) is gone; taking over\n",
+                owner.pid, owner.host, owner.heartbeat_age);
+    long long campaign_id = 0;
+    if (c) {
+        char sha[65] = "";
+        int have_sha = sha256_file_hex(ds.dem, sha) == 0;
+        struct jobs_prov prov = {cmdline, ds.dem, version, have_sha ? sha : NULL};
+        struct jobs_counts counts;
+        if (jobs_apply(db, c, &prov, &counts) != 0) {
+            fprintf(stderr, "sweep: cannot add the campaign's jobs: %s\n", db_errmsg(db));
+            goto done;
+        }
+        campaign_id = counts.campaign_id;
+        char what[300];
+        snprintf(what, sizeof what, "campaign %s", campaign_name(c));
+        if (!o->quiet) print_counts(what, &counts);
+    } else if (o->campaign_name) {
+        sqlite3_stmt *st = db_stmt(db, "SELECT id FROM campaigns WHERE name = ?");
+        if (st) {
+            sqlite3_bind_text(st, 1, o->campaign_name, -1, SQLITE_TRANSIENT);
+            if (sqlite3_step(st) == SQLITE_ROW) campaign_id = sqlite3_column_int64(st, 0);
+            sqlite3_reset(st);
+        }
+        if (!campaign_id) {
+            fprintf(stderr, "sweep: no campaign named %s in %s\n", o->campaign_name, path);
+            rc = EX_USAGE;
+            goto done;
+        }
+    }
+    fflush(stdout);
+    if (!o->quiet)
+        fprintf(stderr, "sweep: %d slot(s) (%s%s), dem %s\n", slots, o->jobs ? "-j; " : "", ci.why, version);
+    struct runner_opts ro = {ds.dem, self, version, slots, ci.cores, campaign_id, runner_id,
+                             !o->no_progress && !o->quiet && isatty(2), o->quiet};
+    int st = runner_run(db, &ro);
+    rc = st == RUN_OK ? EX_OK : st == RUN_FAILED ? EX_FAILED : st == RUN_INTERRUPTED ? EX_INTERRUPTED : EX_DB;
+    const char *reason = st == RUN_OK ? "finished" : st == RUN_FAILED ? "finished with failures"
+                         : st == RUN_INTERRUPTED ? "interrupted" : "database error";
+    if (db_lease_release(db, runner_id, reason) == 0) have_lease = 0;
+    if (!o->quiet) {
+        report_status(db, 0, stdout);
+        if (st == RUN_INTERRUPTED) printf("interrupted: `sweep resume --db %s` continues\n", path);
+    }
+done:
+    if (have_lease) db_lease_release(db, runner_id, "error");
+    db_close(db);
+    campaign_destroy(c);
+    describer_free(&ds);
+    free((char *)ds.dem);
+    free(version);
+    free(self);
+    free(cause);
+    free(errors);
+    free(cmdline);
+    return rc;
+}
+
+static int open_rw(struct opts *o, struct db **db)
+{
+    char *cause = NULL;
+    if (db_open(db_path_of(o), 0, db, &cause) != 0) {
+        fprintf(stderr, "sweep: %s\n", cause);
+        free(cause);
+        return -1;
+    }
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc >= 2 && !strcmp(argv[1], "__shim")) return shim_main(argc, argv);
+    if (argc >= 2 && (!strcmp(argv[1], "--version") || !strcmp(argv[1], "version"))) {
+        printf("sweep %s (git %s; %s; %s)\n", COHESIM_VERSION, COHESIM_GIT, COHESIM_CC, COHESIM_CFLAGS);
+        return EX_OK;
+    }
+    if (argc >= 2 && (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help"))) {
+        fputs(usage_text, stdout);
+        return EX_OK;
+    }
+    struct opts o;
+    if (parse(argc, argv, &o) != 0) {
+        free(o.args);
+        return usage(NULL);
+    }
+    int rc;
+    char *cause = NULL;
+    if (!strcmp(o.cmd, "run")) {
+        rc = o.nargs == 1 ? run_common(&o, argc, argv, o.args[0]) : usage("run needs one campaign file");
+    } else if (!strcmp(o.cmd, "resume")) {
+        rc = o.nargs == 0 ? run_common(&o, argc, argv, NULL) : usage("resume takes no campaign (it runs the database)");
+    } else if (!strcmp(o.cmd, "plan")) {
+        rc = cmd_plan(&o);
+    } else if (!strcmp(o.cmd, "status")) {
+        struct db *db = NULL;
+        if (db_open(db_path_of(&o), DB_READONLY, &db, &cause) != 0) {
+            fprintf(stderr, "sweep: %s\n", cause);
+            rc = EX_DB;
+        } else {
+            rc = report_status(db, o.verbose, stdout) == 0 ? EX_OK : EX_DB;
+        }
+        db_close(db);
+    } else if (!strcmp(o.cmd, "cancel")) {
+        struct db *db = NULL;
+        if (!o.all && o.nargs == 0)
+            rc = usage("cancel needs --all or job ids / hash prefixes");
+        else if (open_rw(&o, &db) != 0)
+            rc = EX_DB;
+        else if (report_cancel(db, o.all, o.args, o.nargs, stdout, &cause) != 0) {
+            fprintf(stderr, "sweep: %s\n", cause);
+            rc = EX_DB;
+        } else
+            rc = EX_OK;
+        db_close(db);
+    } else if (!strcmp(o.cmd, "retry")) {
+        struct db *db = NULL;
+        if (!o.failed && !o.cancelled && o.nargs == 0)
+            rc = usage("retry needs --failed, --cancelled or job ids / hash prefixes");
+        else if (open_rw(&o, &db) != 0)
+            rc = EX_DB;
+        else if (report_retry(db, o.failed, o.cancelled, o.args, o.nargs, stdout, &cause) != 0) {
+            fprintf(stderr, "sweep: %s\n", cause);
+            rc = EX_DB;
+        } else
+            rc = EX_OK;
+        db_close(db);
+    } else if (!strcmp(o.cmd, "cores")) {
+        struct cores_info ci;
+        cores_detect("/sys/fs/cgroup", "/proc/self/cgroup", &ci);
+        printf("%d\n%s\n", ci.cores, ci.why);
+        rc = EX_OK;
+    } else if (!strcmp(o.cmd, "schema")) {
+        int from = 1, to = DB_SCHEMA_VERSION;
+        if (o.nargs == 1) from = to = atoi(o.args[0]);
+        rc = EX_OK;
+        for (int v = from; v <= to; v++) {
+            if (!db_schema_sql(v)) {
+                fprintf(stderr, "sweep: no schema version %d (1..%d)\n", v, DB_SCHEMA_VERSION);
+                rc = EX_USAGE;
+                break;
+            }
+            fputs(db_schema_sql(v), stdout);
+        }
+    } else {
+        fprintf(stderr, "sweep: unknown command '%s'\n", o.cmd);
+        rc = usage(NULL);
+    }
+    free(cause);
+    free(o.args);
+    return rc;
+}
