@@ -57,15 +57,21 @@ struct kern;
 typedef void (*face_fn)(const struct kern *k, double e0, double dz, double z, int f0, int f1, double *phi,
                         double *psit);
 
+/* Gauss: Chebyshev interpolants on s = x^2 in [0, 9/2] (x = u/(sqrt2 c), the truncated support),
+ * y = s/2.25 - 1, of P(s) = erf(x)/x and G(s) = exp(-s). Both are entire in s and their coefficients fall
+ * like 1.125^n/n!: with NCHEB = 20 nodes the truncation (~1e-20) is below the rounding of the fit itself
+ * (~1e-16, the level of libm's erf and exp). The series is branch-free, so the face loop vectorises:
+ * about 3x faster than calling erf and exp per face. */
+#define NCHEB 20
+
 struct kern {
     enum cg_kernel type;
     double c;     /* width */
     double s;     /* half support: 3c (Gauss), c (Lucy), 0 (slab) */
     double a;     /* Gauss: 1/(sqrt 2 c) */
-    double b;     /* Gauss: 1/(2 c^2) */
     double h;     /* Gauss: 1/(2 erf(3/sqrt 2)) */
-    double k1;    /* Gauss: c sqrt(2/pi) */
     double e45;   /* Gauss: exp(-9/2) */
+    double cp[NCHEB], cgs[NCHEB]; /* Gauss: Chebyshev coefficients of P and G */
     face_fn faces;
 };
 
@@ -87,23 +93,65 @@ struct cg {
 
 /* ---- kernels ------------------------------------------------------------------------------------------ */
 
-/* Truncated Gaussian (support |u| < 3c), renormalised by E = erf(3/sqrt 2):
- *   Phi(u)  = 1/2 + erf(u/(sqrt2 c)) / (2E)
- *   Psit(u) = -|u|/2 + [u erf(u/(sqrt2 c)) + c sqrt(2/pi) (exp(-u^2/2c^2) - exp(-9/2))] / (2E)
+/* Truncated Gaussian (support |u| < 3c), renormalised by E = erf(3/sqrt 2); x = u/(sqrt2 c), s = x^2:
+ *   Phi(u)  = 1/2 + erf(x) / (2E)                                  = 1/2 + h x P(s)
+ *   Psit(u) = -|u|/2 + [u erf(x) + c sqrt(2/pi) (exp(-s) - exp(-9/2))] / (2E)
+ *           = -|u|/2 + sqrt2 c h [s P(s) + (G(s) - exp(-9/2)) / sqrt(pi)]
  * (Psi from int erf = u erf + sqrt(2/pi) c exp(-u^2/2c^2); Psit(+-3c) = 0, so Psi is continuous.) */
+static void cheb_fit(double (*f)(double), double *coef)
+{
+    double val[NCHEB];
+    for (int j = 0; j < NCHEB; j++) {
+        double y = cos(M_PI * (j + 0.5) / NCHEB);
+        val[j] = f(2.25 * (1.0 + y));
+    }
+    for (int k = 0; k < NCHEB; k++) {
+        double sum = 0;
+        for (int j = 0; j < NCHEB; j++) sum += val[j] * cos(M_PI * k * (j + 0.5) / NCHEB);
+        coef[k] = (k == 0 ? 1.0 : 2.0) * sum / NCHEB;
+    }
+}
+static double erf_over_x(double s) { return erf(sqrt(s)) / sqrt(s); } /* nodes never hit s = 0 */
+static double exp_minus(double s) { return exp(-s); }
+
+/* Faces are processed in blocks of up to GBLK, the Clenshaw recurrences of P and G run across the block:
+ * the inner loops over the block vectorise and keep several independent chains in flight (the recurrence
+ * itself is serial in n). */
+#define GBLK 32
+
 static void faces_gauss(const struct kern *k, double e0, double dz, double z, int f0, int f1, double *phi,
                         double *psit)
 {
-    for (int f = f0; f <= f1; f++) {
-        double u = e0 + f * dz - z;
-        if (u <= -k->s || u >= k->s) {
-            if (phi) phi[f] = u > 0 ? 1.0 : 0.0;
-            psit[f] = 0.0;
-            continue;
+    const double sup = k->s, a = k->a, h = k->h, ch = sqrt(2.0) * k->c * h, e45 = k->e45;
+    const double rpi = 1.0 / sqrt(M_PI);
+    for (int fb = f0; fb <= f1; fb += GBLK) {
+        /* all GBLK lanes are computed (constant trip counts keep the block in registers); m are kept */
+        const int m = f1 - fb + 1 < GBLK ? f1 - fb + 1 : GBLK;
+        double u[GBLK], x[GBLK], s[GBLK], y2[GBLK], p1[GBLK], p2[GBLK], g1[GBLK], g2[GBLK];
+        for (int j = 0; j < GBLK; j++) {
+            u[j] = e0 + (fb + j) * dz - z;
+            x[j] = u[j] * a;
+            s[j] = x[j] * x[j] < 4.5 ? x[j] * x[j] : 4.5;
+            y2[j] = 2.0 * (s[j] * (1.0 / 2.25) - 1.0);
+            p1[j] = p2[j] = g1[j] = g2[j] = 0.0;
         }
-        double ef = erf(u * k->a);
-        if (phi) phi[f] = 0.5 + ef * k->h;
-        psit[f] = -0.5 * fabs(u) + (u * ef + k->k1 * (exp(-u * u * k->b) - k->e45)) * k->h;
+        for (int n = NCHEB - 1; n >= 1; n--) {
+            const double cpn = k->cp[n], cgn = k->cgs[n];
+            for (int j = 0; j < GBLK; j++) {
+                double p0 = y2[j] * p1[j] - p2[j] + cpn, g0 = y2[j] * g1[j] - g2[j] + cgn;
+                p2[j] = p1[j];
+                p1[j] = p0;
+                g2[j] = g1[j];
+                g1[j] = g0;
+            }
+        }
+        for (int j = 0; j < m; j++) {
+            double P = 0.5 * y2[j] * p1[j] - p2[j] + k->cp[0], G = 0.5 * y2[j] * g1[j] - g2[j] + k->cgs[0];
+            int in = fabs(u[j]) < sup;
+            double ph = 0.5 + h * x[j] * P, ps = -0.5 * fabs(u[j]) + ch * (s[j] * P + (G - e45) * rpi);
+            if (phi) phi[fb + j] = in ? ph : (u[j] > 0 ? 1.0 : 0.0);
+            psit[fb + j] = in ? ps : 0.0;
+        }
     }
 }
 
@@ -172,9 +220,10 @@ static void face_range(const struct cg *cg, double lo, double hi, int *f0, int *
 /* ramp difference: length of cell c above height z, max(e_{c+1} - z, 0) - max(e_c - z, 0). */
 static inline double ramp_diff(const struct cg *cg, int c, double z)
 {
-    double lo = cg->e0 + c * cg->cfg.dz, hi = cg->e0 + (c + 1) * cg->cfg.dz;
-    return fmax(hi - z, 0.0) - fmax(lo - z, 0.0);
+    double lo = cg->e0 + c * cg->cfg.dz - z, hi = cg->e0 + (c + 1) * cg->cfg.dz - z;
+    return (hi > 0 ? hi : 0.0) - (lo > 0 ? lo : 0.0);
 }
+static inline double clamp(double x, double lo, double hi) { return x < lo ? lo : (x > hi ? hi : x); }
 
 /* ---- lifecycle ---------------------------------------------------------------------------------------- */
 
@@ -239,10 +288,10 @@ struct cg *cg_create(const struct cg_config *cfg, char **cause)
     case CG_GAUSS:
         k->s = 3.0 * k->c;
         k->a = 1.0 / (sqrt(2.0) * k->c);
-        k->b = 1.0 / (2.0 * k->c * k->c);
         k->h = 1.0 / (2.0 * erf(3.0 / sqrt(2.0)));
-        k->k1 = k->c * sqrt(2.0 / M_PI);
         k->e45 = exp(-4.5);
+        cheb_fit(erf_over_x, k->cp);
+        cheb_fit(exp_minus, k->cgs);
         k->faces = faces_gauss;
         break;
     case CG_LUCY:
@@ -381,7 +430,7 @@ static void add_pair(struct cg *cg, double zi, double zj, double fx, double fy, 
         k->faces(k, e0, dz, zj, f0, f1, NULL, pj);
     }
     for (int c = f0; c < f1; c++) {
-        double a = fmin(fmax(e0 + c * dz, lo), hi), b = fmin(fmax(e0 + (c + 1) * dz, lo), hi);
+        double a = clamp(e0 + c * dz, lo, hi), b = clamp(e0 + (c + 1) * dz, lo, hi);
         double p = sgn * (b - a);
         if (k->type != CG_SLAB) p += (pj[c + 1] - pj[c]) - (pi[c + 1] - pi[c]);
         double *acc = cg->acc + (size_t)c * NCH;

@@ -111,6 +111,19 @@ static void test_mass_normalisation(void)
         CHECK_REL(im, msum / area, 1e-10, what);
         snprintf(what, sizeof what, "C1 %s: int phi dz = sum V / A", kname[k]);
         CHECK_REL(iv, vsum / area, 1e-10, what);
+        if (k < 2) { /* every node against the independent quadrature of the point kernel */
+            double err = 0, top = 0;
+            for (int j = 0; j < nz; j++) {
+                double zk = z0 + j * dz, ref = 0;
+                for (int i = 0; i < N; i++)
+                    if (fabs(zk - z[i]) < s + dz) ref += m[i] * w_cell((enum cg_kernel)k, c, z[i], zk - dz / 2, zk + dz / 2);
+                ref /= area * dz;
+                err = fmax(err, fabs(p->rho[j] - ref));
+                top = fmax(top, ref);
+            }
+            snprintf(what, sizeof what, "%s: rho_k = cell average of sum m w / A, every node (rel to max)", kname[k]);
+            CHECK_REL(err / top, 0.0, 1e-13, what);
+        }
         CHECK(cg_lost_fraction(cg) < 1e-15, "%s: grid covers the supports (lost %g)", kname[k],
               cg_lost_fraction(cg));
         /* m_above runs from the whole mass (bottom node, below every support) to 0 (top node). */
