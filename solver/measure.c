@@ -30,6 +30,7 @@ void measure_opts_default(struct measure_opts *o)
     o->plug_frac = 0.05;
     o->plug_abs = 0.0;
     o->plug_hmin = 1.0;
+    o->plug_skip = 0.5;
 }
 
 static int fail(char **cause, int code, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
@@ -149,22 +150,23 @@ int measure_plug(size_t n, const double *z, const double *gdot, const double *ta
 {
     *out = (struct measure_plug){0};
     if (!grid_ok(n, z) || !gdot || !tau || !szz || !o || !(z_s >= z[0] && z_s <= z[n - 1]) ||
-        !(o->plug_frac >= 0) || !(o->plug_abs >= 0) || !isfinite(o->plug_hmin))
+        !(o->plug_frac >= 0) || !(o->plug_abs >= 0) || !isfinite(o->plug_hmin) || !(o->plug_skip >= 0))
         return fail(cause, MEASURE_EINVAL, "measure_plug: bad grid, arguments or z_s %g", z_s);
+    double ztop = z_s - o->plug_skip > z[0] ? z_s - o->plug_skip : z[0];
     double gmax = 0;
     for (int pass = 0; pass < 2 && !(gmax > 0); pass++) {
         double lo = pass == 0 ? o->z_base + o->excl_base : o->z_base; /* thin layers: whole layer */
         for (size_t k = 0; k < n; k++)
-            if (z[k] >= lo && z[k] <= z_s && isfinite(gdot[k]) && gdot[k] > gmax) gmax = gdot[k];
+            if (z[k] >= lo && z[k] <= ztop && isfinite(gdot[k]) && gdot[k] > gmax) gmax = gdot[k];
     }
-    if (!(gmax > 0)) return fail(cause, MEASURE_EFLAT, "measure_plug: no positive shear rate below z_s %g", z_s);
+    if (!(gmax > 0)) return fail(cause, MEASURE_EFLAT, "measure_plug: no positive shear rate below z = %g", ztop);
     double th = fmax(o->plug_frac * gmax, o->plug_abs);
 
-    double zprev = z_s, gprev = NAN, zy = NAN;
-    if (measure_interp(n, z, gdot, z_s, &gprev) != MEASURE_OK) gprev = NAN;
-    if (isfinite(gprev) && gprev > th) zy = z_s;
+    double zprev = ztop, gprev = NAN, zy = NAN;
+    if (measure_interp(n, z, gdot, ztop, &gprev) != MEASURE_OK) gprev = NAN;
+    if (isfinite(gprev) && gprev > th) zy = ztop;
     for (size_t j = n; isnan(zy) && j-- > 0;) {
-        if (z[j] >= z_s || !isfinite(gdot[j])) continue;
+        if (z[j] >= ztop || !isfinite(gdot[j])) continue;
         if (z[j] < o->z_base) break;
         if (gdot[j] > th) {
             zy = isfinite(gprev) ? z[j] + (gdot[j] - th) / (gdot[j] - gprev) * (zprev - z[j]) : z[j];

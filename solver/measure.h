@@ -34,8 +34,11 @@ struct measure_opts {
     double plug_frac;  /* yield threshold on gdot, relative to the maximum in the flowing layer (0.05) */
     double plug_abs;   /* absolute floor on the threshold, (g/d)^1/2 (default 0: relative only) */
     double plug_hmin;  /* plugs thinner than this are "no plug", h_c = 0 (default 1 d: the kernel fringe) */
+    double plug_skip;  /* the scan for the yield point starts plug_skip below z_s (default 0.5 d): the
+                        * half-density fringe is not trusted to carry the plug's shear rate */
 };
-/* measure_opts_default: z_base 0, excl_base 3, excl_surf 3, plug_frac 0.05, plug_abs 0, plug_hmin 1. */
+/* measure_opts_default: z_base 0, excl_base 3, excl_surf 3, plug_frac 0.05, plug_abs 0, plug_hmin 1,
+ * plug_skip 0.5. */
 void measure_opts_default(struct measure_opts *o);
 
 /* measure_interp: linear interpolation of f at height zq. If one bracketing node is NaN the other is used;
@@ -58,12 +61,13 @@ struct measure_surface {
 int measure_surface(size_t n, const double *z, const double *phi, const double *vx, const struct measure_opts *o,
                     struct measure_surface *out, char **cause);
 
-/* Plug and yield point, given z_s.
- *   gdot_max: the largest finite gdot over z_base + excl_base <= z <= z_s (the flowing layer without the
- *             base boundary layer); threshold gdot_th = max(plug_frac * gdot_max, plug_abs).
- *   z_y: scanning down from z_s (gdot interpolated at z_s, then the nodes below), the first height where
- *        gdot exceeds gdot_th, located by linear interpolation between that node and the one above it
- *        (or z_s). NaN nodes are skipped.
+/* Plug and yield point, given z_s. Let z_top = z_s - plug_skip (the fringe above is not trusted).
+ *   gdot_max: the largest finite gdot over z_base + excl_base <= z <= z_top (the flowing layer without the
+ *             base boundary layer and the fringe; the whole layer above z_base if that window is empty);
+ *             threshold gdot_th = max(plug_frac * gdot_max, plug_abs).
+ *   z_y: scanning down from z_top (gdot interpolated at z_top, then the nodes below),
+ *        the first height where gdot exceeds gdot_th, located by linear interpolation between that node
+ *        and the one above it (or z_top). NaN nodes are skipped.
  *   h_c = z_s - z_y; if h_c < plug_hmin: no plug, h_c = 0 (has_plug = 0); z_y and the stresses are still
  *        reported at the computed z_y (the top of the sheared layer, close to z_s).
  *   tau_y, sigma_y: tau_xz and sigma_zz interpolated at z_y.

@@ -161,7 +161,17 @@ static void test_plug(void)
     cg_shear_rate(N, 0.1, v, gd);
     CHECK(measure_plug(N, zg, gd, tau, szz, 2 + H, &o, &p, NULL) == MEASURE_OK, "Bagnold: measured");
     CHECK(!p.has_plug && p.h_c == 0.0, "Bagnold: no plug, h_c = 0 (raw z_s - z_y = %g)", 2 + H - p.z_y);
-    CHECK(2 + H - p.z_y < o.plug_hmin && p.z_y > 2 + H - 0.2, "Bagnold: z_y %g just below z_s", p.z_y);
+    CHECK_REL(p.z_y, 2 + H - o.plug_skip, 1e-12, "Bagnold: z_y at the top of the scanned layer");
+    CHECK_REL(p.sigma_y, cos(th) * 0.6 * 6 / M_PI * (zs - p.z_y), 1e-9, "Bagnold: stresses reported there");
+
+    /* a spurious shear spike in the half-density fringe (saltating grains) does not hide a plug */
+    for (int k = 0; k < N; k++) g[k] = zg[k] < zp ? a * (zp - zg[k]) : (fabs(zg[k] - (zs - 0.2)) < 0.15 ? 1.0 : 0);
+    measure_plug(N, zg, g, tau, szz, zs, &o, &p, NULL);
+    CHECK(p.has_plug && fabs(p.z_y - (zp - 0.85)) < 1e-9, "fringe spike skipped: z_y %g", p.z_y);
+    struct measure_opts o3 = o;
+    o3.plug_skip = 0;
+    measure_plug(N, zg, g, tau, szz, zs, &o3, &p, NULL);
+    CHECK(!p.has_plug, "without the skip the spike would read as no plug (z_y %g)", p.z_y);
 
     /* no shear at all (arrested): a clear code, finite outputs */
     memset(g, 0, sizeof g);
