@@ -11,7 +11,7 @@
 
 CC      ?= cc
 OPT     ?= -O3 -march=native
-CSTD    := -std=c11 -D_GNU_SOURCE
+CSTD    := -std=c11 -D_GNU_SOURCE -fopenmp
 WARN    := -Wall -Wextra -Wshadow -Wpointer-arith -Wstrict-prototypes -Wmissing-prototypes -Wvla
 ifeq ($(WERROR),1)
 WARN    += -Werror
@@ -38,7 +38,7 @@ PROVENANCE  := -DCOHESIM_VERSION='"$(VERSION)"' -DCOHESIM_GIT='"$(GIT_VERSION)"'
 
 CFLAGS_ALL := $(CSTD) $(OPT) $(WARN) $(SANFLAGS) -MMD -MP -Isolver -Iorchestrator -Itests \
               $(HDF5_CFLAGS) $(YAML_CFLAGS) $(SQL_CFLAGS) $(CFLAGS)
-LDLIBS_SOLVER := $(HDF5_LIBS) $(YAML_LIBS) -lm
+LDLIBS_SOLVER := $(HDF5_LIBS) $(YAML_LIBS) -lm -fopenmp
 LDLIBS_ORCH   := $(SQL_LIBS) $(YAML_LIBS) $(HDF5_LIBS) -lm
 
 SOLVER_SRC := $(wildcard solver/*.c)

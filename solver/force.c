@@ -3,7 +3,11 @@
 #include "force.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "sim.h"
 #include "util.h"
@@ -26,15 +30,24 @@ static void record_pair(struct sim *s, int i, int j, double fx, double fy, doubl
     s->rec_dz[k] = dz;
 }
 
-static inline __attribute__((always_inline)) void pair_loop(struct sim *restrict s, const int model,
+/* Output of one thread's share of the pair loop: where its forces and torques go, its diagnostics. */
+struct force_out {
+    double *fx, *fy, *fz, *tx, *ty, *tz;
+    double max_overlap;
+    int64_t ncontacts;
+};
+
+/* The pairs of mobile grains i0 <= i < i1 (their half lists). Forces on both grains of a pair go to out. */
+static inline __attribute__((always_inline)) void pair_loop(struct sim *restrict s, int i0, int i1,
+                                                            struct force_out *o, const int model,
                                                             const int cohesive)
 {
     const double *restrict x = s->x, *restrict y = s->y, *restrict z = s->z;
     const double *restrict vx = s->vx, *restrict vy = s->vy, *restrict vz = s->vz;
     const double *restrict wx = s->wx, *restrict wy = s->wy, *restrict wz = s->wz;
     const double *restrict r = s->r, *restrict invm = s->invm;
-    double *restrict fx = s->fx, *restrict fy = s->fy, *restrict fz = s->fz;
-    double *restrict tx = s->tx, *restrict ty = s->ty, *restrict tz = s->tz;
+    double *restrict fx = o->fx, *restrict fy = o->fy, *restrict fz = o->fz;
+    double *restrict tx = o->tx, *restrict ty = o->ty, *restrict tz = o->tz;
     const uint32_t *restrict entry = s->nb.entry;
     struct contact_hist *restrict hist = s->nb.hist;
     const int64_t *restrict start = s->nb.start;
@@ -45,7 +58,7 @@ static inline __attribute__((always_inline)) void pair_loop(struct sim *restrict
     double max_ov = 0;
     int64_t ncont = 0;
 
-    for (int i = 0; i < s->nm; i++) {
+    for (int i = i0; i < i1; i++) {
         const double xi = x[i], yi = y[i], zi = z[i], ri = r[i], invmi = invm[i];
         const double vxi = vx[i], vyi = vy[i], vzi = vz[i], wxi = wx[i], wyi = wy[i], wzi = wz[i];
         double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0;
@@ -125,8 +138,8 @@ static inline __attribute__((always_inline)) void pair_loop(struct sim *restrict
         fx[i] += fxi, fy[i] += fyi, fz[i] += fzi;
         tx[i] += txi, ty[i] += tyi, tz[i] += tzi;
     }
-    s->max_overlap = max_ov;
-    s->ncontacts = ncont;
+    o->max_overlap = max_ov;
+    o->ncontacts = ncont;
 }
 
 /* The optional external force (tests, scenes) is part of F so that a_old and a_new both contain it. */
@@ -136,26 +149,109 @@ static void add_external(struct sim *s)
     for (int i = 0; i < s->nm; i++) s->fx[i] += e[3 * i], s->fy[i] += e[3 * i + 1], s->fz[i] += e[3 * i + 2];
 }
 
-void force_compute(struct sim *s)
+/* One thread's rows: the model switch, taken once per call. */
+static void pair_rows(struct sim *s, int i0, int i1, struct force_out *o)
 {
-    size_t bytes = (size_t)s->n * sizeof(double);
-    memset(s->fx, 0, bytes), memset(s->fy, 0, bytes), memset(s->fz, 0, bytes);
-    memset(s->tx, 0, bytes), memset(s->ty, 0, bytes), memset(s->tz, 0, bytes);
-    s->nrec = 0;
     const int coh = s->cp.Nc > 0;
     switch (s->cp.model) {
     case MODEL_HOOKE_JKR:
-        if (coh) pair_loop(s, MODEL_HOOKE_JKR, 1);
-        else pair_loop(s, MODEL_HOOKE_JKR, 0);
+        if (coh) pair_loop(s, i0, i1, o, MODEL_HOOKE_JKR, 1);
+        else pair_loop(s, i0, i1, o, MODEL_HOOKE_JKR, 0);
         break;
     case MODEL_HERTZ_DMT:
-        if (coh) pair_loop(s, MODEL_HERTZ_DMT, 1);
-        else pair_loop(s, MODEL_HERTZ_DMT, 0);
+        if (coh) pair_loop(s, i0, i1, o, MODEL_HERTZ_DMT, 1);
+        else pair_loop(s, i0, i1, o, MODEL_HERTZ_DMT, 0);
         break;
     default:
-        if (coh) pair_loop(s, MODEL_HOOKE_DMT_HYST, 1);
-        else pair_loop(s, MODEL_HOOKE_DMT_HYST, 0);
+        if (coh) pair_loop(s, i0, i1, o, MODEL_HOOKE_DMT_HYST, 1);
+        else pair_loop(s, i0, i1, o, MODEL_HOOKE_DMT_HYST, 0);
         break;
+    }
+}
+
+/* First row of thread t of nt: rows split so that each thread gets about the same number of list
+ * entries (binary search in the CSR offsets). */
+static int row_split(const struct sim *s, int t, int nt)
+{
+    if (t <= 0) return 0;
+    if (t >= nt) return s->nm;
+    int64_t target = s->nb.nentries * t / nt;
+    int lo = 0, hi = s->nm;
+    while (lo < hi) {
+        int mid = lo + (hi - lo) / 2;
+        if (s->nb.start[mid] < target) lo = mid + 1;
+        else hi = mid;
+    }
+    return lo;
+}
+
+static void zero6(double *const a[6], size_t n)
+{
+    for (int k = 0; k < 6; k++) memset(a[k], 0, n * sizeof(double));
+}
+
+/* Threads (OpenMP, --threads T): thread t computes its rows into private arrays (thread 0 into the sim's
+ * own), then the arrays are summed grain by grain in the fixed order 0, 1, ..., T-1. The result is
+ * deterministic for a given T and equal to the serial one up to rounding (a grain's contributions are
+ * grouped per thread before being added). The pair-force record (tests) is serial only. */
+void force_compute(struct sim *s)
+{
+    const size_t n = (size_t)s->n;
+    int nt = (int)s->p.threads;
+    if (nt < 1 || s->record || s->nm < 256) nt = 1;
+    s->nrec = 0;
+    if (nt == 1) {
+        double *own[6] = {s->fx, s->fy, s->fz, s->tx, s->ty, s->tz};
+        zero6(own, n);
+        struct force_out o = {s->fx, s->fy, s->fz, s->tx, s->ty, s->tz, 0, 0};
+        pair_rows(s, 0, s->nm, &o);
+        s->max_overlap = o.max_overlap;
+        s->ncontacts = o.ncontacts;
+    } else {
+        if (s->tbuf_n < nt - 1 || s->tbuf_cap < s->cap) {
+            for (int t = 0; t < s->tbuf_n; t++) free(s->tbuf[t]);
+            free(s->tbuf);
+            s->tbuf_n = nt - 1;
+            s->tbuf_cap = s->cap;
+            s->tbuf = xmalloc((size_t)s->tbuf_n * sizeof *s->tbuf);
+            for (int t = 0; t < s->tbuf_n; t++) s->tbuf[t] = xmalloc((size_t)s->cap * 6 * sizeof(double));
+        }
+        struct force_out out[64];
+        if (nt > 64) nt = 64;
+#pragma omp parallel num_threads(nt)
+        {
+#ifdef _OPENMP
+            int t = omp_get_thread_num();
+#else
+            int t = 0;
+#endif
+            struct force_out *o = &out[t];
+            if (t == 0) *o = (struct force_out){s->fx, s->fy, s->fz, s->tx, s->ty, s->tz, 0, 0};
+            else {
+                double *b = s->tbuf[t - 1];
+                *o = (struct force_out){b, b + n, b + 2 * n, b + 3 * n, b + 4 * n, b + 5 * n, 0, 0};
+            }
+            double *mine[6] = {o->fx, o->fy, o->fz, o->tx, o->ty, o->tz};
+            zero6(mine, n);
+            pair_rows(s, row_split(s, t, nt), row_split(s, t + 1, nt), o);
+#pragma omp barrier
+            /* reduction over grains, in thread order 1..nt-1 for every grain */
+            int g0 = (int)((int64_t)s->n * t / nt), g1 = (int)((int64_t)s->n * (t + 1) / nt);
+            for (int q = 1; q < nt; q++) {
+                const double *b = s->tbuf[q - 1];
+                for (int k = 0; k < 6; k++) {
+                    double *dst = (k == 0 ? s->fx : k == 1 ? s->fy : k == 2 ? s->fz : k == 3 ? s->tx : k == 4 ? s->ty : s->tz);
+                    const double *src = b + (size_t)k * n;
+                    for (int i = g0; i < g1; i++) dst[i] += src[i];
+                }
+            }
+        }
+        s->max_overlap = 0;
+        s->ncontacts = 0;
+        for (int t = 0; t < nt; t++) {
+            if (out[t].max_overlap > s->max_overlap) s->max_overlap = out[t].max_overlap;
+            s->ncontacts += out[t].ncontacts;
+        }
     }
     if (s->ext) add_external(s);
 }

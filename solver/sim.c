@@ -54,6 +54,8 @@ void sim_destroy(struct sim *s)
     free(s->rec_j);
     free(s->rec_f);
     free(s->rec_dz);
+    for (int t = 0; t < s->tbuf_n; t++) free(s->tbuf[t]);
+    free(s->tbuf);
     free(s->error);
     free(s);
 }

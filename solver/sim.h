@@ -60,6 +60,10 @@ struct sim {
     double *rec_f;  /* 3 per pair: force on i from j */
     double *rec_dz; /* z_i - z_j */
 
+    /* per-thread force buffers (threads > 1): tbuf[t] holds 6 arrays of cap doubles */
+    int tbuf_n, tbuf_cap;
+    double **tbuf;
+
     char *error; /* message of the last failure (sim_step returned EXIT_UNSTABLE) */
 };
 
