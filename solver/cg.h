@@ -45,6 +45,8 @@
  * Errors: functions return CG_OK (0) or a CG_E* code; the message is kept on the handle (cg_errmsg).
  * cg_create reports through char **cause (caller frees). Non-finite inputs are rejected, never averaged.
  *
+ * Threads: a handle is not thread-safe (scratch buffers live on it); use it from one thread.
+ *
  * Determinism and restart: accumulation order is the call order; cg_state_export/import copy the whole
  * accumulator as doubles, so save + import + continue gives bit-identical averages to an uninterrupted run.
  */
