@@ -199,7 +199,7 @@ int main(void)
     test_a6();
     test_a7a();
     double t1 = wall_seconds();
-    test_a8(5);
+    test_a8(NSEEDS);
     printf("time: A5-A7a %.2f s, A8 %.2f s\n", t1 - t0, wall_seconds() - t1);
     return test_report();
 }

@@ -603,7 +603,9 @@ static void test_a11_momentum(void)
 }
 
 /* A pair (A, B = A - dr) with dyadic coordinates, velocities and spins, in a periodic 8 x 8 box, so that
- * the branch vector is computed exactly wherever the pair sits: forces must then be bit-identical. */
+ * the branch vector is computed exactly wherever the pair sits: forces must then be bit-identical. With
+ * steps = 0 the forces are re-evaluated with a given spring (so that the tangential force and the torques
+ * are part of the comparison); otherwise the pair is run for that many steps from sim_prepare. */
 static struct sim *periodic_pair(double ax, double ay, int b_first, int steps)
 {
     static const double dr[3] = {0.75, 0.5, 0.421875}; /* |dr| = 0.99523..: overlap 4.8e-3 */
@@ -621,6 +623,13 @@ static struct sim *periodic_pair(double ax, double ay, int b_first, int steps)
     s->vx[ia] = va[0], s->vy[ia] = va[1], s->vz[ia] = va[2], s->wx[ia] = wa[0], s->wy[ia] = wa[1], s->wz[ia] = wa[2];
     s->vx[ib] = vb[0], s->vy[ib] = vb[1], s->vz[ib] = vb[2], s->wx[ib] = wb[0], s->wy[ib] = wb[1], s->wz[ib] = wb[2];
     prepare_or_die(s);
+    if (steps == 0) {
+        /* a stretched spring (force_compute projects it onto the tangent plane); the spring of the pair
+         * (B, A) is minus that of (A, B) */
+        const double sp[3] = {1e-3, -2e-3, 5e-4}, sg = b_first ? -1 : 1;
+        s->nb.hist[0] = (struct contact_hist){sg * sp[0], sg * sp[1], sg * sp[2]};
+        force_compute(s);
+    }
     int failed = 0;
     step_or_fail(s, steps, &failed);
     return s;
