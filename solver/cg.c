@@ -603,6 +603,10 @@ int cg_get_profile(struct cg *cg, double nc_eff, struct cg_profile *p)
         set_err(cg, "cg_get_profile: profile has %zu nodes, the grid %zu", p ? p->nz : 0, nz);
         return CG_EINVAL;
     }
+    if (cg->open) {
+        set_err(cg, "cg_get_profile: a snapshot is open; call cg_end_snapshot first");
+        return CG_EOPEN;
+    }
     if (cg->nsnap <= 0) {
         set_err(cg, "cg_get_profile: no closed snapshot to average");
         return CG_EEMPTY;

@@ -168,8 +168,8 @@ struct cg_profile *cg_profile_create(size_t nz);
 void cg_profile_destroy(struct cg_profile *p);
 
 /* cg_get_profile: fill p (created with the handle's nz) from the average of the closed snapshots; nc_eff is
- * the effective adhesion used for C^eff (0 for cohesionless). CG_EEMPTY if no snapshot is closed, CG_EINVAL
- * if p has another size. The accumulator is unchanged (averaging can go on). */
+ * the effective adhesion used for C^eff (0 for cohesionless). CG_EOPEN if a snapshot is open, CG_EEMPTY if
+ * none is closed, CG_EINVAL if p has another size. The accumulator is unchanged (averaging can go on). */
 int cg_get_profile(struct cg *cg, double nc_eff, struct cg_profile *p);
 
 /* cg_shear_rate: gdot[k] = dv/dz by centred differences (v[k+1] - v[k-1]) / (2 dz); one-sided first order

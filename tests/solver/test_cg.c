@@ -503,6 +503,9 @@ static void test_state(void)
     cg_add_grains(first, 1, &zz, &mm, &vv, NULL, NULL, NULL, 0);
     CHECK(cg_state_export(first, buf + 0, n) == CG_EOPEN, "export with an open snapshot refused: %s",
           cg_errmsg(first));
+    struct cg_profile *po = cg_profile_create((size_t)nz);
+    CHECK(cg_get_profile(first, 0, po) == CG_EOPEN, "profile with an open snapshot refused");
+    cg_profile_destroy(po);
     cg_destroy(first);
 
     struct cg *resumed = make(CG_GAUSS, 0.5, 0.0, 0.1, nz, 20.0);
