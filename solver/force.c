@@ -30,6 +30,8 @@ static void record_pair(struct sim *s, int i, int j, double fx, double fy, doubl
     s->rec_dz[k] = dz;
 }
 
+#define PASS_ROW 64 /* entries examined per pass-1 block of a row */
+
 /* Output of one thread's share of the pair loop: where its forces and torques go, its diagnostics. */
 struct force_out {
     double *fx, *fy, *fz, *tx, *ty, *tz;
@@ -62,22 +64,38 @@ static inline __attribute__((always_inline)) void pair_loop(struct sim *restrict
         const double xi = x[i], yi = y[i], zi = z[i], ri = r[i], invmi = invm[i];
         const double vxi = vx[i], vyi = vy[i], vzi = vz[i], wxi = wx[i], wyi = wy[i], wzi = wz[i];
         double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0;
-        for (int64_t k = start[i]; k < start[i + 1]; k++) {
+        /* Pass 1 (branch-free): find the entries in contact; reset the spring of the others (a contact
+         * that opened loses its history). Pass 2 runs the contact law on the compact list only, so the
+         * unpredictable "in contact?" test costs no branch misses. */
+        int64_t touch[PASS_ROW];
+        for (int64_t k0 = start[i]; k0 < start[i + 1]; k0 += PASS_ROW) {
+        const int64_t k1 = k0 + PASS_ROW < start[i + 1] ? k0 + PASS_ROW : start[i + 1];
+        int nt = 0;
+        for (int64_t k = k0; k < k1; k++) {
+            const uint32_t e = entry[k];
+            const int j = (int)(e & NEIGH_J_MASK), img = (int)(e >> NEIGH_IMG_SHIFT);
+            const double dx = xi - x[j] - ox[img], dy = yi - y[j] - oy[img], dz = zi - z[j];
+            const double rsum = ri + r[j], r2 = dx * dx + dy * dy + dz * dz;
+            const int in = r2 < rsum * rsum;
+            const double keep = in ? 1.0 : 0.0;
+            hist[k].sx *= keep, hist[k].sy *= keep, hist[k].sz *= keep;
+            touch[nt] = k;
+            nt += in;
+        }
+        ncont += nt;
+        for (int q = 0; q < nt; q++) {
+            const int64_t k = touch[q];
             const uint32_t e = entry[k];
             const int j = (int)(e & NEIGH_J_MASK), img = (int)(e >> NEIGH_IMG_SHIFT);
             const double dx = xi - x[j] - ox[img], dy = yi - y[j] - oy[img], dz = zi - z[j];
             const double rsum = ri + r[j], r2 = dx * dx + dy * dy + dz * dz;
             struct contact_hist *h = &hist[k];
-            if (r2 >= rsum * rsum) { /* not in contact: the history of an opened contact is reset */
-                h->sx = h->sy = h->sz = 0;
-                continue;
-            }
-            ncont++;
-            const double rr = sqrt(r2), inv_r = 1.0 / rr, delta = rsum - rr;
+            /* one division serves 1/r and m_eff = 1/(1/m_i + 1/m_j) */
+            const double rr = sqrt(r2), sm = invmi + invm[j], q1 = 1.0 / (rr * sm);
+            const double inv_r = q1 * sm, meff = q1 * rr, delta = rsum - rr;
             const double nx = dx * inv_r, ny = dy * inv_r, nz = dz * inv_r;
             const double rmin = ri < r[j] ? ri : r[j], ov = delta / (2.0 * rmin);
             max_ov = ov > max_ov ? ov : max_ov;
-            const double meff = 1.0 / (invmi + invm[j]);
             const double vrx = vxi - vx[j], vry = vyi - vy[j], vrz = vzi - vz[j];
             const double vn = vrx * nx + vry * ny + vrz * nz;
 
@@ -134,6 +152,7 @@ static inline __attribute__((always_inline)) void pair_loop(struct sim *restrict
             txi -= ri * cx, tyi -= ri * cy, tzi -= ri * cz;
             tx[j] -= r[j] * cx, ty[j] -= r[j] * cy, tz[j] -= r[j] * cz;
             if (record) record_pair(s, i, j, Fx, Fy, Fz, dz);
+        }
         }
         fx[i] += fxi, fy[i] += fyi, fz[i] += fzi;
         tx[i] += txi, ty[i] += tyi, tz[i] += tzi;

@@ -43,15 +43,20 @@ int main(int argc, char **argv)
         }
         return run_resume(argv[2], argc - 3, argv + 3);
     }
-    if (strcmp(argv[1], "bench") == 0) { /* incline parameters; see bench.c */
+    if (strcmp(argv[1], "bench") == 0) { /* incline parameters plus --lammps-data FILE; see bench.c */
         struct params p;
-        char mode = 0, *out = NULL, *cause = NULL;
-        int rc = params_parse(&p, SCENE_INCLINE, argc - 2, argv + 2, &mode, &out, &cause);
+        char mode = 0, *out = NULL, *cause = NULL, *data = NULL;
+        int k = 2, m = 2;
+        for (; k < argc; k++) { /* take --lammps-data out before the parameter parser sees it */
+            if (strcmp(argv[k], "--lammps-data") == 0 && k + 1 < argc) data = argv[++k];
+            else argv[m++] = argv[k];
+        }
+        int rc = params_parse(&p, SCENE_INCLINE, m - 2, argv + 2, &mode, &out, &cause);
         if (rc) {
             fprintf(stderr, "dem: %s\n", cause);
             return rc;
         }
-        return bench_chute(&p);
+        return bench_chute(&p, data);
     }
     int scene = params_scene_from_name(argv[1]);
     if (scene < 0) {
