@@ -198,6 +198,12 @@ static int run_flow(struct flow *f, const char *dir)
     atomic_cleanup_stale(ckpt);
     install_signals();
     f->stop = &stop_signal;
+    if (flow_snapshots_open(f, dir, &cause)) {
+        fprintf(stderr, "dem: %s\n", cause);
+        free(cause);
+        free(ckpt);
+        return 1;
+    }
     const double w0 = wall_seconds(), wall_before = f->st.wall_s;
     const int64_t step0 = s->step;
     int rc;

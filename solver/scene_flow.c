@@ -4,7 +4,9 @@
 #include <math.h>
 #include <stddef.h>
 #include <stdlib.h>
+#include <stdio.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "cg.h"
 #include "flow.h"
@@ -12,6 +14,7 @@
 #include "scene.h"
 #include "sim.h"
 #include "util.h"
+#include "xdmf.h"
 
 #define WIN_STEADY 3           /* windows compared by the steady test */
 #define KE_ARREST 1e-6         /* KE per grain (m g d) below which a flow has stopped */
@@ -108,7 +111,45 @@ void flow_destroy(struct flow *f)
     free(f->ts);
     cg_destroy(f->cg);
     cg_destroy(f->cg_last);
+    xdmf_destroy(f->xdmf);
     free(f);
+}
+
+static int64_t snapshot_steps(const struct flow *f)
+{
+    double se = f->s->p.snapshot_every;
+    return se > 0 ? (int64_t)fmax(1, llround(se / f->s->dt)) : 0;
+}
+
+int flow_snapshots_open(struct flow *f, const char *dir, char **cause)
+{
+    if (snapshot_steps(f) == 0) return 0;
+    char *snapdir = xasprintf("%s/snap", dir), *index = xasprintf("%s/snapshots.xmf", dir);
+    mkdir(snapdir, 0777);
+    free(snapdir);
+    f->xdmf = xdmf_create(index);
+    free(index);
+    for (int64_t k = 0; k < f->st.snapshots; k++) {
+        char name[64];
+        snprintf(name, sizeof name, "snap/%06lld.h5", (long long)k);
+        if (xdmf_add_existing(f->xdmf, name, cause)) return -1;
+    }
+    return 0;
+}
+
+/* One ParaView snapshot of every grain (base included, flagged frozen). */
+static int write_snapshot(struct flow *f, char **cause)
+{
+    struct sim *s = f->s;
+    uint8_t *frozen = xmalloc((size_t)s->n);
+    for (int i = 0; i < s->n; i++) frozen[i] = i >= s->nm;
+    struct xdmf_frame fr = {s->time, s->step, (size_t)s->n, s->x, s->y, s->z, s->vx, s->vy, s->vz, s->r, s->id, frozen};
+    char name[64];
+    snprintf(name, sizeof name, "snap/%06lld.h5", (long long)f->st.snapshots);
+    int rc = xdmf_snapshot(f->xdmf, name, &fr, cause);
+    free(frozen);
+    if (!rc) f->st.snapshots++;
+    return rc;
 }
 
 /* One coarse-graining snapshot of the present state into acc: flowing grains (mass, volume, velocity) and
@@ -316,6 +357,8 @@ int flow_advance(struct flow *f, double checkpoint_due_time, double wall_deadlin
         f->st.timed_out = 0;
         int64_t to_sample = f->st.n_sample - s->step % f->st.n_sample;
         int64_t chunk = to_sample < CHUNK_STEPS ? to_sample : CHUNK_STEPS;
+        const int64_t nsnap = f->xdmf ? snapshot_steps(f) : 0;
+        if (nsnap && nsnap - s->step % nsnap < chunk) chunk = nsnap - s->step % nsnap;
         if (chunk > max_steps - s->step) chunk = max_steps - s->step;
         int rc = sim_run(s, chunk);
         if (rc) return rc;
@@ -325,6 +368,13 @@ int flow_advance(struct flow *f, double checkpoint_due_time, double wall_deadlin
                 free(s->error);
                 s->error = cause ? cause : xstrdup("coarse-graining failed");
                 return EXIT_UNSTABLE;
+            }
+        }
+        if (nsnap && s->step % nsnap == 0) {
+            char *cause = NULL;
+            if (write_snapshot(f, &cause)) { /* a snapshot is optional output: report, do not stop */
+                fprintf(stderr, "dem: snapshot: %s\n", cause);
+                free(cause);
             }
         }
         if (f->stop && *f->stop) return EXIT_STOPPED;
@@ -342,7 +392,7 @@ void flow_visit_scalars(struct flow *f, flow_scalar_fn fn, void *ctx)
     F64(theta_now), I64(steady), I64(arrested), I64(settled), I64(flow_started), I64(rest_run);
     I64(extensions), F64(theta_start), F64(base_sigma_meas), F64(base_tau_meas), F64(hold_bx), F64(hold_bz);
     I64(hold_n), F64(mass), F64(base_top), F64(cg_z0), F64(cg_dz), I64(cg_nz), I64(timed_out), I64(done);
-    F64(wall_s);
+    F64(wall_s), I64(snapshots);
 #undef I64
 #undef F64
 }

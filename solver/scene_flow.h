@@ -29,6 +29,7 @@
 struct sim;
 struct cg;
 struct cg_profile;
+struct xdmf;
 struct results;
 
 enum flow_stage {
@@ -52,6 +53,7 @@ struct flow_scalars {
     double base_top;        /* z of the base top */
     int64_t done;
     double wall_s;          /* wall time of all invocations so far (s) */
+    int64_t snapshots;      /* ParaView snapshots written (snap/NNNNNN.h5) */
 };
 
 struct flow {
@@ -65,6 +67,7 @@ struct flow {
     double *ts;
     struct cg *cg;      /* averaging accumulator (AVERAGE stage, or the current window in SEEK) */
     struct cg *cg_last; /* incline: the last complete window's accumulator (profiles if never steady) */
+    struct xdmf *xdmf;  /* snapshot index (--snapshot-every > 0), opened by flow_snapshots_open */
     volatile sig_atomic_t *stop; /* when non-NULL and set (by a signal handler): stop at the next chunk */
 };
 
@@ -79,6 +82,9 @@ int flow_cg_setup(struct flow *f, char **cause);
 int flow_advance(struct flow *f, double checkpoint_due_time, double wall_deadline);
 /* Scalar results of the finished (or timed-out) scene into res, profiles kept for result.h5. */
 int flow_results(struct flow *f, struct results *res, struct cg_profile **profile, char **cause);
+/* Open RUN_DIR/snapshots.xmf and list the snapshots already written (after a resume). No-op when
+ * --snapshot-every is 0. */
+int flow_snapshots_open(struct flow *f, const char *dir, char **cause);
 /* Scalar-state table for checkpoints: visit name, pointer, is_double. */
 typedef void (*flow_scalar_fn)(void *ctx, const char *name, void *ptr, int is_double);
 void flow_visit_scalars(struct flow *f, flow_scalar_fn fn, void *ctx);
