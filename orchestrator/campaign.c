@@ -84,6 +84,7 @@ struct campaign {
     struct rule *rules;
     int nrules;
     int replicas;
+    const yaml_node_t *replicas_node;
     int max_attempts;
     double time_limit, grace;
     int threads;
@@ -817,7 +818,7 @@ static void validate(struct campaign *c, struct errs *e, campaign_describe_fn de
                        param_hint(cd->name, c->sc[0].desc));
         }
     if (c->seed_explicit && c->replicas > 1)
-        err_at(e, NULL, "replicas: %d conflicts with an explicit seed: replicas derive their seeds, so do not set "
+        err_at(e, c->replicas_node, "replicas: %d conflicts with an explicit seed: replicas derive their seeds, so do not set "
                "seed", c->replicas);
     /* parameters without a default must be set somewhere */
     for (int k = 0; k < c->nsc; k++) {
@@ -930,6 +931,7 @@ int campaign_parse(const char *name, const char *text, size_t len, campaign_desc
                 err_at(&e, v, "value %g out of range for replicas: expected 1 <= replicas <= 100000", x);
             else
                 c->replicas = (int)x;
+            c->replicas_node = v;
         } else if (!strcmp(key, "run")) {
             read_run(c, &e, v);
         } else {
@@ -941,8 +943,9 @@ int campaign_parse(const char *name, const char *text, size_t len, campaign_desc
     if (!c->name) err_at(&e, root, "missing key 'campaign': expected the campaign's name");
     if (!scene_node && !scenes_node) err_at(&e, root, "missing key 'scene': expected the scene to run (or scenes)");
     build_dims(c, &e, zipgroups, nzip);
-    if (!e.n) validate(c, &e, describe, ctx);
+    validate(c, &e, describe, ctx); /* reports as much as it can even after parse errors */
     free(zipgroups);
+    zipgroups = NULL;
     if (e.n) goto fail;
     *out = c;
     sbuf_free(&e.b);

@@ -2,6 +2,7 @@
 #include "db.h"
 
 #include <errno.h>
+#include <limits.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -205,7 +206,9 @@ int db_open(const char *path, int flags, struct db **out, char **cause)
     struct db *db = xcalloc(1, sizeof *db);
     *out = NULL;
     db->path = xstrdup(path);
-    db->dir = path_dirname(path);
+    char *dir = path_dirname(path), real[4096];
+    db->dir = realpath(dir, real) ? xstrdup(real) : xstrdup(dir); /* run directories hang off it */
+    free(dir);
     db->readonly = (flags & DB_READONLY) != 0;
     struct stat st;
     if (stat(path, &st) != 0 && !(flags & DB_CREATE)) {

@@ -35,6 +35,7 @@ int ingest_summary_exists(const char *run_dir)
     return rc;
 }
 
+/* kind: 'r' real column, 'i' integer column, 't' text column, 'a' any (result_scalars) */
 static void bind_value(sqlite3_stmt *st, int i, yaml_node_t *v, char kind)
 {
     double x;
@@ -44,16 +45,15 @@ static void bind_value(sqlite3_stmt *st, int i, yaml_node_t *v, char kind)
     if (!s || (ynode_plain(v) && (!*s || !strcmp(s, "~") || !strcmp(s, "null")))) return; /* NULL */
     if (kind == 't')
         sqlite3_bind_text(st, i, s, -1, SQLITE_TRANSIENT);
-    else if (num == 1 && kind == 'i' && x == (double)(long long)x)
+    else if (num == 1 && (kind == 'i' || (kind == 'a' && is_int)) && x == (double)(long long)x)
         sqlite3_bind_int64(st, i, (long long)x);
     else if (num == 1)
         sqlite3_bind_double(st, i, x);
     else if (ynode_plain(v) && (!strcmp(s, "true") || !strcmp(s, "false")))
         sqlite3_bind_int(st, i, s[0] == 't');
-    else if (num < 0 && ynode_plain(v)) /* .nan / .inf: keep as text, never as a fake number */
+    else if (kind == 'a') /* result_scalars: any type; .nan/.inf and words stay text, never fake numbers */
         sqlite3_bind_text(st, i, s, -1, SQLITE_TRANSIENT);
-    else
-        sqlite3_bind_text(st, i, s, -1, SQLITE_TRANSIENT);
+    /* a typed column of results that is not a number stays NULL; its text is kept in result_scalars */
 }
 
 int ingest_summary(struct db *db, long long job_id, long long attempt_id, const char *run_dir, char **cause)
@@ -106,7 +106,7 @@ int ingest_summary(struct db *db, long long job_id, long long attempt_id, const 
         if (!st) goto done;
         sqlite3_bind_int64(st, 1, job_id);
         sqlite3_bind_text(st, 2, ynode_str(ydoc_node(doc, p->key)), -1, SQLITE_TRANSIENT);
-        bind_value(st, 3, ydoc_node(doc, p->value), 'r');
+        bind_value(st, 3, ydoc_node(doc, p->value), 'a');
         if (db_step_done(db, st) != 0) goto done;
     }
     rc = 0;

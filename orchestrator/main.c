@@ -33,6 +33,7 @@ static const char usage_text[] =
     "  sweep status [--db FILE] [-v]                             counts, progress per axis, running, ETA\n"
     "  sweep cancel [--db FILE] (--all | JOB...)                 JOB: id or hash prefix\n"
     "  sweep retry [--db FILE] (--failed | --cancelled | JOB...)  back to pending\n"
+    "  sweep query [--db FILE] [--header] SQL                    read-only SQL, rows as sqlite3 prints them\n"
     "  sweep cores                                               the cores this process may use, and why\n"
     "  sweep schema [VERSION]                                    print the embedded SQL schema\n"
     "  sweep --version | --help\n"
@@ -46,7 +47,7 @@ struct opts {
     const char *campaign_name;
     int jobs;
     int verbose, quiet, no_progress;
-    int all, failed, cancelled;
+    int all, failed, cancelled, header;
     char **args;
     int nargs;
 };
@@ -93,6 +94,8 @@ static int parse(int argc, char **argv, struct opts *o)
             o->quiet = 1;
         else if (!strcmp(a, "--no-progress"))
             o->no_progress = 1;
+        else if (!strcmp(a, "--header"))
+            o->header = 1;
         else if (!strcmp(a, "--all"))
             o->all = 1;
         else if (!strcmp(a, "--failed"))
@@ -419,6 +422,19 @@ int main(int argc, char **argv)
             rc = EX_DB;
         else if (report_retry(db, o.failed, o.cancelled, o.args, o.nargs, stdout, &cause) != 0) {
             fprintf(stderr, "sweep: %s\n", cause);
+            rc = EX_DB;
+        } else
+            rc = EX_OK;
+        db_close(db);
+    } else if (!strcmp(o.cmd, "query")) {
+        struct db *db = NULL;
+        if (o.nargs != 1)
+            rc = usage("query needs one SQL argument");
+        else if (db_open(db_path_of(&o), DB_READONLY, &db, &cause) != 0) {
+            fprintf(stderr, "sweep: %s\n", cause);
+            rc = EX_DB;
+        } else if (report_query(db, o.args[0], o.header, stdout, &cause) != 0) {
+            fprintf(stderr, "sweep: query: %s\n", cause);
             rc = EX_DB;
         } else
             rc = EX_OK;

@@ -151,8 +151,10 @@ void proc_boot_id(char buf[64])
 
 void proc_hostname(char buf[256])
 {
-    if (gethostname(buf, 255) != 0) strcpy(buf, "unknown");
-    buf[255] = '\0';
+    char name[256] = "";
+    if (gethostname(name, sizeof name - 1) != 0) snprintf(name, sizeof name, "unknown");
+    name[255] = '\0';
+    memcpy(buf, name, sizeof name);
 }
 
 int proc_alive(pid_t pid, unsigned long long start)

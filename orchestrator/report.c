@@ -274,3 +274,30 @@ fail:
     db_rollback(db);
     return -1;
 }
+
+int report_query(struct db *db, const char *sql, int header, FILE *out, char **cause)
+{
+    sqlite3 *h = db_sql(db);
+    const char *tail = sql;
+    while (tail && *tail) {
+        sqlite3_stmt *st = NULL;
+        if (sqlite3_prepare_v2(h, tail, -1, &st, &tail) != SQLITE_OK)
+            return set_cause(cause, "%s", sqlite3_errmsg(h));
+        if (!st) break; /* whitespace or a comment */
+        int nc = sqlite3_column_count(st), rc;
+        if (header && nc > 0)
+            for (int i = 0; i < nc; i++) fprintf(out, "%s%s", sqlite3_column_name(st, i), i + 1 < nc ? "|" : "\n");
+        while ((rc = sqlite3_step(st)) == SQLITE_ROW)
+            for (int i = 0; i < nc; i++) {
+                const unsigned char *t = sqlite3_column_text(st, i);
+                fprintf(out, "%s%s", t ? (const char *)t : "", i + 1 < nc ? "|" : "\n");
+            }
+        if (rc != SQLITE_DONE) {
+            set_cause(cause, "%s", sqlite3_errmsg(h));
+            sqlite3_finalize(st);
+            return -1;
+        }
+        sqlite3_finalize(st);
+    }
+    return 0;
+}

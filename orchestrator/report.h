@@ -16,4 +16,7 @@ int report_status(struct db *db, int verbose, FILE *out);
 int report_cancel(struct db *db, int all, char **jobs, int njobs, FILE *out, char **cause);
 /* report_retry: failed (failed=1) and/or cancelled jobs, or the given ones, -> pending with failures 0. */
 int report_retry(struct db *db, int failed, int cancelled, char **jobs, int njobs, FILE *out, char **cause);
+/* report_query: run read-only SQL (the connection is query_only) and print rows as sqlite3 does: columns
+ * separated by '|', NULL as empty; header adds the column names first. */
+int report_query(struct db *db, const char *sql, int header, FILE *out, char **cause);
 #endif

@@ -1,0 +1,359 @@
+/* test_store.c: the database layer and its helpers: SHA-256 vectors, canonical floats, N_c^eff, core
+ * detection from cgroup/SLURM fixtures, schema creation and migration from version 1, refusal of newer or
+ * foreign files, the state-machine trigger, idempotent and shared job insertion, summary ingestion, and the
+ * lease (alive, dead, other host). Scratch files under /tmp/sweep-test-store-PID. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "cores.h"
+#include "db.h"
+#include "fixtures.h"
+#include "harness.h"
+#include "ingest.h"
+#include "jobs.h"
+#include "proc.h"
+#include "schema_sql.h"
+#include "sha256.h"
+#include "xalloc.h"
+
+static char *tmp;
+static struct tables T;
+
+static void put(const char *path, const char *text)
+{
+    char *dir = path_dirname(path);
+    mkdir_p(dir);
+    free(dir);
+    FILE *f = fopen(path, "w");
+    if (f) {
+        fputs(text, f);
+        fclose(f);
+    }
+}
+
+static long long q1(struct db *db, const char *sql)
+{
+    sqlite3_stmt *st = NULL;
+    long long v = -1;
+    if (sqlite3_prepare_v2(db_sql(db), sql, -1, &st, NULL) == SQLITE_OK && sqlite3_step(st) == SQLITE_ROW)
+        v = sqlite3_column_int64(st, 0);
+    sqlite3_finalize(st);
+    return v;
+}
+
+static double qd(struct db *db, const char *sql)
+{
+    sqlite3_stmt *st = NULL;
+    double v = NAN;
+    if (sqlite3_prepare_v2(db_sql(db), sql, -1, &st, NULL) == SQLITE_OK && sqlite3_step(st) == SQLITE_ROW)
+        v = sqlite3_column_double(st, 0);
+    sqlite3_finalize(st);
+    return v;
+}
+
+static void test_sha256(void)
+{
+    char h[65];
+    sha256_hex("", 0, h);
+    CHECK(!strcmp(h, "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855"), "sha256('') = %s", h);
+    sha256_hex("abc", 3, h);
+    CHECK(!strcmp(h, "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"), "sha256(abc) = %s", h);
+    const char *m = "abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq";
+    sha256_hex(m, strlen(m), h);
+    CHECK(!strcmp(h, "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1"), "sha256(448 bits) = %s", h);
+    /* one million 'a', fed in uneven pieces (FIPS 180-2 appendix B.3) */
+    struct sha256 c;
+    unsigned char d[32], buf[997];
+    memset(buf, 'a', sizeof buf);
+    sha256_init(&c);
+    size_t left = 1000000;
+    while (left) {
+        size_t n = left < sizeof buf ? left : sizeof buf;
+        sha256_update(&c, buf, n);
+        left -= n;
+    }
+    sha256_final(&c, d);
+    CHECK(d[0] == 0xcd && d[1] == 0xc7 && d[2] == 0x6e && d[31] == 0xd0, "sha256(1e6 x a) = cdc76e...d0");
+}
+
+static void test_canon(void)
+{
+    CHECK(canon_double(0.1 + 0.2) == canon_double(0.3), "0.1 + 0.2 canonicalises to 0.3");
+    CHECK(!signbit(canon_double(-0.0)), "-0 folds to +0");
+    CHECK(canon_double(123456789012345.0) == 123456789012000.0, "12 significant digits: %.17g",
+          canon_double(123456789012345.0));
+    CHECK(canon_double(1e-300) == 1e-300, "tiny values survive");
+    char buf[64];
+    struct pval v = {canon_double(2e5), 0, NULL};
+    CHECK(!strcmp(pval_format(PT_DOUBLE, &v, buf), "200000"), "2e5 prints as 200000");
+    double x;
+    CHECK(nc_eff("hooke_jkr", 100, 2e5, 8.7, &x), "Nc_eff defined for hooke_jkr");
+    CHECK_REL(x, pow(100, 1.5) * pow(2e5, -0.5) * pow(8.7, -0.25), 1e-12, "Nc_eff hooke_jkr = Nc^3/2 kn^-1/2 Q^-1/4");
+    CHECK(nc_eff("hertz_dmt", 100, 2e5, 8.7, &x), "Nc_eff defined for hertz_dmt");
+    CHECK_REL(x, pow(100, 4.0 / 3) * pow(2e5, -1.0 / 3) * pow(8.7, -0.75), 1e-12,
+              "Nc_eff hertz_dmt = Nc^4/3 kn^-1/3 Q^-3/4");
+    CHECK(!nc_eff("hooke_dmt_hyst", 100, 2e5, 8.7, &x), "Nc_eff undefined for hooke_dmt_hyst");
+    char *rd = jobs_run_dir("/x/y/camp.db", "0123456789abcdef0123");
+    CHECK(!strcmp(rd, "camp.runs/0123456789abcdef"), "run dir %s", rd);
+    free(rd);
+}
+
+static void test_cores(void)
+{
+    CHECK(cores_from_cpu_max("150000 100000\n") == 2, "cpu.max 1.5 cores rounds up to 2");
+    CHECK(cores_from_cpu_max("100000 100000") == 1, "cpu.max 1 core");
+    CHECK(cores_from_cpu_max("max 100000") == 0, "cpu.max unlimited");
+    CHECK(cores_from_slurm_list("4(x2),2") == 4, "SLURM_JOB_CPUS_PER_NODE first entry");
+    CHECK(cores_from_slurm_list("x") == 0, "malformed SLURM list");
+    char *root = xasprintf("%s/cg2", tmp), *pc = xasprintf("%s/cgroup2.txt", tmp), *f;
+    put(pc, "0::/a/b\n");
+    f = xasprintf("%s/a/b/cpu.max", root);
+    put(f, "max 100000\n");
+    free(f);
+    f = xasprintf("%s/a/cpu.max", root);
+    put(f, "300000 100000\n");
+    free(f);
+    struct cores_info ci;
+    unsetenv("SLURM_CPUS_PER_TASK");
+    unsetenv("SLURM_CPUS_ON_NODE");
+    unsetenv("SLURM_JOB_CPUS_PER_NODE");
+    cores_detect(root, pc, &ci);
+    CHECK(ci.cgroup == 3, "cgroup v2 quota of an ancestor found: %d (%s)", ci.cgroup, ci.why);
+    CHECK(ci.cores == (ci.affinity < 3 ? ci.affinity : 3), "cores = min(affinity, quota): %s", ci.why);
+    free(root);
+    free(pc);
+    root = xasprintf("%s/cg1", tmp);
+    pc = xasprintf("%s/cgroup1.txt", tmp);
+    put(pc, "5:memory:/x\n4:cpu,cpuacct:/x\n");
+    f = xasprintf("%s/cpu,cpuacct/x/cpu.cfs_quota_us", root);
+    put(f, "100000\n");
+    free(f);
+    f = xasprintf("%s/cpu,cpuacct/x/cpu.cfs_period_us", root);
+    put(f, "100000\n");
+    free(f);
+    cores_detect(root, pc, &ci);
+    CHECK(ci.cgroup == 1 && ci.cores == 1, "cgroup v1 quota of one core: %s", ci.why);
+    setenv("SLURM_CPUS_PER_TASK", "1", 1);
+    cores_detect("/nonexistent", "/nonexistent", &ci);
+    CHECK(ci.slurm == 1 && ci.cores == 1, "SLURM_CPUS_PER_TASK limits: %s", ci.why);
+    unsetenv("SLURM_CPUS_PER_TASK");
+    cores_detect("/nonexistent", "/nonexistent", &ci);
+    CHECK(ci.cores >= 1 && ci.cgroup == 0 && ci.slurm == 0, "no limits: affinity only: %s", ci.why);
+    free(root);
+    free(pc);
+}
+
+static struct campaign *load(const char *yaml)
+{
+    struct campaign *c = NULL;
+    char *errors = NULL;
+    if (campaign_parse("t.yaml", yaml, strlen(yaml), describe, &T, &c, &errors) != 0) printf("errors: %s", errors);
+    free(errors);
+    return c;
+}
+
+static void test_schema(void)
+{
+    char *path = xasprintf("%s/new.db", tmp), *cause = NULL;
+    struct db *db = NULL;
+    CHECK(db_open(path, DB_CREATE, &db, &cause) == 0, "create: %s", cause ? cause : "");
+    CHECK(db && db_version(db) == DB_SCHEMA_VERSION, "schema version %d", db ? db_version(db) : -1);
+    CHECK(db && q1(db, "PRAGMA application_id") == DB_APPLICATION_ID, "application id set");
+    CHECK(db && q1(db, "SELECT count(*) FROM sqlite_schema WHERE name IN ('jobs','attempts','runners','lease',"
+                       "'results','job_profiles','job_results','campaign_jobs')") == 8,
+          "tables and views exist");
+    sqlite3_stmt *st = NULL;
+    sqlite3_prepare_v2(db_sql(db), "PRAGMA journal_mode", -1, &st, NULL);
+    CHECK(sqlite3_step(st) == SQLITE_ROW && !strcmp((const char *)sqlite3_column_text(st, 0), "wal"), "WAL mode");
+    sqlite3_finalize(st);
+    db_exec(db, "INSERT INTO jobs(hash, scene, params, run_dir, created_at, state_changed_at) "
+                "VALUES ('h1', 'incline', '{}', 'r', 0, 0)");
+    CHECK(db_exec(db, "UPDATE jobs SET state = 'done' WHERE hash = 'h1'") != 0 &&
+              strstr(db_errmsg(db), "illegal job state transition"),
+          "pending -> done is refused by the trigger: %s", db_errmsg(db));
+    CHECK(db_exec(db, "UPDATE jobs SET state = 'bogus' WHERE hash = 'h1'") != 0, "CHECK constraint on state");
+    CHECK(db_exec(db, "UPDATE jobs SET state = 'running' WHERE hash = 'h1'") == 0 &&
+              db_exec(db, "UPDATE jobs SET state = 'done' WHERE hash = 'h1'") == 0,
+          "pending -> running -> done is allowed");
+    CHECK(q1(db, "SELECT count(*) FROM events WHERE job_id = (SELECT id FROM jobs WHERE hash = 'h1')") == 2,
+          "state changes are logged in events");
+    db_close(db);
+    db = NULL;
+    /* the same file again: nothing to migrate, data kept */
+    CHECK(db_open(path, 0, &db, &cause) == 0 && q1(db, "SELECT count(*) FROM jobs") == 1, "reopen keeps data");
+    db_close(db);
+    db = NULL;
+
+    /* a version-1 database (as an older sweep left it) is migrated, keeping its rows */
+    char *old = xasprintf("%s/v1.db", tmp);
+    sqlite3 *h = NULL;
+    sqlite3_open(old, &h);
+    sqlite3_exec(h, sweep_schema_001, NULL, NULL, NULL);
+    sqlite3_exec(h, "PRAGMA user_version = 1; PRAGMA application_id = 1398230065; INSERT INTO jobs(hash, scene, "
+                    "params, run_dir, created_at, state_changed_at) VALUES ('old', 'incline', '{}', 'r', 0, 0)",
+                 NULL, NULL, NULL);
+    sqlite3_close(h);
+    CHECK(db_open(old, DB_READONLY, &db, &cause) != 0 && strstr(cause, "older"), "read-only open refuses v1: %s",
+          cause ? cause : "");
+    db = NULL;
+    CHECK(db_open(old, 0, &db, &cause) == 0 && db_version(db) == 2, "v1 migrated to v2");
+    CHECK(db && q1(db, "SELECT count(*) FROM jobs WHERE hash = 'old'") == 1, "migration keeps jobs");
+    CHECK(db && q1(db, "SELECT count(*) FROM sqlite_schema WHERE name = 'job_results'") == 1, "migration adds views");
+    db_close(db);
+    db = NULL;
+    /* newer and foreign files are refused, untouched */
+    sqlite3_open(old, &h);
+    sqlite3_exec(h, "PRAGMA user_version = 99", NULL, NULL, NULL);
+    sqlite3_close(h);
+    free(cause);
+    cause = NULL;
+    CHECK(db_open(old, 0, &db, &cause) != 0 && strstr(cause, "newer"), "newer schema refused: %s", cause ? cause : "");
+    db = NULL;
+    char *foreign = xasprintf("%s/foreign.db", tmp);
+    sqlite3_open(foreign, &h);
+    sqlite3_exec(h, "CREATE TABLE x(a)", NULL, NULL, NULL);
+    sqlite3_close(h);
+    free(cause);
+    cause = NULL;
+    CHECK(db_open(foreign, 0, &db, &cause) != 0 && strstr(cause, "not a sweep database"), "foreign file refused: %s",
+          cause ? cause : "");
+    free(cause);
+    free(foreign);
+    free(old);
+    free(path);
+}
+
+static void test_jobs(void)
+{
+    char *path = xasprintf("%s/jobs.db", tmp), *cause = NULL;
+    struct db *db = NULL;
+    db_open(path, DB_CREATE, &db, &cause);
+    struct jobs_prov prov = {"test", "/bin/dem", "dem test", NULL};
+    struct jobs_counts n;
+    struct campaign *a = load("campaign: A\nscene: incline\nparams: {Nc: 100, kn: 2e5, Q: 8.7}\naxes:\n"
+                              "  theta: [20, 25, 30]\n  H: [10, 20]\n");
+    CHECK(a && jobs_apply(db, a, &prov, &n) == 0, "apply A: %s", db_errmsg(db));
+    CHECK(n.n_jobs == 6 && n.n_new == 6, "A: 6 jobs, 6 new (got %zu, %zu)", n.n_jobs, n.n_new);
+    CHECK(jobs_apply(db, a, &prov, &n) == 0 && n.n_jobs == 6 && n.n_new == 0 && n.by_state[JS_PENDING] == 6,
+          "relaunch of A inserts nothing (new %zu)", n.n_new);
+    CHECK(q1(db, "SELECT count(*) FROM campaign_revisions") == 1, "same text: one revision");
+    struct campaign *b = load("campaign: B\nscene: incline\nparams: {Nc: 100, kn: 2e5, Q: 8.7, H: 20}\naxes:\n"
+                              "  theta: [25, 30, 35, 40]\n");
+    CHECK(b && jobs_apply(db, b, &prov, &n) == 0 && n.n_jobs == 4 && n.n_new == 2,
+          "B shares 2 of its 4 jobs with A (new %zu)", n.n_new);
+    CHECK(q1(db, "SELECT count(*) FROM jobs") == 8, "8 distinct jobs");
+    CHECK(q1(db, "SELECT count(*) FROM campaign_jobs") == 10, "10 memberships");
+    struct campaign *a2 = load("campaign: A\nscene: incline\nparams: {Nc: 100, kn: 2e5, Q: 8.7}\naxes:\n"
+                               "  theta: [20, 25, 30, 35]\n  H: [10, 20]\n");
+    CHECK(a2 && jobs_apply(db, a2, &prov, &n) == 0 && n.n_jobs == 8 && n.n_new == 1,
+          "extending A by theta=35 adds 1 job (H=20 exists through B; new %zu)", n.n_new);
+    CHECK(q1(db, "SELECT count(*) FROM campaign_revisions WHERE campaign_id = 1") == 2, "extended text: new revision");
+    CHECK(q1(db, "SELECT count(*) FROM jobs WHERE theta = 30 AND H = 10 AND Nc = 100 AND kn = 200000 AND "
+                 "model = 'hooke_jkr' AND steps = 10 AND tag = 'x' AND seed IS NOT NULL") == 1,
+          "parameters are columns, including ones added for this solver (steps, tag)");
+    CHECK(q1(db, "SELECT count(*) FROM param_columns WHERE param IN ('steps', 'tag')") == 2, "new columns recorded");
+    CHECK_REL(qd(db, "SELECT Nc_eff FROM jobs LIMIT 1"), canon_double(pow(100, 1.5) * pow(2e5, -0.5) * pow(8.7, -0.25)),
+              1e-12, "Nc_eff stored");
+    struct jobs_counts p;
+    CHECK(jobs_plan(db, b, 0, stdout, &p) == 0 && p.n_jobs == 4 && p.n_new == 0 && p.by_state[JS_PENDING] == 4,
+          "plan of B: all known, pending");
+    db_exec(db, "UPDATE jobs SET state = 'running' WHERE theta = 40");
+    db_exec(db, "UPDATE jobs SET state = 'done' WHERE theta = 40");
+    CHECK(jobs_plan(NULL, b, 0, stdout, &p) == 0 && p.n_new == 4, "plan without a database: all new");
+    CHECK(jobs_plan(db, b, 0, stdout, &p) == 0 && p.by_state[JS_DONE] == 1, "plan sees the done job");
+
+    /* ingestion of a summary */
+    char *rd = xasprintf("%s/run1", tmp), *sf = xasprintf("%s/run1/summary.yaml", tmp);
+    put(sf, "scene: incline\nmodel: hooke_jkr\nn_grains: 4800\nsteps: 1000\nsim_time: 300\nwall_s: 12.5\n"
+            "particle_steps_per_s: 3.84e5\ndem_version: \"0.1.0\"\nv_s: 1.25\nh_c: 3.5\nphi_bulk: 0.58\n"
+            "yield_z: .nan\nsteady: 1\narrested: 0\nextra_key: hello\n");
+    long long jid = q1(db, "SELECT id FROM jobs WHERE theta = 40");
+    db_begin(db);
+    CHECK(ingest_summary(db, jid, 0, rd, &cause) == 0, "ingest summary: %s %s", cause ? cause : "", db_errmsg(db));
+    db_commit(db);
+    CHECK_REL(qd(db, "SELECT v_s FROM job_results WHERE campaign = 'B'"), 1.25, 0, "v_s through job_results");
+    CHECK(q1(db, "SELECT steady FROM results") == 1 && q1(db, "SELECT n_grains FROM results") == 4800, "flags and ints");
+    CHECK(q1(db, "SELECT yield_z IS NULL FROM results") == 1 &&
+              q1(db, "SELECT count(*) FROM result_scalars WHERE key = 'yield_z' AND value = '.nan'") == 1,
+          ".nan is no fake number: NULL in results, text in result_scalars");
+    CHECK(q1(db, "SELECT count(*) FROM result_scalars WHERE key = 'extra_key' AND value = 'hello'") == 1,
+          "unknown keys kept in result_scalars");
+    CHECK(q1(db, "SELECT count(*) FROM job_results") == 1, "only done jobs in job_results");
+    db_begin(db);
+    CHECK(ingest_summary(db, jid, 0, rd, &cause) == 0 && q1(db, "SELECT count(*) FROM result_scalars") == 15,
+          "re-ingestion replaces, never duplicates");
+    db_commit(db);
+    char *rd2 = xasprintf("%s/run-missing", tmp);
+    CHECK(ingest_summary(db, jid, 0, rd2, &cause) == 1 && strstr(cause, "no summary.yaml"), "missing summary: %s",
+          cause ? cause : "");
+    free(rd2);
+    free(rd);
+    free(sf);
+    campaign_destroy(a);
+    campaign_destroy(a2);
+    campaign_destroy(b);
+    db_close(db);
+    free(cause);
+    free(path);
+}
+
+static void test_lease(void)
+{
+    char *path = xasprintf("%s/lease.db", tmp), *cause = NULL;
+    struct db *db = NULL;
+    db_open(path, DB_CREATE, &db, &cause);
+    char host[256], boot[64];
+    proc_hostname(host);
+    proc_boot_id(boot);
+    /* a live holder on this host: our parent process (alive, with its true start time) */
+    char *sql = xasprintf("INSERT INTO runners(id, host, pid, pid_start, boot_id, started_at, heartbeat_at, slots, "
+                          "cores, sweep_version, command_line) VALUES (100, '%s', %d, %llu, '%s', 0, %f, 1, 1, 'x', "
+                          "'x'); INSERT INTO lease VALUES (1, 100, %f)",
+                          host, (int)getppid(), proc_start_time(getppid()), boot, now_wall(), now_wall() + 60);
+    db_exec(db, sql);
+    free(sql);
+    long long me;
+    struct db_owner o;
+    int took;
+    CHECK(db_lease_acquire(db, 2, 2, "test", &me, &o, &took) == 1 && o.pid == (int)getppid() && o.alive,
+          "a live owner is refused (pid %d)", o.pid);
+    /* the same pid with another start time: a reused pid, so the owner is dead */
+    db_exec(db, "UPDATE runners SET pid_start = pid_start + 1 WHERE id = 100");
+    CHECK(db_lease_acquire(db, 2, 2, "test", &me, &o, &took) == 0 && took, "a dead owner is taken over");
+    CHECK(q1(db, "SELECT stop_reason = 'dead' FROM runners WHERE id = 100") == 1, "the dead owner is marked");
+    CHECK(db_heartbeat(db, me) == 0, "heartbeat keeps the lease");
+    /* another host: trusted until its lease expires */
+    db_exec(db, "UPDATE runners SET host = 'elsewhere' WHERE id = 100; UPDATE lease SET runner_id = 100, "
+                "expires_at = 1e12");
+    CHECK(db_heartbeat(db, me) == 1, "heartbeat notices the lease was taken");
+    CHECK(db_lease_acquire(db, 2, 2, "test", &me, &o, &took) == 1 && !strcmp(o.host, "elsewhere"),
+          "an unexpired lease on another host is respected");
+    db_exec(db, "UPDATE lease SET expires_at = 1");
+    CHECK(db_lease_acquire(db, 2, 2, "test", &me, &o, &took) == 0 && took, "an expired lease is taken over");
+    CHECK(db_lease_release(db, me, "finished") == 0 && q1(db, "SELECT count(*) FROM lease") == 0, "release");
+    db_close(db);
+    free(path);
+    free(cause);
+}
+
+int main(void)
+{
+    tmp = xasprintf("/tmp/sweep-test-store-%d", (int)getpid());
+    mkdir_p(tmp);
+    test_sha256();
+    test_canon();
+    test_cores();
+    test_schema();
+    test_jobs();
+    test_lease();
+    tables_free(&T);
+    char *cmd = xasprintf("rm -rf '%s'", tmp);
+    if (system(cmd) != 0) printf("could not remove %s\n", tmp);
+    free(cmd);
+    free(tmp);
+    return test_report();
+}
