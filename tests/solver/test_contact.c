@@ -737,6 +737,75 @@ static void test_a11_wrap(void)
     sim_destroy(w);
 }
 
+/* A11 with threads (--threads 2, force.c's OpenMP rows): a 512-grain cohesive frictional packing in a
+ * periodic box. The first forces and torques equal the serial ones to 1e-13 of the largest force (only the
+ * grouping of a grain's contributions differs); momentum is conserved to 1e-12 per step; two threaded
+ * runs are bit-identical (deterministic for a given thread count). */
+static struct sim *threaded_packing(int threads)
+{
+    struct params p = pair_params(2e5, 100, 8.70, 0.5);
+    p.threads = threads;
+    struct sim *s = sim_create(&p);
+    s->periodic = 1, s->Lx = 8, s->Ly = 8;
+    uint64_t keep = rng_state;
+    rng_state = 0x853C49E6748FEA9Bull; /* the same packing for every call */
+    /* simple cubic lattice of spacing 1 with diameters 1 + [0, 0.004]: overlaps around delta_eq = 0.002 */
+    for (int a = 0; a < 8; a++)
+        for (int b = 0; b < 8; b++)
+            for (int c = 0; c < 8; c++) {
+                int i = sim_add_grain(s, a + 0.5 + 2e-4 * urand(), b + 0.5 + 2e-4 * urand(), c + 2e-4 * urand(),
+                                      1.0 + 0.004 * urand(), 0);
+                s->vx[i] = urand() - 0.5, s->vy[i] = urand() - 0.5, s->vz[i] = urand() - 0.5;
+                s->wx[i] = 2 * (urand() - 0.5), s->wy[i] = 2 * (urand() - 0.5), s->wz[i] = 2 * (urand() - 0.5);
+            }
+    rng_state = keep;
+    prepare_or_die(s);
+    return s;
+}
+
+static void test_a11_threads(void)
+{
+    struct sim *s1 = threaded_packing(1), *s2 = threaded_packing(2), *s3 = threaded_packing(2);
+    const double *a[6] = {s1->fx, s1->fy, s1->fz, s1->tx, s1->ty, s1->tz};
+    const double *b[6] = {s2->fx, s2->fy, s2->fz, s2->tx, s2->ty, s2->tz};
+    double fbig = 0, dmax = 0;
+    for (int k = 0; k < 6; k++)
+        for (int i = 0; i < s1->n; i++) {
+            fbig = fmax(fbig, fabs(a[k][i]));
+            dmax = fmax(dmax, fabs(a[k][i] - b[k][i]));
+        }
+    CHECK(s1->ncontacts > 1000 && s1->ncontacts == s2->ncontacts, "threads: %lld vs %lld contacts (set-up)",
+          (long long)s1->ncontacts, (long long)s2->ncontacts);
+    CHECK(dmax <= 1e-13 * fbig, "threads: forces differ from serial by %.3e of the largest force", dmax / fbig);
+    printf("%s A11 --threads 2 vs serial, 512 grains, %lld contacts: max force/torque difference %.2e of the largest "
+           "force (<= 1e-13)\n",
+           dmax <= 1e-13 * fbig ? "ok  " : "FAIL", (long long)s1->ncontacts, dmax / fbig);
+    double worst = 0;
+    int failed = 0;
+    for (int k = 0; k < 200 && !failed; k++) {
+        double P0[3] = {0, 0, 0}, P1[3] = {0, 0, 0}, scale = 0;
+        for (int i = 0; i < s2->n; i++) P0[0] += s2->m[i] * s2->vx[i], P0[1] += s2->m[i] * s2->vy[i], P0[2] += s2->m[i] * s2->vz[i];
+        step_or_fail(s2, 1, &failed);
+        step_or_fail(s3, 1, &failed);
+        for (int i = 0; i < s2->n; i++) {
+            P1[0] += s2->m[i] * s2->vx[i], P1[1] += s2->m[i] * s2->vy[i], P1[2] += s2->m[i] * s2->vz[i];
+            scale += s2->m[i] * sqrt(s2->vx[i] * s2->vx[i] + s2->vy[i] * s2->vy[i] + s2->vz[i] * s2->vz[i]);
+        }
+        double dP[3] = {P1[0] - P0[0], P1[1] - P0[1], P1[2] - P0[2]};
+        worst = fmax(worst, norm3(dP) / scale);
+    }
+    int same = !failed && memcmp(s2->x, s3->x, (size_t)s2->n * sizeof(double)) == 0 &&
+               memcmp(s2->vz, s3->vz, (size_t)s2->n * sizeof(double)) == 0 &&
+               memcmp(s2->wy, s3->wy, (size_t)s2->n * sizeof(double)) == 0;
+    CHECK(!failed && worst <= 1e-12, "threads: momentum per step %.3e", worst);
+    CHECK(same, "threads: two --threads 2 runs differ after 200 steps");
+    printf("%s A11 --threads 2: momentum per step %.2e (<= 1e-12); two threaded runs bit-identical after 200 steps: %s\n",
+           !failed && worst <= 1e-12 && same ? "ok  " : "FAIL", worst, same ? "yes" : "NO");
+    sim_destroy(s1);
+    sim_destroy(s2);
+    sim_destroy(s3);
+}
+
 int main(void)
 {
     double t0 = wall_seconds();
@@ -754,6 +823,7 @@ int main(void)
     test_a11_momentum();
     test_a11_periodic();
     test_a11_wrap();
+    test_a11_threads();
     printf("time: %.2f s\n", wall_seconds() - t0);
     return test_report();
 }
