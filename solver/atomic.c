@@ -33,8 +33,7 @@ char *atomic_begin(const char *final_path)
 {
     const char *slash = strrchr(final_path, '/');
     if (!slash) return xasprintf(".%s.tmp.%ld", final_path, (long)getpid());
-    return xasprintf("%.*s.%s.tmp.%ld", (int)(slash - final_path + 1), final_path, slash + 1,
-                     (long)getpid());
+    return xasprintf("%.*s.%s.tmp.%ld", (int)(slash - final_path + 1), final_path, slash + 1, (long)getpid());
 }
 
 /* fsync a directory. Some file systems refuse fsync on directories with EINVAL: nothing to make durable
@@ -141,7 +140,7 @@ int atomic_cleanup_stale(const char *final_path)
         errno = 0;
         long pid = strtol(e->d_name + np, &end, 10);
         if (errno || *end || end == e->d_name + np || pid <= 0) continue;
-        if (pid == (long)getpid()) continue; /* ours: possibly being written right now */
+        if (pid == (long)getpid()) continue;                      /* ours: possibly being written right now */
         if (kill((pid_t)pid, 0) == 0 || errno != ESRCH) continue; /* alive (or not ours to judge) */
         char *p = xasprintf("%s/%s", dir, e->d_name);
         if (unlink(p) == 0) removed++;

@@ -18,7 +18,8 @@
 #define FNV_BASIS 0xcbf29ce484222325ULL
 #define FNV_PRIME 0x100000001b3ULL
 #define CHECKSUM_ATTR "fnv1a64"
-#define CHECKSUM_NOTE "fnv1a64 attribute of each dataset: 64-bit FNV-1a of its values as little-endian bytes, C order"
+#define CHECKSUM_NOTE                                                                                        \
+    "fnv1a64 attribute of each dataset: 64-bit FNV-1a of its values as little-endian bytes, C order"
 
 struct h5io {
     hid_t file;         /* -1 once closed */
@@ -86,7 +87,10 @@ __attribute__((format(printf, 3, 4))) static int seterr(h5io *f, int rc, const c
 }
 
 /* The code of the failure just recorded (never 0). */
-static int lastrc(const h5io *f) { return f->last ? f->last : H5IO_EIO; }
+static int lastrc(const h5io *f)
+{
+    return f->last ? f->last : H5IO_EIO;
+}
 
 /* seterr with the HDF5 reason appended: "<what>: <reason>". */
 static int seterr_h5(h5io *f, int rc, const char *what)
@@ -102,36 +106,55 @@ static int seterr_h5(h5io *f, int rc, const char *what)
 static hid_t mem_type(enum h5io_type t)
 {
     switch (t) {
-    case H5IO_F64: return H5T_NATIVE_DOUBLE;
-    case H5IO_I64: return H5T_NATIVE_INT64;
-    case H5IO_U64: return H5T_NATIVE_UINT64;
-    case H5IO_U8: return H5T_NATIVE_UINT8;
-    default: return -1;
+    case H5IO_F64:
+        return H5T_NATIVE_DOUBLE;
+    case H5IO_I64:
+        return H5T_NATIVE_INT64;
+    case H5IO_U64:
+        return H5T_NATIVE_UINT64;
+    case H5IO_U8:
+        return H5T_NATIVE_UINT8;
+    default:
+        return -1;
     }
 }
 
 static hid_t file_type(enum h5io_type t)
 {
     switch (t) {
-    case H5IO_F64: return H5T_IEEE_F64LE;
-    case H5IO_I64: return H5T_STD_I64LE;
-    case H5IO_U64: return H5T_STD_U64LE;
-    case H5IO_U8: return H5T_STD_U8LE;
-    default: return -1;
+    case H5IO_F64:
+        return H5T_IEEE_F64LE;
+    case H5IO_I64:
+        return H5T_STD_I64LE;
+    case H5IO_U64:
+        return H5T_STD_U64LE;
+    case H5IO_U8:
+        return H5T_STD_U8LE;
+    default:
+        return -1;
     }
 }
 
-static size_t type_size(enum h5io_type t) { return t == H5IO_U8 ? 1 : 8; }
+static size_t type_size(enum h5io_type t)
+{
+    return t == H5IO_U8 ? 1 : 8;
+}
 
 static const char *type_name(int t)
 {
     switch (t) {
-    case H5IO_F64: return "float64";
-    case H5IO_I64: return "int64";
-    case H5IO_U64: return "uint64";
-    case H5IO_U8: return "uint8";
-    case H5IO_STR: return "string";
-    default: return "an unsupported type";
+    case H5IO_F64:
+        return "float64";
+    case H5IO_I64:
+        return "int64";
+    case H5IO_U64:
+        return "uint64";
+    case H5IO_U8:
+        return "uint8";
+    case H5IO_STR:
+        return "string";
+    default:
+        return "an unsupported type";
     }
 }
 
@@ -140,13 +163,16 @@ static int classify(hid_t tid)
 {
     size_t sz = H5Tget_size(tid);
     switch (H5Tget_class(tid)) {
-    case H5T_FLOAT: return sz == 8 ? H5IO_F64 : -1;
+    case H5T_FLOAT:
+        return sz == 8 ? H5IO_F64 : -1;
     case H5T_INTEGER:
         if (sz == 8) return H5Tget_sign(tid) == H5T_SGN_NONE ? H5IO_U64 : H5IO_I64;
         if (sz == 1 && H5Tget_sign(tid) == H5T_SGN_NONE) return H5IO_U8;
         return -1;
-    case H5T_STRING: return H5IO_STR;
-    default: return -1;
+    case H5T_STRING:
+        return H5IO_STR;
+    default:
+        return -1;
     }
 }
 
@@ -172,7 +198,10 @@ uint64_t h5io_fnv1a64(const void *data, size_t n, size_t elem_size)
 
 /* ---- paths ---- */
 
-static const char *objname(const char *obj) { return (obj && obj[0]) ? obj : "/"; }
+static const char *objname(const char *obj)
+{
+    return (obj && obj[0]) ? obj : "/";
+}
 
 /* 1 when every component of path exists as a link (so H5Oopen cannot fail for a missing parent), 0 when
  * one is missing, -1 on an HDF5 failure. */
@@ -389,7 +418,8 @@ int h5io_write(h5io *f, const char *path, enum h5io_type type, int rank, const s
     }
     uint64_t sum = h5io_fnv1a64(data, n, type_size(type));
     if (put_attr(d, CHECKSUM_ATTR, H5T_STD_U64LE, H5T_NATIVE_UINT64, &sum) < 0 ||
-        (units && put_str(d, "units", units) < 0) || (description && put_str(d, "description", description) < 0)) {
+        (units && put_str(d, "units", units) < 0) ||
+        (description && put_str(d, "description", description) < 0)) {
         char *what = xasprintf("dataset %s: cannot write its attributes", path);
         rc = seterr_h5(f, H5IO_EIO, what);
         free(what);
@@ -428,7 +458,8 @@ int h5io_write_i64_2d(h5io *f, const char *path, size_t rows, size_t cols, const
     return h5io_write(f, path, H5IO_I64, 2, dims, v, units, desc);
 }
 
-int h5io_write_u64(h5io *f, const char *path, size_t n, const uint64_t *v, const char *units, const char *desc)
+int h5io_write_u64(h5io *f, const char *path, size_t n, const uint64_t *v, const char *units,
+                   const char *desc)
 {
     return h5io_write(f, path, H5IO_U64, 1, &n, v, units, desc);
 }
@@ -444,7 +475,8 @@ static int set_attr(h5io *f, const char *obj, const char *name, enum h5io_type t
     obj = objname(obj);
     int rc = writable(f, obj);
     if (rc) return rc;
-    if (strcmp(obj, "/") != 0 && path_exists(f->file, obj) != 1 && (rc = ensure_group(f, obj)) != 0) return rc;
+    if (strcmp(obj, "/") != 0 && path_exists(f->file, obj) != 1 && (rc = ensure_group(f, obj)) != 0)
+        return rc;
     hid_t o = H5Oopen(f->file, obj, H5P_DEFAULT);
     herr_t e = -1;
     if (o >= 0) {
@@ -553,7 +585,8 @@ h5io *h5io_open(const char *path, const char *layout, int64_t max_version, int *
         goto fail;
     }
     if ((rc = h5io_get_str(f, "/", "layout", &lay)) != 0) {
-        rc = seterr(f, rc == H5IO_ENOTFOUND ? H5IO_EMISMATCH : rc, "no root attribute 'layout': not a dem file");
+        rc = seterr(f, rc == H5IO_ENOTFOUND ? H5IO_EMISMATCH : rc,
+                    "no root attribute 'layout': not a dem file");
         goto fail;
     }
     if (layout && strcmp(lay, layout) != 0) {
@@ -567,7 +600,8 @@ h5io *h5io_open(const char *path, const char *layout, int64_t max_version, int *
         goto fail;
     }
     int64_t complete = 0;
-    if (!h5io_has_attr(f, "/", "complete") || h5io_get_i64(f, "/", "complete", &complete) != 0 || complete != 1) {
+    if (!h5io_has_attr(f, "/", "complete") || h5io_get_i64(f, "/", "complete", &complete) != 0 ||
+        complete != 1) {
         rc = seterr(f, H5IO_ECORRUPT, "incomplete file: no 'complete' marker (the writer did not finish)");
         goto fail;
     }
@@ -583,7 +617,10 @@ fail:
     return NULL;
 }
 
-int64_t h5io_layout_version(const h5io *f) { return f->version; }
+int64_t h5io_layout_version(const h5io *f)
+{
+    return f->version;
+}
 
 int h5io_exists(h5io *f, const char *path)
 {
@@ -667,7 +704,8 @@ int h5io_shape(h5io *f, const char *path, enum h5io_type *type, int *rank, size_
     if (t < 0) return seterr(f, H5IO_EMISMATCH, "dataset %s: unsupported type", path);
     *type = (enum h5io_type)t;
     *rank = r;
-    for (int k = 0; k < r; k++) dims[k] = (size_t)hd[k];
+    for (int k = 0; k < r; k++)
+        dims[k] = (size_t)hd[k];
     return 0;
 }
 
@@ -695,11 +733,13 @@ static int read_dataset(h5io *f, const char *path, enum h5io_type type, int rank
     hid_t d = open_dataset(f, path, &t, &r, hd);
     if (d < 0) return lastrc(f);
     if (t != (int)type) {
-        rc = seterr(f, H5IO_EMISMATCH, "dataset %s: expected %s, found %s", path, type_name(type), type_name(t));
+        rc = seterr(f, H5IO_EMISMATCH, "dataset %s: expected %s, found %s", path, type_name(type),
+                    type_name(t));
         goto fail;
     }
     hsize_t want[H5IO_MAX_RANK] = {0};
-    for (int k = 0; k < rank && k < H5IO_MAX_RANK; k++) want[k] = dims[k];
+    for (int k = 0; k < rank && k < H5IO_MAX_RANK; k++)
+        want[k] = dims[k];
     int shape_ok = (r == rank);
     for (int k = 0; shape_ok && k < rank; k++)
         if ((exact || dims[k] != 0) && want[k] != hd[k]) shape_ok = 0;
@@ -710,12 +750,13 @@ static int read_dataset(h5io *f, const char *path, enum h5io_type type, int rank
         if (rank == 1 && r == 1)
             rc = seterr(f, H5IO_EMISMATCH, "dataset %s: expected %s elements, found %s", path, ws, fs);
         else
-            rc = seterr(f, H5IO_EMISMATCH, "dataset %s: expected shape %s (rank %d), found %s (rank %d)", path,
-                        ws, rank, r ? fs : "scalar", r);
+            rc = seterr(f, H5IO_EMISMATCH, "dataset %s: expected shape %s (rank %d), found %s (rank %d)",
+                        path, ws, rank, r ? fs : "scalar", r);
         goto fail;
     }
     size_t n = 1;
-    for (int k = 0; k < r; k++) n *= (size_t)hd[k];
+    for (int k = 0; k < r; k++)
+        n *= (size_t)hd[k];
     mem = exact ? buf : (n ? xmalloc(n * type_size(type)) : NULL);
     if (n > 0 && H5Dread(d, mem_type(type), H5S_ALL, H5S_ALL, H5P_DEFAULT, mem) < 0) {
         char *what = xasprintf("dataset %s: cannot read", path);
@@ -732,12 +773,14 @@ static int read_dataset(h5io *f, const char *path, enum h5io_type type, int rank
     }
     if ((rc = get_attr_raw(f, path, CHECKSUM_ATTR, H5IO_U64, &stored)) != 0) goto fail;
     if (stored != got) {
-        rc = seterr(f, H5IO_ECORRUPT, "dataset %s: checksum mismatch (stored 0x%016llx, computed 0x%016llx): file corrupt",
+        rc = seterr(f, H5IO_ECORRUPT,
+                    "dataset %s: checksum mismatch (stored 0x%016llx, computed 0x%016llx): file corrupt",
                     path, (unsigned long long)stored, (unsigned long long)got);
         goto fail;
     }
     if (!exact) {
-        for (int k = 0; k < r; k++) dims[k] = (size_t)hd[k];
+        for (int k = 0; k < r; k++)
+            dims[k] = (size_t)hd[k];
         *out = mem;
     }
     return 0;
@@ -750,14 +793,16 @@ fail:
 int h5io_read(h5io *f, const char *path, enum h5io_type type, int rank, size_t *dims, void **out)
 {
     if (rank < 1 || rank > H5IO_MAX_RANK || mem_type(type) < 0)
-        return seterr(f, H5IO_EUSAGE, "dataset %s: rank %d or type %s not supported", path, rank, type_name(type));
+        return seterr(f, H5IO_EUSAGE, "dataset %s: rank %d or type %s not supported", path, rank,
+                      type_name(type));
     return read_dataset(f, path, type, rank, dims, 0, NULL, out);
 }
 
 int h5io_read_into(h5io *f, const char *path, enum h5io_type type, int rank, const size_t *dims, void *buf)
 {
     if (rank < 1 || rank > H5IO_MAX_RANK || mem_type(type) < 0)
-        return seterr(f, H5IO_EUSAGE, "dataset %s: rank %d or type %s not supported", path, rank, type_name(type));
+        return seterr(f, H5IO_EUSAGE, "dataset %s: rank %d or type %s not supported", path, rank,
+                      type_name(type));
     size_t d[H5IO_MAX_RANK];
     memcpy(d, dims, (size_t)rank * sizeof *d);
     return read_dataset(f, path, type, rank, d, 1, buf, NULL);
@@ -817,8 +862,9 @@ static int get_attr_raw(h5io *f, const char *obj, const char *name, enum h5io_ty
         rc = seterr(f, H5IO_EMISMATCH, "attribute '%s' of %s: not a scalar", name, obj);
         goto fail;
     }
-    int ok = (want == H5IO_F64 && cls == H5IO_F64) || (want == H5IO_STR && cls == H5IO_STR) ||
-             ((want == H5IO_I64 || want == H5IO_U64) && (cls == H5IO_I64 || cls == H5IO_U64 || cls == H5IO_U8));
+    int ok =
+        (want == H5IO_F64 && cls == H5IO_F64) || (want == H5IO_STR && cls == H5IO_STR) ||
+        ((want == H5IO_I64 || want == H5IO_U64) && (cls == H5IO_I64 || cls == H5IO_U64 || cls == H5IO_U8));
     if (!ok) {
         rc = seterr(f, H5IO_EMISMATCH, "attribute '%s' of %s: expected %s, found %s", name, obj,
                     type_name(want), type_name(cls));
@@ -899,7 +945,8 @@ static void names_add(struct names *s, const char *name)
 
 void h5io_names_free(char **names, size_t n)
 {
-    for (size_t i = 0; i < n; i++) free(names[i]);
+    for (size_t i = 0; i < n; i++)
+        free(names[i]);
     free(names);
 }
 
@@ -949,8 +996,7 @@ int h5io_attrs(h5io *f, const char *obj, struct h5io_attr **out, size_t *n)
         else if (cls == H5IO_I64 || cls == H5IO_U8) {
             a[i].type = H5IO_I64;
             rc = get_attr_raw(f, obj, a[i].name, H5IO_I64, &a[i].i64);
-        }
-        else if (cls == H5IO_U64)
+        } else if (cls == H5IO_U64)
             rc = get_attr_raw(f, obj, a[i].name, H5IO_U64, &a[i].u64);
         else if (cls == H5IO_STR)
             rc = get_attr_raw(f, obj, a[i].name, H5IO_STR, &a[i].str);
@@ -1054,7 +1100,8 @@ int h5io_verify(h5io *f)
             rc = seterr(f, H5IO_EMISMATCH, "dataset %s: scalar datasets are not expected", s.v[i]);
             goto fail;
         }
-        for (int k = 0; k < r; k++) dims[k] = 0;
+        for (int k = 0; k < r; k++)
+            dims[k] = 0;
         if ((rc = h5io_read(f, s.v[i], t, r, dims, &data)) != 0) goto fail;
         free(data);
     }
@@ -1071,7 +1118,10 @@ fail:
 
 /* ---- both ---- */
 
-const char *h5io_errmsg(const h5io *f) { return f && f->err ? f->err : ""; }
+const char *h5io_errmsg(const h5io *f)
+{
+    return f && f->err ? f->err : "";
+}
 
 void h5io_close(h5io *f)
 {

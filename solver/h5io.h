@@ -56,9 +56,9 @@ enum h5io_type {
 
 enum h5io_rc {
     H5IO_OK = 0,
-    H5IO_EIO = -1,       /* cannot create/open/write/read: system or HDF5 failure (disk full, permission) */
-    H5IO_ECORRUPT = -2,  /* not HDF5, truncated, bit-flipped (checksum), incomplete (no complete marker) */
-    H5IO_EMISMATCH = -3, /* the object exists but its type, rank, shape, layout or version is not the expected */
+    H5IO_EIO = -1,      /* cannot create/open/write/read: system or HDF5 failure (disk full, permission) */
+    H5IO_ECORRUPT = -2, /* not HDF5, truncated, bit-flipped (checksum), incomplete (no complete marker) */
+    H5IO_EMISMATCH = -3, /* the object exists with another type, rank, shape, layout or version */
     H5IO_ENOTFOUND = -4, /* no such dataset, group or attribute */
     H5IO_EUSAGE = -5     /* API misuse (writing on a reading handle, rank out of range, ...) */
 };
@@ -90,10 +90,12 @@ int h5io_write(h5io *f, const char *path, enum h5io_type type, int rank, const s
 int h5io_write_f64(h5io *f, const char *path, size_t n, const double *v, const char *units, const char *desc);
 int h5io_write_f64_2d(h5io *f, const char *path, size_t rows, size_t cols, const double *v, const char *units,
                       const char *desc);
-int h5io_write_i64(h5io *f, const char *path, size_t n, const int64_t *v, const char *units, const char *desc);
+int h5io_write_i64(h5io *f, const char *path, size_t n, const int64_t *v, const char *units,
+                   const char *desc);
 int h5io_write_i64_2d(h5io *f, const char *path, size_t rows, size_t cols, const int64_t *v,
                       const char *units, const char *desc);
-int h5io_write_u64(h5io *f, const char *path, size_t n, const uint64_t *v, const char *units, const char *desc);
+int h5io_write_u64(h5io *f, const char *path, size_t n, const uint64_t *v, const char *units,
+                   const char *desc);
 int h5io_write_u8(h5io *f, const char *path, size_t n, const uint8_t *v, const char *units, const char *desc);
 /* Scalar attribute name on object obj ("/" = root; a missing obj is created as a group). An existing
  * attribute of that name is replaced. */

@@ -12,8 +12,8 @@
 #include "atomic.h"
 #include "util.h"
 
-#define SUMMARY_HEADER                                                                                        \
-    "# summary.yaml: scalar results of one dem run (flat key: value; flags are 0 or 1).\n"                    \
+#define SUMMARY_HEADER                                                                                       \
+    "# summary.yaml: scalar results of one dem run (flat key: value; flags are 0 or 1).\n"                   \
     "# Units: length d (mean grain diameter), time (d/g)^1/2, force m g (m = mean grain mass = 1).\n"
 
 struct summary {
@@ -21,7 +21,10 @@ struct summary {
     size_t n, cap;
 };
 
-summary *summary_create(void) { return xcalloc(1, sizeof(summary)); }
+summary *summary_create(void)
+{
+    return xcalloc(1, sizeof(summary));
+}
 
 void summary_destroy(summary *s)
 {
@@ -74,9 +77,15 @@ void summary_set_str(summary *s, const char *key, const char *v)
     it->str = xstrdup(v ? v : "");
 }
 
-size_t summary_count(const summary *s) { return s->n; }
+size_t summary_count(const summary *s)
+{
+    return s->n;
+}
 
-const struct summary_item *summary_at(const summary *s, size_t i) { return i < s->n ? &s->v[i] : NULL; }
+const struct summary_item *summary_at(const summary *s, size_t i)
+{
+    return i < s->n ? &s->v[i] : NULL;
+}
 
 const struct summary_item *summary_get(const summary *s, const char *key)
 {
@@ -144,7 +153,8 @@ static int out_write(void *data, unsigned char *bytes, size_t size)
 {
     struct outbuf *o = data;
     if (o->n + size + 1 > o->cap) {
-        while (o->n + size + 1 > o->cap) o->cap = o->cap ? 2 * o->cap : 4096;
+        while (o->n + size + 1 > o->cap)
+            o->cap = o->cap ? 2 * o->cap : 4096;
         o->p = xrealloc(o->p, o->cap);
     }
     memcpy(o->p + o->n, bytes, size);
@@ -231,7 +241,8 @@ static void set_plain(summary *s, const char *key, const char *v)
     const char *p = v;
     if (*p == '-' || *p == '+') p++;
     int digits = *p != '\0';
-    for (const char *q = p; *q; q++) digits &= *q >= '0' && *q <= '9';
+    for (const char *q = p; *q; q++)
+        digits &= *q >= '0' && *q <= '9';
     if (digits) {
         errno = 0;
         long long x = strtoll(v, &end, 10);
@@ -250,7 +261,8 @@ static void set_plain(summary *s, const char *key, const char *v)
     }
     /* strtod would also take "nan", "inf", "0x1p3": YAML calls those strings (hex floats aside) */
     int numeric = *v != '\0';
-    for (const char *q = v; *q; q++) numeric &= strchr("0123456789+-.eE", *q) != NULL;
+    for (const char *q = v; *q; q++)
+        numeric &= strchr("0123456789+-.eE", *q) != NULL;
     if (numeric) {
         double d = strtod(v, &end);
         if (!*end && end != v) {
@@ -312,20 +324,28 @@ summary *summary_read(const char *path, char **cause)
         have_ev = 1;
         const char *bad = NULL;
         switch (ev.type) {
-        case YAML_STREAM_START_EVENT: break;
-        case YAML_STREAM_END_EVENT: done = 1; break;
+        case YAML_STREAM_START_EVENT:
+            break;
+        case YAML_STREAM_END_EVENT:
+            done = 1;
+            break;
         case YAML_DOCUMENT_START_EVENT:
             if (++docs > 1) bad = "more than one YAML document";
             break;
-        case YAML_DOCUMENT_END_EVENT: break;
+        case YAML_DOCUMENT_END_EVENT:
+            break;
         case YAML_MAPPING_START_EVENT:
             if (depth++ > 0 || key) bad = "nested mapping: summary.yaml is a flat key: value mapping";
             break;
         case YAML_MAPPING_END_EVENT:
             depth--;
             break;
-        case YAML_SEQUENCE_START_EVENT: bad = "sequence: summary.yaml is a flat key: value mapping"; break;
-        case YAML_ALIAS_EVENT: bad = "alias: summary.yaml is a flat key: value mapping"; break;
+        case YAML_SEQUENCE_START_EVENT:
+            bad = "sequence: summary.yaml is a flat key: value mapping";
+            break;
+        case YAML_ALIAS_EVENT:
+            bad = "alias: summary.yaml is a flat key: value mapping";
+            break;
         case YAML_SCALAR_EVENT: {
             const char *v = (const char *)ev.data.scalar.value;
             if (depth != 1) {
@@ -345,7 +365,8 @@ summary *summary_read(const char *path, char **cause)
             }
             break;
         }
-        default: break;
+        default:
+            break;
         }
         if (bad) {
             *cause = xasprintf("%s:%zu:%zu: %s", path, ev.start_mark.line + 1, ev.start_mark.column + 1, bad);

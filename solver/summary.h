@@ -34,9 +34,9 @@ enum summary_type { SUMMARY_F64, SUMMARY_I64, SUMMARY_STR };
 struct summary_item {
     char *key;
     enum summary_type type;
-    double f64;   /* SUMMARY_F64 */
-    int64_t i64;  /* SUMMARY_I64 */
-    char *str;    /* SUMMARY_STR (owned by the summary) */
+    double f64;  /* SUMMARY_F64 */
+    int64_t i64; /* SUMMARY_I64 */
+    char *str;   /* SUMMARY_STR (owned by the summary) */
 };
 
 summary *summary_create(void);

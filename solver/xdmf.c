@@ -41,14 +41,18 @@ xdmf *xdmf_create(const char *index_path)
 void xdmf_destroy(xdmf *x)
 {
     if (!x) return;
-    for (size_t i = 0; i < x->n; i++) free(x->v[i].name);
+    for (size_t i = 0; i < x->n; i++)
+        free(x->v[i].name);
     free(x->v);
     free(x->dir);
     free(x->index);
     free(x);
 }
 
-size_t xdmf_count(const xdmf *x) { return x->n; }
+size_t xdmf_count(const xdmf *x)
+{
+    return x->n;
+}
 
 /* Where snapshot name lies on disk. */
 static char *snap_path(const xdmf *x, const char *name)
@@ -67,12 +71,23 @@ static void add(struct text *t, const char *s, int esc)
     for (; *s; s++) {
         const char *r = NULL;
         if (esc) switch (*s) {
-            case '&': r = "&amp;"; break;
-            case '<': r = "&lt;"; break;
-            case '>': r = "&gt;"; break;
-            case '"': r = "&quot;"; break;
-            case '\'': r = "&apos;"; break;
-            default: break;
+            case '&':
+                r = "&amp;";
+                break;
+            case '<':
+                r = "&lt;";
+                break;
+            case '>':
+                r = "&gt;";
+                break;
+            case '"':
+                r = "&quot;";
+                break;
+            case '\'':
+                r = "&apos;";
+                break;
+            default:
+                break;
             }
         size_t k = r ? strlen(r) : 1;
         if (t->n + k + 1 > t->cap) {
@@ -97,15 +112,15 @@ __attribute__((format(printf, 2, 3))) static void addf(struct text *t, const cha
 }
 
 /* One <DataItem> naming dataset path of snapshot file name. */
-static void data_item(struct text *t, const char *name, const char *path, int64_t n, int cols, const char *ntype,
-                      int prec)
+static void data_item(struct text *t, const char *name, const char *path, int64_t n, int cols,
+                      const char *ntype, int prec)
 {
     if (cols > 1)
         addf(t, "     <DataItem Dimensions=\"%lld %d\" NumberType=\"%s\" Precision=\"%d\" Format=\"HDF\">",
              (long long)n, cols, ntype, prec);
     else
-        addf(t, "     <DataItem Dimensions=\"%lld\" NumberType=\"%s\" Precision=\"%d\" Format=\"HDF\">", (long long)n,
-             ntype, prec);
+        addf(t, "     <DataItem Dimensions=\"%lld\" NumberType=\"%s\" Precision=\"%d\" Format=\"HDF\">",
+             (long long)n, ntype, prec);
     add(t, name, 1);
     add(t, ":", 0);
     add(t, path, 1);
@@ -125,7 +140,8 @@ static int write_index(xdmf *x, char **cause)
     struct text t = {NULL, 0, 0};
     add(&t,
         "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-        "<!-- dem grain snapshots: open in ParaView, Glyph (Sphere, Scale Array radius, Scale Factor 2),\n"
+        "<!-- dem grain snapshots: open in ParaView; Glyph: Sphere, Scale Array radius, Scale Factor 2, All "
+        "Points;\n"
         "     colour by velocity. Units: length d, time (d/g)^1/2, velocity (g d)^1/2. -->\n"
         "<Xdmf Version=\"2.0\">\n"
         " <Domain>\n"
@@ -135,7 +151,8 @@ static int write_index(xdmf *x, char **cause)
         const struct snap *s = &x->v[i];
         addf(&t, "   <Grid Name=\"snapshot_%zu\" GridType=\"Uniform\">\n", i);
         addf(&t, "    <Time Value=\"%.17g\"/>\n", s->time);
-        addf(&t, "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"%lld\" NodesPerElement=\"1\"/>\n",
+        addf(&t,
+             "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"%lld\" NodesPerElement=\"1\"/>\n",
              (long long)s->n);
         add(&t, "    <Geometry GeometryType=\"XYZ\">\n", 0);
         data_item(&t, s->name, "/grains/position", s->n, 3, "Float", 8);
@@ -186,9 +203,11 @@ int xdmf_snapshot(xdmf *x, const char *name, const struct xdmf_frame *fr, char *
     h5io_set_i64(f, "/", "step", fr->step);
     h5io_set_i64(f, "/", "n_grains", (int64_t)n);
     h5io_set_str(f, "/", "units", "length d, time (d/g)^1/2, velocity (g d)^1/2");
-    for (size_t i = 0; i < n; i++) buf[3 * i] = fr->x[i], buf[3 * i + 1] = fr->y[i], buf[3 * i + 2] = fr->z[i];
+    for (size_t i = 0; i < n; i++)
+        buf[3 * i] = fr->x[i], buf[3 * i + 1] = fr->y[i], buf[3 * i + 2] = fr->z[i];
     h5io_write_f64_2d(f, "/grains/position", n, 3, buf, "d", "grain centres: rows x, y, z");
-    for (size_t i = 0; i < n; i++) buf[3 * i] = fr->vx[i], buf[3 * i + 1] = fr->vy[i], buf[3 * i + 2] = fr->vz[i];
+    for (size_t i = 0; i < n; i++)
+        buf[3 * i] = fr->vx[i], buf[3 * i + 1] = fr->vy[i], buf[3 * i + 2] = fr->vz[i];
     h5io_write_f64_2d(f, "/grains/velocity", n, 3, buf, "(g d)^1/2", "grain velocities: rows vx, vy, vz");
     h5io_write_f64(f, "/grains/radius", n, fr->radius, "d", "grain radius");
     h5io_write_i64(f, "/grains/id", n, fr->id, "-", "grain id");

@@ -10,8 +10,10 @@
  *   /grains/frozen    n     uint8 (1 = base grain), only when the frame gives it
  * and then rewrites (atomically) the XDMF 2 index listing every snapshot so far as a temporal collection
  * of Uniform grids with Polyvertex topology (one vertex per grain), Geometry XYZ, and node attributes
- * radius, velocity (Vector), id, frozen. Open the index (".xmf") in ParaView, apply Glyph with glyph type
- * Sphere, Scale Array = radius, Scale Factor = 2 (the sphere source has radius 0.5), colour by velocity.
+ * radius, velocity (Vector), id, frozen. Open the index (".xmf") in ParaView (its Xdmf2 and Xdmf3 readers
+ * both read it: tests/solver/test_h5xdmf_paraview.sh), apply Glyph with Glyph Type Sphere, Scale Array
+ * radius, Scale Factor 2 (the sphere source has radius 0.5), Glyph Mode "All Points" (the default samples
+ * a subset), and colour by velocity.
  *
  * Snapshot names are relative to the index's directory (as XDMF resolves them): with index
  * "run/snapshots.xmf", name "snap/000012.h5" is written to "run/snap/000012.h5" (the directory must
@@ -28,9 +30,9 @@ typedef struct xdmf xdmf;
 
 /* One frame; the arrays have n entries (structure of arrays, as in struct sim). frozen may be NULL. */
 struct xdmf_frame {
-    double time;  /* (d/g)^1/2 */
-    int64_t step; /* time step number */
-    size_t n;     /* grains, > 0 */
+    double time;                /* (d/g)^1/2 */
+    int64_t step;               /* time step number */
+    size_t n;                   /* grains, > 0 */
     const double *x, *y, *z;    /* d */
     const double *vx, *vy, *vz; /* (g d)^1/2 */
     const double *radius;       /* d */

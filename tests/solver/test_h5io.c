@@ -26,11 +26,20 @@ static char dir[256];
 /* Under SANITIZE=address: HDF5 1.10 itself leaks a few internal blocks when it rejects a file whose metadata
  * is damaged (test_flipped does that hundreds of times). Not ours to fix; LeakSanitizer reads this hook. */
 const char *__lsan_default_suppressions(void);
-const char *__lsan_default_suppressions(void) { return "leak:libhdf5"; }
+const char *__lsan_default_suppressions(void)
+{
+    return "leak:libhdf5";
+}
 
-static char *tpath(const char *name) { return xasprintf("%s/%s", dir, name); }
+static char *tpath(const char *name)
+{
+    return xasprintf("%s/%s", dir, name);
+}
 
-static int has(const char *s, const char *sub) { return s && strstr(s, sub) != NULL; }
+static int has(const char *s, const char *sub)
+{
+    return s && strstr(s, sub) != NULL;
+}
 
 static long file_size(const char *p)
 {
@@ -43,7 +52,8 @@ static void copy_file(const char *from, const char *to)
     FILE *a = fopen(from, "rb"), *b = fopen(to, "wb");
     char buf[65536];
     size_t n;
-    while (a && b && (n = fread(buf, 1, sizeof buf, a)) > 0) fwrite(buf, 1, n, b);
+    while (a && b && (n = fread(buf, 1, sizeof buf, a)) > 0)
+        fwrite(buf, 1, n, b);
     if (a) fclose(a);
     if (b) fclose(b);
 }
@@ -86,9 +96,11 @@ static int write_sample(const char *path, int64_t gen, char **cause)
         x[i] = gen + 0.25 * i - 1e-300 * i;
         id[i] = (int64_t)gen * 1000000000000LL - i;
         fr[i] = (uint8_t)(i * 37 + gen);
-        for (int k = 0; k < 3; k++) pos[3 * i + k] = gen + i + 0.1 * k;
+        for (int k = 0; k < 3; k++)
+            pos[3 * i + k] = gen + i + 0.1 * k;
     }
-    for (int i = 0; i < 8; i++) pair[i] = INT64_MIN + i + gen;
+    for (int i = 0; i < 8; i++)
+        pair[i] = INT64_MIN + i + gen;
     h5io_set_i64(f, "/", "generation", gen);
     h5io_set_f64(f, "/", "time", 12.5 + gen);
     h5io_set_str(f, "/", "model", "hooke_jkr");
@@ -142,26 +154,31 @@ static void test_roundtrip(void)
     size_t n = 0;
     CHECK(h5io_read_f64(f, "/grains/x", NG, &x, &n) == 0 && n == NG, "read x: %s", h5io_errmsg(f));
     int ok = x != NULL;
-    for (int i = 0; ok && i < NG; i++) ok = x[i] == 7 + 0.25 * i - 1e-300 * i;
+    for (int i = 0; ok && i < NG; i++)
+        ok = x[i] == 7 + 0.25 * i - 1e-300 * i;
     CHECK(ok, "x values bit-exact");
     size_t d2[2] = {0, 3};
     CHECK(h5io_read(f, "/grains/pos", H5IO_F64, 2, d2, (void **)&pos) == 0 && d2[0] == NG, "read pos: %s",
           h5io_errmsg(f));
     ok = pos != NULL;
-    for (int i = 0; ok && i < 3 * NG; i++) ok = pos[i] == 7 + i / 3 + 0.1 * (i % 3);
+    for (int i = 0; ok && i < 3 * NG; i++)
+        ok = pos[i] == 7 + i / 3 + 0.1 * (i % 3);
     CHECK(ok, "pos (2-D, row-major) values");
     CHECK(h5io_read_i64(f, "/grains/id", 0, &id, &n) == 0 && n == NG, "read id (any length)");
     ok = id != NULL;
-    for (int i = 0; ok && i < NG; i++) ok = id[i] == 7 * 1000000000000LL - i;
+    for (int i = 0; ok && i < NG; i++)
+        ok = id[i] == 7 * 1000000000000LL - i;
     CHECK(ok, "int64 values");
     CHECK(h5io_read_u8(f, "/grains/frozen", NG, &fr, NULL) == 0, "read u8");
     ok = fr != NULL;
-    for (int i = 0; ok && i < NG; i++) ok = fr[i] == (uint8_t)(i * 37 + 7);
+    for (int i = 0; ok && i < NG; i++)
+        ok = fr[i] == (uint8_t)(i * 37 + 7);
     CHECK(ok, "uint8 values");
     size_t dp[2] = {4, 2};
     CHECK(h5io_read(f, "/contacts/pair", H5IO_I64, 2, dp, (void **)&pair) == 0, "read pairs");
     ok = pair != NULL;
-    for (int i = 0; ok && i < 8; i++) ok = pair[i] == INT64_MIN + i + 7;
+    for (int i = 0; ok && i < 8; i++)
+        ok = pair[i] == INT64_MIN + i + 7;
     CHECK(ok, "int64 2-D extremes");
     CHECK(h5io_read_u64(f, "/rng", 4, &rng, NULL) == 0 && rng[1] == UINT64_MAX &&
               rng[2] == 0x8000000000000000ULL && rng[3] == 7,
@@ -184,7 +201,8 @@ static void test_roundtrip(void)
     char *s = NULL, *units = NULL, *desc = NULL, *empty_s = NULL;
     CHECK(h5io_get_i64(f, "/", "generation", &gen) == 0 && gen == 7, "root int64 attribute");
     CHECK(h5io_get_f64(f, NULL, "time", &tm) == 0 && tm == 19.5, "root double attribute");
-    CHECK(h5io_get_str(f, "/", "model", &s) == 0 && s && strcmp(s, "hooke_jkr") == 0, "root string attribute");
+    CHECK(h5io_get_str(f, "/", "model", &s) == 0 && s && strcmp(s, "hooke_jkr") == 0,
+          "root string attribute");
     CHECK(h5io_get_f64(f, "/parameters", "Nc", &nc) == 0 && nc == 3.5, "group double attribute");
     CHECK(h5io_get_i64(f, "/parameters", "seed", &seed) == 0 && seed == -42, "group int64 attribute");
     CHECK(h5io_get_str(f, "/parameters", "model", &empty_s) == 0 && empty_s && !empty_s[0], "empty string");
@@ -236,7 +254,8 @@ static void test_mismatch(void)
     size_t d[2] = {NG, 4};
     void *buf = NULL;
     rc = h5io_read(f, "/grains/pos", H5IO_F64, 2, d, &buf);
-    CHECK(rc == H5IO_EMISMATCH && has(h5io_errmsg(f), "dataset /grains/pos: expected shape 10x4 (rank 2), found 10x3"),
+    CHECK(rc == H5IO_EMISMATCH &&
+              has(h5io_errmsg(f), "dataset /grains/pos: expected shape 10x4 (rank 2), found 10x3"),
           "2-D shape mismatch: '%s'", h5io_errmsg(f));
     rc = h5io_read_f64(f, "/grains/pos", 0, &x, NULL);
     CHECK(rc == H5IO_EMISMATCH && has(h5io_errmsg(f), "found 10x3 (rank 2)"), "rank mismatch: '%s'",
@@ -253,7 +272,8 @@ static void test_mismatch(void)
     double v = 0;
     int64_t iv = 0;
     rc = h5io_get_f64(f, "/parameters", "seed", &v);
-    CHECK(rc == H5IO_EMISMATCH && has(h5io_errmsg(f), "attribute 'seed' of /parameters: expected float64, found int64"),
+    CHECK(rc == H5IO_EMISMATCH &&
+              has(h5io_errmsg(f), "attribute 'seed' of /parameters: expected float64, found int64"),
           "attribute type mismatch: '%s'", h5io_errmsg(f));
     rc = h5io_get_i64(f, "/parameters", "kn", &iv);
     CHECK(rc == H5IO_ENOTFOUND && has(h5io_errmsg(f), "attribute 'kn' of /parameters: not found"),
@@ -273,8 +293,8 @@ static void test_mismatch(void)
     cause = NULL;
     char *missing = tpath("absent.h5");
     f = h5io_open(missing, NULL, 0, &rc, &cause);
-    CHECK(!f && rc == H5IO_ENOTFOUND && has(cause, missing) && has(cause, "No such file"), "missing file: '%s'",
-          cause);
+    CHECK(!f && rc == H5IO_ENOTFOUND && has(cause, missing) && has(cause, "No such file"),
+          "missing file: '%s'", cause);
     free(missing);
 done:
     free(cause);
@@ -337,8 +357,8 @@ static void test_truncated(void)
         free(cause);
         cause = NULL;
     }
-    CHECK(detected == ncut, "%d of %d truncations (file %ld bytes) detected with the path and ECORRUPT", detected,
-          ncut, size);
+    CHECK(detected == ncut, "%d of %d truncations (file %ld bytes) detected with the path and ECORRUPT",
+          detected, ncut, size);
     free(p);
     free(q);
 }
@@ -369,7 +389,8 @@ static char *describe(h5io *f, const char *path)
         size_t d[H5IO_MAX_RANK] = {0};
         int rc = h5io_read(f, path, ty, r, d, &data);
         size_t n = 1;
-        for (int k = 0; k < r; k++) n *= dims[k];
+        for (int k = 0; k < r; k++)
+            n *= dims[k];
         uint64_t h = rc == 0 ? h5io_fnv1a64(data, n, ty == H5IO_U8 ? 1 : 8) : 0;
         char *t = xasprintf("%s%s: type %d rank %d %zu %zu rc %d %016llx\n", out, path, (int)ty, r, dims[0],
                             dims[1], rc, (unsigned long long)h);
@@ -385,7 +406,8 @@ static char *describe(h5io *f, const char *path)
         return t;
     }
     for (size_t i = 0; i < nn; i++) {
-        char *child = strcmp(path, "/") == 0 ? xasprintf("/%s", names[i]) : xasprintf("%s/%s", path, names[i]);
+        char *child =
+            strcmp(path, "/") == 0 ? xasprintf("/%s", names[i]) : xasprintf("%s/%s", path, names[i]);
         char *sub = describe(f, child);
         char *t = xasprintf("%s%s", out, sub);
         free(out), free(sub), free(child);
@@ -418,7 +440,8 @@ static void test_flipped(void)
         int rc = f ? h5io_read_f64(f, "/grains/x", NG, &x, NULL) : -99;
         int ok = f && rc == H5IO_ECORRUPT && has(h5io_errmsg(f), q) &&
                  has(h5io_errmsg(f), "dataset /grains/x: checksum mismatch") && x == NULL &&
-                 h5io_read(f, "/grains/pos", H5IO_F64, 2, d2, (void **)&pos) == 0 && h5io_verify(f) == H5IO_ECORRUPT;
+                 h5io_read(f, "/grains/pos", H5IO_F64, 2, d2, (void **)&pos) == 0 &&
+                 h5io_verify(f) == H5IO_ECORRUPT;
         if (k == 0) printf("info flipped raw byte: %s\n", f ? h5io_errmsg(f) : cause);
         ok_all &= ok;
         free(pos);
@@ -503,7 +526,8 @@ static void test_incomplete(void)
     H5Ldelete(fid, "/grains/frozen", H5P_DEFAULT);
     H5Fclose(fid);
     f = h5io_open(q, "test-layout", 0, &rc, &cause);
-    CHECK(f && h5io_verify(f) == H5IO_ECORRUPT && has(h5io_errmsg(f), "6 datasets found, the writer recorded 7"),
+    CHECK(f && h5io_verify(f) == H5IO_ECORRUPT &&
+              has(h5io_errmsg(f), "6 datasets found, the writer recorded 7"),
           "missing dataset detected by verify: '%s'", f ? h5io_errmsg(f) : cause);
     h5io_close(f);
     free(cause);
@@ -550,8 +574,10 @@ static int64_t check_gen(const char *path, double *a, int64_t *b)
     size_t d[1] = {NK};
     int ok = h5io_verify(f) == 0 && h5io_get_i64(f, "/", "generation", &gen) == 0 &&
              h5io_get_i64(f, "/", "generation_end", &gen2) == 0 && gen == gen2 &&
-             h5io_read_into(f, "/a", H5IO_F64, 1, d, a) == 0 && h5io_read_into(f, "/b", H5IO_I64, 1, d, b) == 0;
-    for (int i = 0; ok && i < NK; i += 997) ok = a[i] == (double)gen + 0.5 * i && b[i] == gen * 7 + i;
+             h5io_read_into(f, "/a", H5IO_F64, 1, d, a) == 0 &&
+             h5io_read_into(f, "/b", H5IO_I64, 1, d, b) == 0;
+    for (int i = 0; ok && i < NK; i += 997)
+        ok = a[i] == (double)gen + 0.5 * i && b[i] == gen * 7 + i;
     if (!ok) printf("kill test: generation %lld broken: %s\n", (long long)gen, h5io_errmsg(f));
     h5io_close(f);
     return ok ? gen : -1;
@@ -568,7 +594,8 @@ static void test_kill(void)
     double tw = wall_seconds();
     pid_t cal = fork();
     if (cal == 0) {
-        for (int64_t g = 1; g <= 4; g++) write_gen(p, g, a, b);
+        for (int64_t g = 1; g <= 4; g++)
+            write_gen(p, g, a, b);
         _exit(0);
     }
     waitpid(cal, NULL, 0);
@@ -584,7 +611,8 @@ static void test_kill(void)
         useconds_t delay = (useconds_t)(1e6 * tw * (0.05 + 1.15 * u));
         pid_t pid = fork();
         if (pid == 0) {
-            for (int64_t g = last + 1;; g++) write_gen(p, g, a, b);
+            for (int64_t g = last + 1;; g++)
+                write_gen(p, g, a, b);
         }
         usleep(delay);
         kill(pid, SIGKILL);
@@ -600,13 +628,15 @@ static void test_kill(void)
         if (g >= 0) last = g;
     }
     double dt = wall_seconds() - t0;
-    printf("info kill test: a fresh writer's 4 generations %.1f ms; %d kills in %.2f s, %d in the middle of a write; final file "
+    printf("info kill test: a fresh writer's 4 generations %.1f ms; %d kills in %.2f s, %d in the middle of "
+           "a write; final file "
            "intact after %d, with new content after %d\n",
            1e3 * tw, kills, dt, mid_write, intact, advanced);
     CHECK(kills == 60, "%d of 60 writers killed by SIGKILL", kills);
-    CHECK(intact == 60, "the final file opened, verified and was one whole generation after %d of 60 kills", intact);
-    CHECK(mid_write >= 10 && advanced >= 5, "kills landed inside writes (%d) and writers committed between (%d)",
-          mid_write, advanced);
+    CHECK(intact == 60, "the final file opened, verified and was one whole generation after %d of 60 kills",
+          intact);
+    CHECK(mid_write >= 10 && advanced >= 5,
+          "kills landed inside writes (%d) and writers committed between (%d)", mid_write, advanced);
     int stale = count_temps("killed.h5");
     int removed = atomic_cleanup_stale(p);
     CHECK(stale > 0 && removed == stale && count_temps("killed.h5") == 0,
@@ -636,7 +666,8 @@ static char *in_child(int (*fn)(const char *, char **), const char *path, int *f
     char buf[2048];
     size_t n = 0;
     ssize_t r;
-    while (n < sizeof buf - 1 && (r = read(fd[0], buf + n, sizeof buf - 1 - n)) > 0) n += (size_t)r;
+    while (n < sizeof buf - 1 && (r = read(fd[0], buf + n, sizeof buf - 1 - n)) > 0)
+        n += (size_t)r;
     buf[n] = '\0';
     close(fd[0]);
     int st = 0;
@@ -698,8 +729,8 @@ static void test_write_failures(void)
     int failed = 0;
     char *msg = in_child(big_write_limited, p, &failed);
     printf("info size-limited write: %s\n", msg);
-    CHECK(failed && has(msg, p) && has(msg, "File too large"), "write beyond the file size limit reported: '%s'",
-          msg);
+    CHECK(failed && has(msg, p) && has(msg, "File too large"),
+          "write beyond the file size limit reported: '%s'", msg);
     free(msg);
     CHECK(count_temps("full-disk.h5") == 0, "its temporary file removed");
     h5io *f = h5io_open(p, "test-layout", 0, NULL, &cause);
@@ -741,13 +772,15 @@ static void test_checkpoint_size(void)
     double *v = xmalloc(n * sizeof *v), *ct = xmalloc(3 * nc * sizeof *ct);
     int64_t *id = xmalloc(n * sizeof *id), *pair = xmalloc(2 * nc * sizeof *pair);
     uint8_t *flag = xmalloc(nc), *frozen = xmalloc(n);
-    for (size_t i = 0; i < n; i++) v[i] = 0.001 * (double)i, id[i] = (int64_t)i, frozen[i] = i % 7 == 0;
+    for (size_t i = 0; i < n; i++)
+        v[i] = 0.001 * (double)i, id[i] = (int64_t)i, frozen[i] = i % 7 == 0;
     for (size_t i = 0; i < nc; i++) {
         pair[2 * i] = (int64_t)(i % n), pair[2 * i + 1] = (int64_t)((i * 31) % n), flag[i] = i & 1;
-        for (int k = 0; k < 3; k++) ct[3 * i + k] = 1e-3 * (double)i + k;
+        for (int k = 0; k < 3; k++)
+            ct[3 * i + k] = 1e-3 * (double)i + k;
     }
-    static const char *names[18] = {"x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz", "ax", "ay", "az",
-                                    "alx", "aly", "alz", "radius", "mass", "inv_inertia"};
+    static const char *names[18] = {"x",  "y",  "z",  "vx",  "vy",  "vz",  "wx",     "wy",   "wz",
+                                    "ax", "ay", "az", "alx", "aly", "alz", "radius", "mass", "inv_inertia"};
     double t0 = wall_seconds();
     h5io *f = h5io_create(p, "test-layout", 1, &cause);
     for (int k = 0; f && k < 18; k++) {
@@ -779,7 +812,8 @@ static void test_checkpoint_size(void)
     printf("info checkpoint 10000 grains x 20 arrays + 60000 contacts: %ld bytes (raw data %ld), write+fsync "
            "%.1f ms, open+verify %.1f ms\n",
            size, raw, 1e3 * tw, 1e3 * tr);
-    CHECK(size >= raw && size < raw + 64 * 1024, "file size %ld within 64 KiB of the raw data %ld", size, raw);
+    CHECK(size >= raw && size < raw + 64 * 1024, "file size %ld within 64 KiB of the raw data %ld", size,
+          raw);
     free(v), free(ct), free(id), free(pair), free(flag), free(frozen), free(cause), free(p);
 }
 

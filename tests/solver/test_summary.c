@@ -18,9 +18,15 @@
 
 static char dir[256];
 
-static char *tpath(const char *name) { return xasprintf("%s/%s", dir, name); }
+static char *tpath(const char *name)
+{
+    return xasprintf("%s/%s", dir, name);
+}
 
-static int has(const char *s, const char *sub) { return s && strstr(s, sub) != NULL; }
+static int has(const char *s, const char *sub)
+{
+    return s && strstr(s, sub) != NULL;
+}
 
 static char *slurp(const char *p)
 {
@@ -41,13 +47,28 @@ static void put(const char *p, const char *text)
     fclose(f);
 }
 
-static const double doubles[] = {0.1, 1.0 / 3.0, 3.0, -0.0, 0.0, 1e-300, 4.9406564584124654e-324, 1e300,
-                                 2.2250738585072014e-308, 123456789012345680000.0, -2.5e-5, 1e20, 1e21,
-                                 0.30000000000000004, 6.02214076e23, 1.7976931348623157e308, M_PI};
+static const double doubles[] = {0.1,
+                                 1.0 / 3.0,
+                                 3.0,
+                                 -0.0,
+                                 0.0,
+                                 1e-300,
+                                 4.9406564584124654e-324,
+                                 1e300,
+                                 2.2250738585072014e-308,
+                                 123456789012345680000.0,
+                                 -2.5e-5,
+                                 1e20,
+                                 1e21,
+                                 0.30000000000000004,
+                                 6.02214076e23,
+                                 1.7976931348623157e308,
+                                 M_PI};
 static const int64_t ints[] = {0, 1, -1, INT64_MAX, INT64_MIN, 4000, 1234567890123};
-static const char *strings[] = {"incline", "0.1.0", "", "with: colon", "quote\"s and \\back", "ünïcödé µ",
-                                "123", "3.5", "true", "null", "~", "multi\nline", "# not a comment",
-                                "  padded  ", "- dash", "[1, 2]", ".nan", "tab\there"};
+static const char *strings[] = {
+    "incline", "0.1.0",  "",     "with: colon", "quote\"s and \\back", "ünïcödé µ",       "123",
+    "3.5",     "true",   "null", "~",           "multi\nline",         "# not a comment", "  padded  ",
+    "- dash",  "[1, 2]", ".nan", "tab\there"};
 #define ND (sizeof doubles / sizeof doubles[0])
 #define NI (sizeof ints / sizeof ints[0])
 #define NS (sizeof strings / sizeof strings[0])
@@ -57,9 +78,12 @@ static void test_roundtrip(void)
     char *p = tpath("summary.yaml"), *cause = NULL, key[32];
     summary *s = summary_create();
     summary_set_str(s, "scene", "collision");
-    for (size_t i = 0; i < ND; i++) snprintf(key, sizeof key, "d%zu", i), summary_set_f64(s, key, doubles[i]);
-    for (size_t i = 0; i < NI; i++) snprintf(key, sizeof key, "i%zu", i), summary_set_i64(s, key, ints[i]);
-    for (size_t i = 0; i < NS; i++) snprintf(key, sizeof key, "s%zu", i), summary_set_str(s, key, strings[i]);
+    for (size_t i = 0; i < ND; i++)
+        snprintf(key, sizeof key, "d%zu", i), summary_set_f64(s, key, doubles[i]);
+    for (size_t i = 0; i < NI; i++)
+        snprintf(key, sizeof key, "i%zu", i), summary_set_i64(s, key, ints[i]);
+    for (size_t i = 0; i < NS; i++)
+        snprintf(key, sizeof key, "s%zu", i), summary_set_str(s, key, strings[i]);
     summary_set_f64(s, "nan", NAN);
     summary_set_f64(s, "pinf", INFINITY);
     summary_set_f64(s, "minf", -INFINITY);
@@ -83,7 +107,9 @@ static void test_roundtrip(void)
         snprintf(key, sizeof key, "d%zu", i);
         const struct summary_item *it = summary_get(r, key);
         int same = it && it->type == SUMMARY_F64 && memcmp(&it->f64, &doubles[i], sizeof(double)) == 0;
-        if (!same) printf("double %.17g came back as %s %.17g\n", doubles[i], it ? "" : "(missing)", it ? it->f64 : 0);
+        if (!same)
+            printf("double %.17g came back as %s %.17g\n", doubles[i], it ? "" : "(missing)",
+                   it ? it->f64 : 0);
         ok &= same;
     }
     CHECK(ok, "every double bit-exact and typed double (including -0.0, denormals, 3.0)");
@@ -107,7 +133,8 @@ static void test_roundtrip(void)
     CHECK(summary_get_f64(r, "nan", &x) == 0 && isnan(x), "nan");
     CHECK(summary_get_f64(r, "pinf", &x) == 0 && x == INFINITY, "+inf");
     CHECK(summary_get_f64(r, "minf", &x) == 0 && x == -INFINITY, "-inf");
-    CHECK(summary_get_str(r, "scene") && strcmp(summary_get_str(r, "scene"), "incline") == 0, "replaced value");
+    CHECK(summary_get_str(r, "scene") && strcmp(summary_get_str(r, "scene"), "incline") == 0,
+          "replaced value");
     CHECK(summary_get_f64(r, "i5", &x) == 0 && x == 4000.0, "int read as double on request");
     CHECK(summary_get_i64(r, "d2", &(int64_t){0}) == -1 && summary_get_str(r, "d2") == NULL &&
               summary_get(r, "absent") == NULL,
@@ -118,10 +145,10 @@ static void test_roundtrip(void)
               has(text, "m g"),
           "units comment at the top");
     CHECK(has(text, "\nscene: \"incline\"\n") && has(text, "\nd0: 0.1\n") && has(text, "\nd2: 3.0\n") &&
-              has(text, "\nd3: -0.0\n") && has(text, "\nd10: -2.5e-05\n") &&
-              has(text, "\nd11: 1.0e+20\n") && has(text, "\ni3: 9223372036854775807\n") &&
-              has(text, "\nnan: .nan\n") && has(text, "\nminf: -.inf\n"),
-          "flat key: value text, floats always with a '.':\n%s", text);
+              has(text, "\nd3: -0.0\n") && has(text, "\nd10: -2.5e-05\n") && has(text, "\nd11: 1.0e+20\n") &&
+              has(text, "\ni3: 9223372036854775807\n") && has(text, "\nnan: .nan\n") &&
+              has(text, "\nminf: -.inf\n"),
+          "flat key: value text, floats always with a '.':\n%s", text ? text : "(unreadable)");
     CHECK(!has(text, "---") && !has(text, "\n..."), "no document markers");
     free(text);
     summary_destroy(r);
@@ -141,15 +168,18 @@ static void test_reader(void)
     if (r) {
         int64_t n = 0;
         double v = 0, big = 0;
-        CHECK(summary_get_str(r, "scene") && strcmp(summary_get_str(r, "scene"), "incline") == 0, "plain string");
+        CHECK(summary_get_str(r, "scene") && strcmp(summary_get_str(r, "scene"), "incline") == 0,
+              "plain string");
         CHECK(summary_get_i64(r, "n_grains", &n) == 0 && n == 12, "plain int");
         CHECK(summary_get_f64(r, "v_s", &v) == 0 && v == 1e-3 && summary_get(r, "v_s")->type == SUMMARY_F64,
               "plain float without a dot");
         CHECK(summary_get_str(r, "flag") && strcmp(summary_get_str(r, "flag"), "yes") == 0, "single-quoted");
         CHECK(summary_get_str(r, "empty") && !summary_get_str(r, "empty")[0], "empty string");
-        CHECK(summary_get_str(r, "plain") && strcmp(summary_get_str(r, "plain"), "hello world") == 0, "spaces");
+        CHECK(summary_get_str(r, "plain") && strcmp(summary_get_str(r, "plain"), "hello world") == 0,
+              "spaces");
         CHECK(summary_get_i64(r, "neg", &n) == 0 && n == -7, "negative int");
-        CHECK(summary_get_f64(r, "big", &big) == 0 && summary_get(r, "big")->type == SUMMARY_F64 && big == 1e20,
+        CHECK(summary_get_f64(r, "big", &big) == 0 && summary_get(r, "big")->type == SUMMARY_F64 &&
+                  big == 1e20,
               "integer beyond int64 read as double");
         summary_destroy(r);
     }
@@ -232,7 +262,8 @@ static void test_kill(void)
     double tw = wall_seconds();
     pid_t cal = fork();
     if (cal == 0) {
-        for (int64_t g = 1; g <= 4; g++) write_gen(p, g);
+        for (int64_t g = 1; g <= 4; g++)
+            write_gen(p, g);
         _exit(0);
     }
     waitpid(cal, NULL, 0);
@@ -246,7 +277,8 @@ static void test_kill(void)
         double u = (double)(s >> 11) * 0x1.0p-53;
         pid_t pid = fork();
         if (pid == 0) {
-            for (int64_t g = last + 1;; g++) write_gen(p, g);
+            for (int64_t g = last + 1;; g++)
+                write_gen(p, g);
         }
         usleep((useconds_t)(1e6 * tw * (0.05 + 1.15 * u)));
         kill(pid, SIGKILL);
@@ -262,12 +294,13 @@ static void test_kill(void)
         advanced += g > last;
         if (g >= 0) last = g;
     }
-    printf("info summary kill test: %d kills, %d in the middle of a write; intact after %d, new content after %d\n",
+    printf("info summary kill test: %d kills, %d in the middle of a write; intact after %d, new content "
+           "after %d\n",
            kills, mid_write, intact, advanced);
-    CHECK(kills == 60 && intact == 60, "summary.yaml parsed and was one whole generation after %d of %d kills",
-          intact, kills);
-    CHECK(mid_write >= 10 && advanced >= 5, "kills inside writes (%d) and commits between them (%d)", mid_write,
-          advanced);
+    CHECK(kills == 60 && intact == 60,
+          "summary.yaml parsed and was one whole generation after %d of %d kills", intact, kills);
+    CHECK(mid_write >= 10 && advanced >= 5, "kills inside writes (%d) and commits between them (%d)",
+          mid_write, advanced);
     free(p);
 }
 
@@ -284,7 +317,8 @@ static void test_write_failure(void)
         setrlimit(RLIMIT_FSIZE, &rl);
         summary *s = summary_create();
         char key[32], *cause = NULL;
-        for (int i = 0; i < 4 * NKEYS; i++) snprintf(key, sizeof key, "k%04d", i), summary_set_f64(s, key, i);
+        for (int i = 0; i < 4 * NKEYS; i++)
+            snprintf(key, sizeof key, "k%04d", i), summary_set_f64(s, key, i);
         int rc = summary_write(s, p, &cause);
         if (cause && write(fd[1], cause, strlen(cause)) < 0) _exit(3);
         _exit(rc != 0 ? 0 : 1);

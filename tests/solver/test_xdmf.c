@@ -18,11 +18,18 @@
 
 static char dir[256];
 
-static char *tpath(const char *name) { return xasprintf("%s/%s", dir, name); }
+static char *tpath(const char *name)
+{
+    return xasprintf("%s/%s", dir, name);
+}
 
-static int has(const char *s, const char *sub) { return s && strstr(s, sub) != NULL; }
+static int has(const char *s, const char *sub)
+{
+    return s && strstr(s, sub) != NULL;
+}
 
-/* ---- a small XML reader: enough of XML 1.0 for well-formedness of what we write and what we must refuse ---- */
+/* ---- a small XML reader: enough of XML 1.0 for well-formedness of what we write and what we must refuse
+ * ---- */
 
 struct node {
     char *name, *text;
@@ -35,8 +42,10 @@ struct node {
 static void node_free(struct node *n)
 {
     if (!n) return;
-    for (int i = 0; i < 2 * n->nattr; i++) free(n->attr[i]);
-    for (int i = 0; i < n->nkid; i++) node_free(n->kid[i]);
+    for (int i = 0; i < 2 * n->nattr; i++)
+        free(n->attr[i]);
+    for (int i = 0; i < n->nkid; i++)
+        node_free(n->kid[i]);
     free(n->attr), free(n->kid), free(n->name), free(n->text), free(n);
 }
 
@@ -58,18 +67,23 @@ static int xerr(struct xml *x, const char *what)
     return -1;
 }
 
-static int is_name(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || strchr("_:.-", c); }
+static int is_name(char c)
+{
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || strchr("_:.-", c);
+}
 
 static void skip_ws(struct xml *x)
 {
-    while (*x->p == ' ' || *x->p == '\t' || *x->p == '\n' || *x->p == '\r') x->p++;
+    while (*x->p == ' ' || *x->p == '\t' || *x->p == '\n' || *x->p == '\r')
+        x->p++;
 }
 
 static char *read_name(struct xml *x)
 {
     const char *s = x->p;
     if (!is_name(*s) || (*s >= '0' && *s <= '9') || *s == '-' || *s == '.') return NULL;
-    while (is_name(*x->p)) x->p++;
+    while (is_name(*x->p))
+        x->p++;
     return xasprintf("%.*s", (int)(x->p - s), s);
 }
 
@@ -85,7 +99,8 @@ static char *read_chars(struct xml *x, char stop)
             return NULL;
         }
         if (*x->p == '&') {
-            static const char *ent[][2] = {{"&amp;", "&"}, {"&lt;", "<"}, {"&gt;", ">"}, {"&quot;", "\""}, {"&apos;", "'"}};
+            static const char *ent[][2] = {
+                {"&amp;", "&"}, {"&lt;", "<"}, {"&gt;", ">"}, {"&quot;", "\""}, {"&apos;", "'"}};
             int k = 0;
             for (; k < 5; k++)
                 if (strncmp(x->p, ent[k][0], strlen(ent[k][0])) == 0) break;
@@ -281,8 +296,10 @@ static int check_item(const struct node *d, const char *xdir, char *err, size_t 
         return -1;
     }
     char *text = xstrdup(d->text), *s = text;
-    while (*s == ' ' || *s == '\n') s++;
-    for (char *e = s + strlen(s); e > s && (e[-1] == ' ' || e[-1] == '\n'); e--) e[-1] = '\0';
+    while (*s == ' ' || *s == '\n')
+        s++;
+    for (char *e = s + strlen(s); e > s && (e[-1] == ' ' || e[-1] == '\n'); e--)
+        e[-1] = '\0';
     char *colon = strstr(s, ":/");
     int rc = -1;
     if (!colon) {
@@ -350,10 +367,12 @@ static int check_index(const char *xmf, const char *xdir, double *times, long *c
     }
     int g = 0;
     for (const struct node *grid; (grid = kid(coll, "Grid", g)) != NULL; g++) {
-        const struct node *tm = kid(grid, "Time", 0), *topo = kid(grid, "Topology", 0), *geo = kid(grid, "Geometry", 0);
+        const struct node *tm = kid(grid, "Time", 0), *topo = kid(grid, "Topology", 0),
+                          *geo = kid(grid, "Geometry", 0);
         if (!tm || !attr(tm, "Value") || !topo || !attr(topo, "TopologyType") ||
-            strcmp(attr(topo, "TopologyType"), "Polyvertex") != 0 || !attr(topo, "NumberOfElements") || !geo ||
-            !attr(geo, "GeometryType") || strcmp(attr(geo, "GeometryType"), "XYZ") != 0 || !kid(geo, "DataItem", 0)) {
+            strcmp(attr(topo, "TopologyType"), "Polyvertex") != 0 || !attr(topo, "NumberOfElements") ||
+            !geo || !attr(geo, "GeometryType") || strcmp(attr(geo, "GeometryType"), "XYZ") != 0 ||
+            !kid(geo, "DataItem", 0)) {
             snprintf(err, nerr, "grid %d: missing Time, Polyvertex Topology or XYZ Geometry", g);
             goto done;
         }
@@ -373,7 +392,8 @@ static int check_index(const char *xmf, const char *xdir, double *times, long *c
             const char *an = attr(at, "Name"), *ty = attr(at, "AttributeType"), *c = attr(at, "Center");
             const struct node *d = kid(at, "DataItem", 0);
             if (!an || !ty || !c || strcmp(c, "Node") != 0 || !d) {
-                snprintf(err, nerr, "grid %d: attribute without Name, AttributeType, Center=Node or DataItem", g);
+                snprintf(err, nerr, "grid %d: attribute without Name, AttributeType, Center=Node or DataItem",
+                         g);
                 goto done;
             }
             snprintf(want, sizeof want, strcmp(ty, "Vector") == 0 ? "%ld 3" : "%ld", n);
@@ -408,8 +428,12 @@ struct grains {
 
 static struct xdmf_frame frame_of(struct grains *g, size_t n, double t, int with_frozen)
 {
-    struct xdmf_frame f = {t, (int64_t)(t * 100), n, g->x, g->y, g->z, g->vx, g->vy, g->vz, g->r, g->id,
-                           with_frozen ? g->frozen : NULL};
+    struct xdmf_frame f = {t,     (int64_t)(t * 100),
+                           n,     g->x,
+                           g->y,  g->z,
+                           g->vx, g->vy,
+                           g->vz, g->r,
+                           g->id, with_frozen ? g->frozen : NULL};
     return f;
 }
 
@@ -442,7 +466,8 @@ static void test_index(void)
     long cnt[8];
     int ng = check_index(xmf, dir, times, cnt, 8, err, sizeof err);
     CHECK(ng == 4, "index valid XML and XDMF, every dataset present with the stated shape and type: %s", err);
-    CHECK(ng == 4 && times[0] == 0 && times[3] == 1.5 && cnt[2] == 30 && cnt[3] == N, "times and sizes listed");
+    CHECK(ng == 4 && times[0] == 0 && times[3] == 1.5 && cnt[2] == 30 && cnt[3] == N,
+          "times and sizes listed");
     char *text = slurp(xmf);
     CHECK(has(text, "snap/a&amp;b &lt;1&gt;.h5:/grains/position"), "file names XML-escaped");
     CHECK(has(text, "Name=\"frozen\"") && has(text, "NumberType=\"UChar\" Precision=\"1\""), "frozen listed");
@@ -457,11 +482,13 @@ static void test_index(void)
     fill(&g, 1.5);
     int ok = f && h5io_read(f, "/grains/position", H5IO_F64, 2, d, (void **)&pos) == 0 &&
              h5io_read(f, "/grains/velocity", H5IO_F64, 2, d, (void **)&vel) == 0 &&
-             h5io_read_f64(f, "/grains/radius", N, &rad, NULL) == 0 && h5io_read_i64(f, "/grains/id", N, &id, NULL) == 0 &&
-             h5io_get_f64(f, "/", "time", &t) == 0 && h5io_get_i64(f, "/", "n_grains", &n) == 0 && t == 1.5 && n == N;
+             h5io_read_f64(f, "/grains/radius", N, &rad, NULL) == 0 &&
+             h5io_read_i64(f, "/grains/id", N, &id, NULL) == 0 && h5io_get_f64(f, "/", "time", &t) == 0 &&
+             h5io_get_i64(f, "/", "n_grains", &n) == 0 && t == 1.5 && n == N;
     for (int i = 0; ok && i < N; i++)
-        ok = pos[3 * i] == g.x[i] && pos[3 * i + 1] == g.y[i] && pos[3 * i + 2] == g.z[i] && vel[3 * i] == g.vx[i] &&
-             vel[3 * i + 1] == g.vy[i] && vel[3 * i + 2] == g.vz[i] && rad[i] == g.r[i] && id[i] == g.id[i];
+        ok = pos[3 * i] == g.x[i] && pos[3 * i + 1] == g.y[i] && pos[3 * i + 2] == g.z[i] &&
+             vel[3 * i] == g.vx[i] && vel[3 * i + 1] == g.vy[i] && vel[3 * i + 2] == g.vz[i] &&
+             rad[i] == g.r[i] && id[i] == g.id[i];
     CHECK(ok, "snapshot data equals the frame (positions and velocities interleaved as rows)");
     free(pos), free(vel), free(rad), free(id), free(snap3), free(cause);
     cause = NULL;
@@ -488,14 +515,16 @@ static void test_index(void)
     struct xdmf_frame f4 = frame_of(&g, N, 2.0, 1);
     CHECK(xdmf_snapshot(x, "snap/000004.h5", &f4, &cause) == 0, "snapshot after restart");
     ng = check_index(xmf, dir, times, cnt, 8, err, sizeof err);
-    CHECK(ng == 5 && times[2] == 1.0 && times[4] == 2.0 && cnt[2] == 30, "index after restart lists 5: %s", err);
+    CHECK(ng == 5 && times[2] == 1.0 && times[4] == 2.0 && cnt[2] == 30, "index after restart lists 5: %s",
+          err);
     CHECK(xdmf_add_existing(x, "snap/missing.h5", &cause) == -1 && has(cause, "snap/missing.h5") &&
               has(cause, "No such file"),
           "missing snapshot refused: '%s'", cause);
     free(cause);
     cause = NULL;
     struct xdmf_frame empty = frame_of(&g, 0, 3.0, 0);
-    CHECK(xdmf_snapshot(x, "snap/empty.h5", &empty, &cause) == -1 && has(cause, "no grains"), "empty frame refused");
+    CHECK(xdmf_snapshot(x, "snap/empty.h5", &empty, &cause) == -1 && has(cause, "no grains"),
+          "empty frame refused");
     free(cause);
     cause = NULL;
     CHECK(xdmf_snapshot(x, "nodir/000005.h5", &f4, &cause) == -1 && has(cause, "nodir/000005.h5"),
@@ -513,7 +542,8 @@ static void test_index(void)
     FILE *o = fopen(bad, "w");
     fputs(edit, o);
     fclose(o);
-    CHECK(check_index(bad, dir, times, cnt, 8, err, sizeof err) == -1 && has(err, "/grains/radiux: not found"),
+    CHECK(check_index(bad, dir, times, cnt, 8, err, sizeof err) == -1 &&
+              has(err, "/grains/radiux: not found"),
           "checker finds a dangling dataset: %s", err);
     free(edit);
     edit = xstrdup(text);
@@ -525,8 +555,9 @@ static void test_index(void)
     CHECK(check_index(bad, dir, times, cnt, 8, err, sizeof err) == -1 && has(err, "is not 50"),
           "checker finds a wrong size: %s", err);
     free(edit);
-    const char *broken[] = {"<Xdmf><Domain></Xdmf>", "<Xdmf a=\"1\" a=\"2\"/>", "<Xdmf a=1/>", "<Xdmf>&bogus;</Xdmf>",
-                            "<Xdmf/><Xdmf/>", "<Xdmf a=\"<\"/>", "<!-- open <Xdmf/>"};
+    const char *broken[] = {"<Xdmf><Domain></Xdmf>", "<Xdmf a=\"1\" a=\"2\"/>", "<Xdmf a=1/>",
+                            "<Xdmf>&bogus;</Xdmf>",  "<Xdmf/><Xdmf/>",          "<Xdmf a=\"<\"/>",
+                            "<!-- open <Xdmf/>"};
     for (size_t i = 0; i < sizeof broken / sizeof broken[0]; i++) {
         struct node *doc = xml_parse(broken[i], err, sizeof err);
         CHECK(doc == NULL && err[0], "checker rejects '%s' (%s)", broken[i], err);
@@ -538,17 +569,24 @@ static void test_index(void)
     free(xmf);
 }
 
-int main(void)
+/* test_xdmf [--keep DIR]: with --keep the files are written into DIR (which must exist) and left there, for
+ * tests/solver/test_h5xdmf_paraview.sh to open with ParaView. */
+int main(int argc, char **argv)
 {
-    const char *t = getenv("TMPDIR");
-    snprintf(dir, sizeof dir, "%s/cohesim-xdmf-XXXXXX", t && t[0] ? t : "/tmp");
-    if (!mkdtemp(dir)) {
-        perror("mkdtemp");
-        return 1;
+    int keep = argc == 3 && strcmp(argv[1], "--keep") == 0;
+    if (keep) {
+        snprintf(dir, sizeof dir, "%s", argv[2]);
+    } else {
+        const char *t = getenv("TMPDIR");
+        snprintf(dir, sizeof dir, "%s/cohesim-xdmf-XXXXXX", t && t[0] ? t : "/tmp");
+        if (!mkdtemp(dir)) {
+            perror("mkdtemp");
+            return 1;
+        }
     }
     test_index();
     char *cmd = xasprintf("rm -rf '%s'", dir);
-    if (system(cmd) != 0) printf("could not remove %s\n", dir);
+    if (!keep && system(cmd) != 0) printf("could not remove %s\n", dir);
     free(cmd);
     return test_report();
 }
