@@ -565,17 +565,19 @@ h5io *h5io_open(const char *path, const char *layout, int64_t max_version, int *
     char *lay = NULL;
     hid_t fapl = -1;
     struct stat st;
-    /* The system's reason first: HDF5 would only say "unable to open file". */
+    /* The system's reason first: HDF5 would only say "unable to open file". Then the signature: h5io
+     * files have no user block, so an HDF5 file of ours starts with it (HDF5 format spec, superblock). */
+    static const unsigned char sig[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
+    unsigned char head[8] = {0};
     int fd = open(path, O_RDONLY | O_CLOEXEC);
     if (fd < 0 || fstat(fd, &st) != 0) {
         rc = seterr(f, errno == ENOENT ? H5IO_ENOTFOUND : H5IO_EIO, "%s", strerror(errno));
         if (fd >= 0) close(fd);
         goto fail;
     }
+    ssize_t got = pread(fd, head, sizeof head, 0);
     close(fd);
-    htri_t is = H5Fis_hdf5(path);
-    if (is <= 0) {
-        H5Eclear2(H5E_DEFAULT);
+    if (got != (ssize_t)sizeof head || memcmp(head, sig, sizeof sig) != 0) {
         rc = seterr(f, H5IO_ECORRUPT, "not an HDF5 file (%lld bytes; truncated, or not written by dem)",
                     (long long)st.st_size);
         goto fail;

@@ -56,8 +56,8 @@ enum h5io_type {
 
 enum h5io_rc {
     H5IO_OK = 0,
-    H5IO_EIO = -1,      /* cannot create/open/write/read: system or HDF5 failure (disk full, permission) */
-    H5IO_ECORRUPT = -2, /* not HDF5, truncated, bit-flipped (checksum), incomplete (no complete marker) */
+    H5IO_EIO = -1,       /* cannot create/open/write/read: system or HDF5 failure (disk full, permission) */
+    H5IO_ECORRUPT = -2,  /* not HDF5, truncated, bit-flipped (checksum), incomplete (no complete marker) */
     H5IO_EMISMATCH = -3, /* the object exists with another type, rank, shape, layout or version */
     H5IO_ENOTFOUND = -4, /* no such dataset, group or attribute */
     H5IO_EUSAGE = -5     /* API misuse (writing on a reading handle, rank out of range, ...) */

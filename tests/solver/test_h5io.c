@@ -291,6 +291,34 @@ static void test_mismatch(void)
           "newer version refused: '%s'", cause);
     free(cause);
     cause = NULL;
+    char *text = tpath("text.h5");
+    FILE *tf = fopen(text, "w");
+    fputs("key: value\n", tf);
+    fclose(tf);
+    f = h5io_open(text, NULL, 0, &rc, &cause);
+    CHECK(!f && rc == H5IO_ECORRUPT && has(cause, text) && has(cause, "not an HDF5 file (11 bytes"),
+          "not an HDF5 file: '%s'", cause);
+    free(cause);
+    cause = NULL;
+    free(text);
+
+    /* a variable-length string attribute, as h5py and other tools write them, reads too */
+    hid_t fid = H5Fopen(p, H5F_ACC_RDWR, H5P_DEFAULT);
+    hid_t vt = H5Tcopy(H5T_C_S1), sp = H5Screate(H5S_SCALAR);
+    H5Tset_size(vt, H5T_VARIABLE);
+    const char *note = "written elsewhere";
+    hid_t va = H5Acreate2(fid, "note", vt, sp, H5P_DEFAULT, H5P_DEFAULT);
+    H5Awrite(va, vt, &note);
+    H5Aclose(va), H5Sclose(sp), H5Tclose(vt), H5Fclose(fid);
+    f = h5io_open(p, "test-layout", 0, NULL, &cause);
+    char *got = NULL;
+    CHECK(f && h5io_get_str(f, "/", "note", &got) == 0 && got && strcmp(got, note) == 0,
+          "variable-length string attribute: %s", f ? h5io_errmsg(f) : cause);
+    free(got);
+    h5io_close(f);
+    free(cause);
+    cause = NULL;
+
     char *missing = tpath("absent.h5");
     f = h5io_open(missing, NULL, 0, &rc, &cause);
     CHECK(!f && rc == H5IO_ENOTFOUND && has(cause, missing) && has(cause, "No such file"),
