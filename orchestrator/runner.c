@@ -655,7 +655,7 @@ static void claim_free(struct claim *c)
 }
 
 /* Claims up to `want` pending jobs (inside the transaction). Jobs found finished are ingested on the spot. */
-static int claim_jobs(struct runner *r, int want, int threads_free, struct claim **out, int *nout)
+static int claim_jobs(struct runner *r, int want, int threads_free, int idle, struct claim **out, int *nout)
 {
     struct db *db = r->db;
     double now = now_wall();
@@ -690,7 +690,8 @@ static int claim_jobs(struct runner *r, int want, int threads_free, struct claim
         c->time_limit = sqlite3_column_double(st, 8);
         c->grace = sqlite3_column_double(st, 9);
         c->label = make_label(r, hash, scene, params);
-        if (n > 0 && c->threads > threads_free) { /* does not fit beside the others */
+        if (c->threads > threads_free && !(idle && n == 0)) { /* does not fit beside the others; a job
+                                                                   wider than the machine runs alone */
             claim_free(c);
             break;
         }
@@ -1028,7 +1029,7 @@ static int tick(struct runner *r)
     int ncl = 0;
     if (want > 0) {
         int tf = capacity - threads_used;
-        if (claim_jobs(r, want, tf, &cl, &ncl) != 0) goto fail;
+        if (claim_jobs(r, want, tf, nrun == 0, &cl, &ncl) != 0) goto fail;
         /* when nothing could be claimed, find out when something will be */
         sqlite3_stmt *st = db_stmt(db, "SELECT count(*), min(not_before) FROM jobs WHERE state = 'pending' AND "
                                        "(?1 = 0 OR id IN (SELECT job_id FROM campaign_jobs WHERE campaign_id = ?1))");

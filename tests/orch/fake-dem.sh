@@ -84,20 +84,26 @@ load_table() { # scene
 
 is_number() { [[ $1 =~ ^[-+]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][-+]?[0-9]+)?$ ]]; }
 
-validate() { # name value
+RANGE_CHECKS=""
+validate() { # name value: type checks here, range checks batched into one awk call (check_ranges)
     local n=$1 v=$2
     [ -n "${TYPE[$n]:-}" ] || die 2 "unknown parameter --$n for scene $SCENE"
     case "${TYPE[$n]}" in
         double|int)
             is_number "$v" || die 2 "--$n = '$v': not a number"
             if [ "${TYPE[$n]}" = int ] && ! [[ $v =~ ^[-+]?[0-9]+$ ]]; then die 2 "--$n = $v: must be an integer"; fi
-            if ! awk -v x="$v" -v lo="${MIN[$n]}" -v hi="${MAX[$n]}" \
-                'BEGIN { exit !((lo == "-" || x + 0 >= lo + 0) && (hi == "-" || x + 0 <= hi + 0)) }'; then
-                die 2 "--$n = $v: out of range; allowed [${MIN[$n]}, ${MAX[$n]}]"
-            fi ;;
+            RANGE_CHECKS+="$n $v ${MIN[$n]} ${MAX[$n]}"$'\n' ;;
         choice)
             [[ ",${CHOICES[$n]}," == *",$v,"* ]] || die 2 "--$n = $v: unknown value; allowed ${CHOICES[$n]}" ;;
     esac
+}
+
+check_ranges() {
+    [ -n "$RANGE_CHECKS" ] || return 0
+    local bad
+    bad=$(printf '%s' "$RANGE_CHECKS" | awk '($3 != "-" && $2 + 0 < $3 + 0) || ($4 != "-" && $2 + 0 > $4 + 0) {
+        printf "--%s = %s: out of range; allowed [%s, %s]\n", $1, $2, $3, $4; exit }')
+    [ -z "$bad" ] || die 2 "$bad"
 }
 
 parse_args() { # --key value | --key=value ...
@@ -112,11 +118,13 @@ parse_args() { # --key value | --key=value ...
         validate "$k" "$v"
         P[$k]=$v
     done
+    check_ranges
 }
 
-now_ns() { date +%s%N; }
+# nanoseconds since the epoch without forking (bash 5 EPOCHREALTIME has microseconds)
+now_ns() { NOW_NS="${EPOCHREALTIME/./}000"; }
 
-trace_end() { [ -n "${FAKE_DEM_TRACE:-}" ] && echo "end $(now_ns) $$" >>"$FAKE_DEM_TRACE"; }
+trace_end() { [ -n "${FAKE_DEM_TRACE:-}" ] && now_ns && echo "end $NOW_NS $$" >>"$FAKE_DEM_TRACE"; }
 
 write_checkpoint() { # step
     printf 'fake checkpoint\nstep %d\n' "$1" >"$OUT/checkpoint.h5.tmp" && mv -f "$OUT/checkpoint.h5.tmp" "$OUT/checkpoint.h5"
@@ -140,10 +148,11 @@ on_stop() {
     exit 75
 }
 
-results() { # the summary: a pure function of the parameters
+results() { # start end (EPOCHREALTIME): the summary, a pure function of the parameters (but wall_s)
     awk -v scene="$SCENE" -v model="${P[model]}" -v Nc="${P[Nc]}" -v kn="${P[kn]}" -v Q="${P[Q]}" \
         -v theta="${P[theta]:-0}" -v H="${P[H]:-1}" -v Lx="${P[Lx]:-1}" -v Ly="${P[Ly]:-1}" -v seed="${P[seed]}" \
-        -v steps="${P[fake-steps]}" -v tmax="${P[t-max]}" -v v="${P[v]:-0}" -v wall="$1" -v ver="$VERSION" 'BEGIN {
+        -v steps="${P[fake-steps]}" -v tmax="${P[t-max]}" -v v="${P[v]:-0}" -v t0="$1" -v t1="$2" -v ver="$VERSION" 'BEGIN {
+        wall = t1 - t0
         n = int(Lx * Ly * H * 0.6 + 0.5); if (scene == "collision") n = 2
         printf "scene: %s\nmodel: %s\nn_grains: %d\nsteps: %d\nsim_time: %.10g\n", scene, model, n, steps, tmax
         printf "wall_s: %.6f\nparticle_steps_per_s: %.6g\ndem_version: \"%s\"\n", wall, n * steps / (wall + 1e-3), ver
@@ -161,10 +170,10 @@ results() { # the summary: a pure function of the parameters
 }
 
 run_loop() { # from step $STEP to fake-steps
-    local steps=${P[fake-steps]} mode=${P[fake-mode]} t0 half per
-    t0=$(now_ns)
+    [ -n "${FAKE_DEM_TRACE:-}" ] && now_ns && echo "start $NOW_NS $$" >>"$FAKE_DEM_TRACE"
+    local steps=${P[fake-steps]} mode=${P[fake-mode]} t0=$EPOCHREALTIME half per=0
     half=$((steps / 2))
-    per=$(awk -v s="${P[fake-sleep]}" -v n="$steps" 'BEGIN { printf "%.6f", s / n }')
+    [ "${P[fake-sleep]}" = 0 ] || per=$(awk -v s="${P[fake-sleep]}" -v n="$steps" 'BEGIN { printf "%.6f", s / n }')
     trap on_stop TERM INT
     [ "$mode" = badinput ] && die 2 "--fake-mode = badinput: rejected on purpose (allowed: anything else)"
     while [ "$STEP" -lt "$steps" ]; do
@@ -178,15 +187,18 @@ run_loop() { # from step $STEP to fake-steps
                 hang-once) if marker hung; then hang_forever; fi ;;
             esac
         fi
-        sleep "$per" &
-        wait $! 2>/dev/null
+        if [ "$per" != 0 ]; then
+            sleep "$per" &
+            wait $! 2>/dev/null
+        fi
         STEP=$((STEP + 1))
         write_checkpoint "$STEP"
         echo "step $STEP of $steps" >>"$OUT/log"
     done
     [ "$mode" = nosummary ] && { trace_end; exit 0; }
-    echo "completed $(now_ns)" >>"$OUT/fake-completions"
-    results "$(awk -v a="$t0" -v b="$(now_ns)" 'BEGIN { printf "%.6f", (b - a) / 1e9 }')" >"$OUT/summary.yaml.tmp" && mv -f "$OUT/summary.yaml.tmp" "$OUT/summary.yaml"
+    now_ns
+    echo "completed $NOW_NS" >>"$OUT/fake-completions"
+    results "$t0" "$EPOCHREALTIME" >"$OUT/summary.yaml.tmp" && mv -f "$OUT/summary.yaml.tmp" "$OUT/summary.yaml"
     trace_end
     exit 0
 }
@@ -196,8 +208,6 @@ case "$1" in
     --version) echo "dem $VERSION (git fake; bash; -)"; exit 0 ;;
     --help|-h) echo "usage: dem SCENE --out RUN_DIR [--key value ...]  (fake solver for tests)"; exit 0 ;;
 esac
-[ -n "${FAKE_DEM_TRACE:-}" ] && echo "start $(now_ns) $$" >>"$FAKE_DEM_TRACE"
-
 if [ "$1" = resume ]; then
     [ $# -ge 2 ] || die 2 "usage: dem resume RUN_DIR [--t-max T]"
     OUT=$2; shift 2

@@ -1,0 +1,47 @@
+# tests/orch/orchlib.sh: helpers for the orchestrator's shell tests (source after tests/lib.sh).
+# Every test works in its own scratch directory under /tmp and uses the fake solver, never build/dem.
+SWEEP="$BUILD/sweep"
+FAKE="$COHESIM_ROOT/tests/orch/fake-dem.sh"
+export COHESIM_DEM="$FAKE"
+export SWEEP_BUSY_TIMEOUT_MS=${SWEEP_BUSY_TIMEOUT_MS:-5000}
+SCRATCH=$(mktemp -d "/tmp/sweep-test-$(basename "$0" .sh)-XXXXXX")
+cleanup_scratch() {
+    # stop what this test left running (the process groups its shims recorded), then remove the scratch dir
+    local f g
+    for f in "$SCRATCH"/*.runs/*/.sweep/attempt-*.start; do
+        [ -f "$f" ] || continue
+        g=$(sed -n 's/^pgid //p' "$f")
+        [ -n "$g" ] && [ "$g" -gt 1 ] && kill -KILL -- "-$g" 2>/dev/null
+    done
+    rm -rf "$SCRATCH"
+}
+trap cleanup_scratch EXIT
+cd "$SCRATCH" || exit 1
+
+q() { "$SWEEP" query --db "${DB:-campaign.db}" "$1"; }   # q "SQL": rows, '|' separated
+qok() { q "$1" >/dev/null; }                               # the query runs
+has() { local out; out=$("${@:2}"); [[ $out == *"$1"* ]] || { echo "  (got: $out)"; return 1; }; } # has TEXT CMD...
+
+# reference_run RUN_DIR OUT: run the fake solver uninterrupted on the parameters recorded in RUN_DIR/params
+reference_run() {
+    local args=() k v scene
+    scene=$(sed -n 's/^scene: //p' "$1/params")
+    while IFS= read -r line; do
+        k=${line%%: *}; v=${line#*: }
+        case "$k" in scene|fake-mode) ;; *) args+=("--$k" "$v") ;; esac
+    done <"$1/params"
+    "$FAKE" "$scene" --out "$2" "${args[@]}" >/dev/null 2>&1
+}
+
+# count_overlap TRACE: the largest number of fake dem processes alive at once, from start/end lines
+count_overlap() {
+    awk '{ print $2, ($1 == "start") ? 1 : -1 }' "$1" | sort -n -k1,1 -k2,2 |
+        awk '{ n += $2; if (n > m) m = n } END { print m + 0 }'
+}
+
+# wait_for CMD...: poll up to 20 s for a command to succeed
+wait_for() {
+    local i
+    for i in $(seq 1 200); do "$@" && return 0; sleep 0.1; done
+    return 1
+}
