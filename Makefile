@@ -11,7 +11,7 @@
 
 CC      ?= cc
 OPT     ?= -O3 -march=native
-CSTD    := -std=c11 -D_GNU_SOURCE -fopenmp
+CSTD    := -std=c11 -D_GNU_SOURCE -fopenmp -fno-math-errno
 WARN    := -Wall -Wextra -Wshadow -Wpointer-arith -Wstrict-prototypes -Wmissing-prototypes -Wvla
 ifeq ($(WERROR),1)
 WARN    += -Werror

@@ -57,6 +57,6 @@ double contact_dt_stable(const struct contact_params *cp, double meff_min, doubl
     if (cp->model == MODEL_HERTZ_DMT) k = 1.5 * cp->kn * sqrt(delta_max); /* tangent stiffness */
     double w = sqrt(k / meff_min);
     double damp = cp->gamma_n * (cp->model == MODEL_HERTZ_DMT ? sqrt(delta_max) : 1.0);
-    double z = damp / (2.0 * w);
-    return (2.0 / w) * (sqrt(1.0 + z * z) - z);
+    double z = damp / w;
+    return CONTACT_DT_SAFETY * (2.0 / w) * (sqrt(1.0 + z * z) - z);
 }

@@ -63,9 +63,14 @@ double contact_delta_eq(const struct contact_params *cp);
 /* Binary collision time t_c of a pair of effective mass m_eff (cohesionless, undamped-spring estimate for
  * Hooke: pi/sqrt(k_n/m_eff - gamma_n^2/4); Hertz: 3.2145 (m_eff/k_n)^2/5 v^-1/5 at v = (g d)^1/2). */
 double contact_time(const struct contact_params *cp, double meff);
-/* Largest stable time step of the explicit scheme for the stiffest pair (m_eff,min): the central-difference
- * bound dt <= (2/w)(sqrt(1+z^2) - z) with w = sqrt(k/m_eff), z = gamma_n/(2w) (Belytschko et al.,
- * Nonlinear Finite Elements, 2000, sec. 6.3). For Hertz k is the stiffness at overlap_limit. */
+/* Largest time step accepted for the stiffest pair (m_eff,min). For the pair oscillator
+ * d'' = -w^2 d - g d' (w^2 = k/m_eff, g = gamma_n) integrated by velocity Verlet with the predicted-velocity
+ * dashpot (sim.h), the amplification matrix reaches the eigenvalue -1 at w^2 dt^2/4 + g dt = 1, i.e.
+ * dt_max = (2/w)(sqrt(1+z^2) - z) with z = g/w (derived and measured by tests/solver/test_stability.c).
+ * A grain with several contacts is stiffer than one pair (a 1D chain already has w_max = sqrt 2 w), so the
+ * value returned is CONTACT_DT_SAFETY times that bound. For Hertz, k is the tangent stiffness at
+ * delta_max (the overlap limit). */
+#define CONTACT_DT_SAFETY 0.7
 double contact_dt_stable(const struct contact_params *cp, double meff_min, double delta_max);
 
 #endif

@@ -30,8 +30,6 @@ static void record_pair(struct sim *s, int i, int j, double fx, double fy, doubl
     s->rec_dz[k] = dz;
 }
 
-#define PASS_ROW 64 /* entries examined per pass-1 block of a row */
-
 /* Output of one thread's share of the pair loop: where its forces and torques go, its diagnostics. */
 struct force_out {
     double *fx, *fy, *fz, *tx, *ty, *tz;
@@ -39,126 +37,158 @@ struct force_out {
     int64_t ncontacts;
 };
 
-/* The pairs of mobile grains i0 <= i < i1 (their half lists). Forces on both grains of a pair go to out. */
-static inline __attribute__((always_inline)) void pair_loop(struct sim *restrict s, int i0, int i1,
-                                                            struct force_out *o, const int model,
-                                                            const int cohesive)
+/* The pair loop works in three passes over batches of contacts:
+ *   1. search (branch-free): for each list entry, is the pair in contact? Entries in contact go to the
+ *      batch; the spring of the others is reset to zero (a contact that opened loses its history);
+ *   2. contact law on the whole batch, vectorised across contacts (SIMD gathers; every branch of the law
+ *      is a select). Writes the force on i, the cross product n x F_t, and the new spring into the batch;
+ *   3. accumulation (scalar): forces and torques added to both grains and the springs stored, in batch
+ *      order (GCC does not vectorise scatters, so every scattered store is here).
+ * The batch order is the list order, so the result does not depend on the batch size. */
+#define BATCH 256
+
+struct batch {
+    int32_t i[BATCH], j[BATCH];
+    int32_t k[BATCH]; /* list entry (the list holds < 2^31 entries) */
+    double Fx[BATCH], Fy[BATCH], Fz[BATCH], cx[BATCH], cy[BATCH], cz[BATCH];
+    double sx[BATCH], sy[BATCH], sz[BATCH]; /* the new springs (stored in pass 3: no SIMD scatter) */
+};
+
+static inline __attribute__((always_inline)) double batch_law(struct sim *restrict s, struct batch *restrict b,
+                                                              int nb, const int model, const int cohesive)
 {
     const double *restrict x = s->x, *restrict y = s->y, *restrict z = s->z;
     const double *restrict vx = s->vx, *restrict vy = s->vy, *restrict vz = s->vz;
     const double *restrict wx = s->wx, *restrict wy = s->wy, *restrict wz = s->wz;
     const double *restrict r = s->r, *restrict invm = s->invm;
+    const uint32_t *restrict entry = s->nb.entry;
+    const struct contact_hist *restrict hist = s->nb.hist;
+    const double *ox = s->nb.ox, *oy = s->nb.oy;
+    const double kn = s->cp.kn, ktr = s->cp.kt_ratio, gam = s->cp.gamma_n, mu = s->cp.mu, Nc = s->cp.Nc;
+    const double sknc2 = 2.0 * s->cp.sqrt_knNc, dt = s->dt;
+    double max_ov = 0;
+#pragma omp simd reduction(max : max_ov)
+    for (int q = 0; q < nb; q++) {
+        const int i = b->i[q], j = b->j[q];
+        const int k = b->k[q];
+        const int img = (int)(entry[k] >> NEIGH_IMG_SHIFT);
+        const double ri = r[i], rj = r[j];
+        const double dx = x[i] - x[j] - ox[img], dy = y[i] - y[j] - oy[img], dz = z[i] - z[j];
+        const double r2 = dx * dx + dy * dy + dz * dz;
+        /* one division serves 1/r and m_eff = 1/(1/m_i + 1/m_j) */
+        const double rr = sqrt(r2), sm = invm[i] + invm[j], q1 = 1.0 / (rr * sm);
+        const double inv_r = q1 * sm, meff = q1 * rr, delta = ri + rj - rr;
+        const double nx = dx * inv_r, ny = dy * inv_r, nz = dz * inv_r;
+        const double ov = delta / (2.0 * (ri < rj ? ri : rj));
+        max_ov = ov > max_ov ? ov : max_ov;
+        const double vrx = vx[i] - vx[j], vry = vy[i] - vy[j], vrz = vz[i] - vz[j];
+        const double vn = vrx * nx + vry * ny + vrz * nz;
+
+        /* normal force (repulsive positive) and the stiffness of the tangential spring */
+        double Nel, Nvis, Nad = 0, kt;
+        if (model == MODEL_HERTZ_DMT) {
+            const double sd = sqrt(delta);
+            Nel = kn * delta * sd;
+            Nvis = -gam * meff * sd * vn;
+            if (cohesive) Nad = Nc;
+            kt = ktr * kn * sd;
+        } else {
+            Nel = kn * delta;
+            Nvis = -gam * meff * vn;
+            if (cohesive) {
+                if (model == MODEL_HOOKE_JKR) Nad = sknc2 * sqrt(delta);
+                else Nad = vn > 0 ? Nc : 0.0; /* hysteretic: attraction only while detaching */
+            }
+            kt = ktr * kn;
+        }
+        const double Nn = Nel + Nvis - Nad;
+
+        /* tangential: relative velocity of the contact points, minus its normal part */
+        const double wsx = ri * wx[i] + rj * wx[j], wsy = ri * wy[i] + rj * wy[j], wsz = ri * wz[i] + rj * wz[j];
+        const double vtx = vrx - vn * nx - (wsy * nz - wsz * ny);
+        const double vty = vry - vn * ny - (wsz * nx - wsx * nz);
+        const double vtz = vrz - vn * nz - (wsx * ny - wsy * nx);
+        double sx = hist[k].sx, sy = hist[k].sy, sz = hist[k].sz;
+        /* 1. rotate the spring into the current tangent plane, keeping its length */
+        const double s2 = sx * sx + sy * sy + sz * sz, sn = sx * nx + sy * ny + sz * nz;
+        sx -= sn * nx, sy -= sn * ny, sz -= sn * nz;
+        const double p2 = sx * sx + sy * sy + sz * sz;
+        const double rot = p2 > 0 ? sqrt(s2 / (p2 > 0 ? p2 : 1.0)) : 1.0;
+        sx *= rot, sy *= rot, sz *= rot;
+        sx += vtx * dt, sy += vty * dt, sz += vtz * dt; /* 2. accumulate the slip */
+        double ftx = -kt * sx, fty = -kt * sy, ftz = -kt * sz;
+        /* 3. Coulomb slider: scale F_t (and with it the spring, s = -F_t/k_t) onto the bound */
+        const double ft2 = ftx * ftx + fty * fty + ftz * ftz, fmax = mu * fabs(Nel + Nvis);
+        const double slide = ft2 > fmax * fmax ? fmax / sqrt(ft2 > 0 ? ft2 : 1.0) : 1.0;
+        ftx *= slide, fty *= slide, ftz *= slide;
+        sx *= slide, sy *= slide, sz *= slide;
+        b->sx[q] = sx, b->sy[q] = sy, b->sz[q] = sz;
+        /* 4. force on i and n x F_t (torques: -R n x F_t on both grains) */
+        b->Fx[q] = Nn * nx + ftx, b->Fy[q] = Nn * ny + fty, b->Fz[q] = Nn * nz + ftz;
+        b->cx[q] = ny * ftz - nz * fty, b->cy[q] = nz * ftx - nx * ftz, b->cz[q] = nx * fty - ny * ftx;
+    }
+    return max_ov;
+}
+
+static inline __attribute__((always_inline)) void batch_flush(struct sim *restrict s, struct batch *restrict b,
+                                                              int nb, struct force_out *o, const int model,
+                                                              const int cohesive)
+{
+    double ov = batch_law(s, b, nb, model, cohesive);
+    if (ov > o->max_overlap) o->max_overlap = ov;
     double *restrict fx = o->fx, *restrict fy = o->fy, *restrict fz = o->fz;
     double *restrict tx = o->tx, *restrict ty = o->ty, *restrict tz = o->tz;
+    const double *restrict r = s->r;
+    struct contact_hist *restrict hist = s->nb.hist;
+    for (int q = 0; q < nb; q++) {
+        const int i = b->i[q], j = b->j[q];
+        hist[b->k[q]] = (struct contact_hist){b->sx[q], b->sy[q], b->sz[q]};
+        fx[i] += b->Fx[q], fy[i] += b->Fy[q], fz[i] += b->Fz[q];
+        fx[j] -= b->Fx[q], fy[j] -= b->Fy[q], fz[j] -= b->Fz[q];
+        tx[i] -= r[i] * b->cx[q], ty[i] -= r[i] * b->cy[q], tz[i] -= r[i] * b->cz[q];
+        tx[j] -= r[j] * b->cx[q], ty[j] -= r[j] * b->cy[q], tz[j] -= r[j] * b->cz[q];
+    }
+    if (s->record) {
+        const double *z = s->z;
+        for (int q = 0; q < nb; q++)
+            record_pair(s, b->i[q], b->j[q], b->Fx[q], b->Fy[q], b->Fz[q], z[b->i[q]] - z[b->j[q]]);
+    }
+    o->ncontacts += nb;
+}
+
+/* The pairs of mobile grains i0 <= i < i1 (their half lists). Forces on both grains of a pair go to out. */
+static inline __attribute__((always_inline)) void pair_loop(struct sim *restrict s, int i0, int i1,
+                                                            struct force_out *o, const int model,
+                                                            const int cohesive)
+{
+    const double *restrict x = s->x, *restrict y = s->y, *restrict z = s->z, *restrict r = s->r;
     const uint32_t *restrict entry = s->nb.entry;
     struct contact_hist *restrict hist = s->nb.hist;
     const int64_t *restrict start = s->nb.start;
     const double *ox = s->nb.ox, *oy = s->nb.oy;
-    const double kn = s->cp.kn, ktr = s->cp.kt_ratio, gam = s->cp.gamma_n, mu = s->cp.mu, Nc = s->cp.Nc;
-    const double sknc2 = 2.0 * s->cp.sqrt_knNc, dt = s->dt;
-    const int record = s->record;
-    double max_ov = 0;
-    int64_t ncont = 0;
-
+    struct batch b;
+    int nb = 0;
+    o->max_overlap = 0;
+    o->ncontacts = 0;
     for (int i = i0; i < i1; i++) {
-        const double xi = x[i], yi = y[i], zi = z[i], ri = r[i], invmi = invm[i];
-        const double vxi = vx[i], vyi = vy[i], vzi = vz[i], wxi = wx[i], wyi = wy[i], wzi = wz[i];
-        double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0;
-        /* Pass 1 (branch-free): find the entries in contact; reset the spring of the others (a contact
-         * that opened loses its history). Pass 2 runs the contact law on the compact list only, so the
-         * unpredictable "in contact?" test costs no branch misses. */
-        int64_t touch[PASS_ROW];
-        for (int64_t k0 = start[i]; k0 < start[i + 1]; k0 += PASS_ROW) {
-        const int64_t k1 = k0 + PASS_ROW < start[i + 1] ? k0 + PASS_ROW : start[i + 1];
-        int nt = 0;
-        for (int64_t k = k0; k < k1; k++) {
+        const double xi = x[i], yi = y[i], zi = z[i], ri = r[i];
+        for (int64_t k = start[i]; k < start[i + 1]; k++) {
             const uint32_t e = entry[k];
             const int j = (int)(e & NEIGH_J_MASK), img = (int)(e >> NEIGH_IMG_SHIFT);
             const double dx = xi - x[j] - ox[img], dy = yi - y[j] - oy[img], dz = zi - z[j];
-            const double rsum = ri + r[j], r2 = dx * dx + dy * dy + dz * dz;
-            const int in = r2 < rsum * rsum;
+            const double rsum = ri + r[j];
+            const int in = dx * dx + dy * dy + dz * dz < rsum * rsum;
             const double keep = in ? 1.0 : 0.0;
             hist[k].sx *= keep, hist[k].sy *= keep, hist[k].sz *= keep;
-            touch[nt] = k;
-            nt += in;
-        }
-        ncont += nt;
-        for (int q = 0; q < nt; q++) {
-            const int64_t k = touch[q];
-            const uint32_t e = entry[k];
-            const int j = (int)(e & NEIGH_J_MASK), img = (int)(e >> NEIGH_IMG_SHIFT);
-            const double dx = xi - x[j] - ox[img], dy = yi - y[j] - oy[img], dz = zi - z[j];
-            const double rsum = ri + r[j], r2 = dx * dx + dy * dy + dz * dz;
-            struct contact_hist *h = &hist[k];
-            /* one division serves 1/r and m_eff = 1/(1/m_i + 1/m_j) */
-            const double rr = sqrt(r2), sm = invmi + invm[j], q1 = 1.0 / (rr * sm);
-            const double inv_r = q1 * sm, meff = q1 * rr, delta = rsum - rr;
-            const double nx = dx * inv_r, ny = dy * inv_r, nz = dz * inv_r;
-            const double rmin = ri < r[j] ? ri : r[j], ov = delta / (2.0 * rmin);
-            max_ov = ov > max_ov ? ov : max_ov;
-            const double vrx = vxi - vx[j], vry = vyi - vy[j], vrz = vzi - vz[j];
-            const double vn = vrx * nx + vry * ny + vrz * nz;
-
-            /* normal force (repulsive positive) and the stiffness of the tangential spring */
-            double Nel, Nvis, Nad = 0, kt;
-            if (model == MODEL_HERTZ_DMT) {
-                const double sd = sqrt(delta);
-                Nel = kn * delta * sd;
-                Nvis = -gam * meff * sd * vn;
-                if (cohesive) Nad = Nc;
-                kt = ktr * kn * sd;
-            } else {
-                Nel = kn * delta;
-                Nvis = -gam * meff * vn;
-                if (cohesive) {
-                    if (model == MODEL_HOOKE_JKR) Nad = sknc2 * sqrt(delta);
-                    else Nad = vn > 0 ? Nc : 0.0; /* hysteretic: attraction only while detaching */
-                }
-                kt = ktr * kn;
+            b.i[nb] = i, b.j[nb] = j, b.k[nb] = (int32_t)k;
+            nb += in;
+            if (nb == BATCH) {
+                batch_flush(s, &b, nb, o, model, cohesive);
+                nb = 0;
             }
-            const double Nn = Nel + Nvis - Nad;
-
-            /* tangential: relative velocity of the contact points, minus its normal part */
-            const double wsx = ri * wxi + r[j] * wx[j], wsy = ri * wyi + r[j] * wy[j], wsz = ri * wzi + r[j] * wz[j];
-            const double vtx = vrx - vn * nx - (wsy * nz - wsz * ny);
-            const double vty = vry - vn * ny - (wsz * nx - wsx * nz);
-            const double vtz = vrz - vn * nz - (wsx * ny - wsy * nx);
-            double sx = h->sx, sy = h->sy, sz = h->sz;
-            const double s2 = sx * sx + sy * sy + sz * sz;
-            if (s2 > 0) { /* 1. rotate the spring into the current tangent plane, keeping its length */
-                const double sn = sx * nx + sy * ny + sz * nz;
-                sx -= sn * nx, sy -= sn * ny, sz -= sn * nz;
-                const double p2 = sx * sx + sy * sy + sz * sz;
-                if (p2 > 0) {
-                    const double scale = sqrt(s2 / p2);
-                    sx *= scale, sy *= scale, sz *= scale;
-                }
-            }
-            sx += vtx * dt, sy += vty * dt, sz += vtz * dt; /* 2. accumulate the slip */
-            double ftx = -kt * sx, fty = -kt * sy, ftz = -kt * sz;
-            const double ft2 = ftx * ftx + fty * fty + ftz * ftz, fmax = mu * fabs(Nel + Nvis);
-            if (ft2 > fmax * fmax) { /* 3. Coulomb slider */
-                const double scale = fmax / sqrt(ft2);
-                ftx *= scale, fty *= scale, ftz *= scale;
-                if (kt > 0) sx = -ftx / kt, sy = -fty / kt, sz = -ftz / kt;
-            }
-            h->sx = sx, h->sy = sy, h->sz = sz;
-
-            /* 4. forces and torques */
-            const double Fx = Nn * nx + ftx, Fy = Nn * ny + fty, Fz = Nn * nz + ftz;
-            fxi += Fx, fyi += Fy, fzi += Fz;
-            fx[j] -= Fx, fy[j] -= Fy, fz[j] -= Fz;
-            const double cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;
-            txi -= ri * cx, tyi -= ri * cy, tzi -= ri * cz;
-            tx[j] -= r[j] * cx, ty[j] -= r[j] * cy, tz[j] -= r[j] * cz;
-            if (record) record_pair(s, i, j, Fx, Fy, Fz, dz);
         }
-        }
-        fx[i] += fxi, fy[i] += fyi, fz[i] += fzi;
-        tx[i] += txi, ty[i] += tyi, tz[i] += tzi;
     }
-    o->max_overlap = max_ov;
-    o->ncontacts = ncont;
+    if (nb) batch_flush(s, &b, nb, o, model, cohesive);
 }
 
 /* The optional external force (tests, scenes) is part of F so that a_old and a_new both contain it. */

@@ -58,6 +58,7 @@ int scene_collision(const struct params *p, struct collision_out *out, char **ca
     s->vx[0] = V * m2 / (m1 + m2);
     s->vx[1] = -V * m1 / (m1 + m2);
     sim_rebuild(s);
+    s->ke_check = s->ke_last = sim_kinetic_energy(s); /* the blow-up check compares with the real start */
 
     struct pair_state prev = pair_state(s), cur;
     double t_start = -1, t_end = -1, vt0 = 0;

@@ -216,7 +216,11 @@ int sim_prepare(struct sim *s, char **cause)
     }
     neigh_init(&s->nb, s->nm, s->cap, s->p.skin);
     if (build(s, cause)) return EXIT_BADINPUT;
+    /* the initial forces, without slip: a spring may only grow during a step (dt = 0 here) */
+    const double dt = s->dt;
+    s->dt = 0;
     force_compute(s);
+    s->dt = dt;
     if (s->max_overlap > s->p.overlap_limit) {
         s->error = xasprintf("numerical trouble at step %lld (t = %g): initial overlap %.3g of a grain "
                              "diameter exceeds --overlap-limit = %g",
