@@ -22,9 +22,10 @@
 #   nosummary    exit 0 without writing summary.yaml
 # Exit status: 0, 2, 3, 75 as in the contract; SIGTERM/SIGINT -> checkpoint, exit 75.
 # Test instrumentation through the environment (not parameters, so it never changes a job's identity):
-#   FAKE_DEM_TRACE=FILE   append "start NS PID" / "end NS PID" lines (concurrency measurements)
-# Files it leaves in the run directory besides the contract's: fake-runs (one line per invocation),
-# fake-completions (one line each time a run reaches its last step).
+#   FAKE_DEM_TRACE=FILE   append "start NS PID RUN_DIR" / "end NS PID RUN_DIR" lines (concurrency measurements)
+# Files it leaves in the run directory besides the contract's: fake-runs (one line per invocation, and
+# "rerun after summary" if started where a finished run already is), fake-completions (one line each time
+# a run reaches its last step, just before summary.yaml is written).
 set -u
 
 VERSION="0.0.0-fake"
@@ -124,7 +125,7 @@ parse_args() { # --key value | --key=value ...
 # nanoseconds since the epoch without forking (bash 5 EPOCHREALTIME has microseconds)
 now_ns() { NOW_NS="${EPOCHREALTIME/./}000"; }
 
-trace_end() { [ -n "${FAKE_DEM_TRACE:-}" ] && now_ns && echo "end $NOW_NS $$" >>"$FAKE_DEM_TRACE"; }
+trace_end() { [ -n "${FAKE_DEM_TRACE:-}" ] && now_ns && echo "end $NOW_NS $$ $OUT" >>"$FAKE_DEM_TRACE"; }
 
 write_checkpoint() { # step
     printf 'fake checkpoint\nstep %d\n' "$1" >"$OUT/checkpoint.h5.tmp" && mv -f "$OUT/checkpoint.h5.tmp" "$OUT/checkpoint.h5"
@@ -170,7 +171,7 @@ results() { # start end (EPOCHREALTIME): the summary, a pure function of the par
 }
 
 run_loop() { # from step $STEP to fake-steps
-    [ -n "${FAKE_DEM_TRACE:-}" ] && now_ns && echo "start $NOW_NS $$" >>"$FAKE_DEM_TRACE"
+    [ -n "${FAKE_DEM_TRACE:-}" ] && now_ns && echo "start $NOW_NS $$ $OUT" >>"$FAKE_DEM_TRACE"
     local steps=${P[fake-steps]} mode=${P[fake-mode]} t0=$EPOCHREALTIME half per=0
     half=$((steps / 2))
     [ "${P[fake-sleep]}" = 0 ] || per=$(awk -v s="${P[fake-sleep]}" -v n="$steps" 'BEGIN { printf "%.6f", s / n }')
@@ -222,6 +223,7 @@ if [ "$1" = resume ]; then
     parse_args "$@"
     STEP=$(sed -n 's/^step //p' "$OUT/checkpoint.h5" 2>/dev/null)
     STEP=${STEP:-0}
+    [ -e "$OUT/summary.yaml" ] && echo "rerun after summary" >>"$OUT/fake-runs"
     echo "resume step $STEP" >>"$OUT/fake-runs"
     run_loop
 fi
@@ -238,6 +240,7 @@ parse_args "$@"
 [ "$CHECK" = 1 ] && exit 0
 [ -n "$OUT" ] || die 2 "--out RUN_DIR is required"
 mkdir -p "$OUT" || die 2 "--out $OUT: cannot create the run directory"
+[ -e "$OUT/summary.yaml" ] && echo "rerun after summary" >>"$OUT/fake-runs"
 { echo "scene: $SCENE"; for k in "${!P[@]}"; do echo "$k: ${P[$k]}"; done | sort; } >"$OUT/params"
 echo "fresh threads=${P[threads]} omp=${OMP_NUM_THREADS:-unset}" >>"$OUT/fake-runs"
 STEP=0
