@@ -87,19 +87,8 @@ void sim_set_theta(struct sim *s, double theta_deg)
     s->g[2] = -cos(t);
 }
 
-double sim_tc_min(const struct sim *s)
-{
-    /* lightest pair: the two lightest mobile grains (m_eff = m1 m2/(m1+m2)), or a lightest grain on the
-     * frozen base (m_eff = m1), whichever is lighter */
-    double m1 = INFINITY, m2 = INFINITY;
-    for (int i = 0; i < s->nm; i++) {
-        if (s->m[i] < m1) m2 = m1, m1 = s->m[i];
-        else if (s->m[i] < m2) m2 = s->m[i];
-    }
-    double meff = isfinite(m2) ? m1 * m2 / (m1 + m2) : m1;
-    return contact_time(&s->cp, meff);
-}
-
+/* Effective mass of the lightest pair: the two lightest mobile grains (m1 m2/(m1+m2)), or the lightest
+ * alone when it is the only mobile grain (against a frozen grain m_eff = m1, heavier than any mobile pair). */
 static double meff_min(const struct sim *s)
 {
     double m1 = INFINITY, m2 = INFINITY;
@@ -109,6 +98,8 @@ static double meff_min(const struct sim *s)
     }
     return isfinite(m2) ? m1 * m2 / (m1 + m2) : m1;
 }
+
+double sim_tc_min(const struct sim *s) { return contact_time(&s->cp, meff_min(s)); }
 
 static void wrap_positions(struct sim *s)
 {
