@@ -156,39 +156,59 @@ static inline __attribute__((always_inline)) void batch_flush(struct sim *restri
     o->ncontacts += nb;
 }
 
+/* Pass 1 for rows i0 <= i < i1, resumable: fills the batch with the entries in contact, starting at row
+ * *i and entry *k, until the batch is full or the rows are done; resets the spring of the entries not in
+ * contact. Model-independent and kept out of line so its loop has the registers to itself. Positions and
+ * radii come from the packed array xr (x, y, z, R per grain). */
+static __attribute__((noinline)) int collect(struct sim *restrict s, int i1, int *ip, int64_t *kp,
+                                             struct batch *restrict b)
+{
+    const double *restrict xr = s->xr;
+    const uint32_t *restrict entry = s->nb.entry;
+    struct contact_hist *restrict hist = s->nb.hist;
+    const int64_t *restrict start = s->nb.start;
+    const double *ox = s->nb.ox, *oy = s->nb.oy;
+    int nb = 0, i = *ip;
+    int64_t k = *kp;
+    for (; i < i1; i++) {
+        const double xi = xr[4 * i], yi = xr[4 * i + 1], zi = xr[4 * i + 2], ri = xr[4 * i + 3];
+        const int64_t kend = start[i + 1];
+        if (k < start[i]) k = start[i];
+        if (nb > 0 && nb + (kend - k) > BATCH) break; /* no room for the whole row: next batch */
+        const int64_t kstop = nb + (kend - k) > BATCH ? k + (BATCH - nb) : kend;
+        for (; k < kstop; k++) {
+            const uint32_t e = entry[k];
+            const int j = (int)(e & NEIGH_J_MASK), img = (int)(e >> NEIGH_IMG_SHIFT);
+            const double *xj = xr + 4 * j;
+            const double dx = xi - xj[0] - ox[img], dy = yi - xj[1] - oy[img], dz = zi - xj[2];
+            const double rsum = ri + xj[3];
+            const int in = dx * dx + dy * dy + dz * dz < rsum * rsum;
+            const double keep = in ? 1.0 : 0.0;
+            hist[k].sx *= keep, hist[k].sy *= keep, hist[k].sz *= keep;
+            b->i[nb] = i, b->j[nb] = j, b->k[nb] = (int32_t)k;
+            nb += in;
+        }
+        if (k < kend) break; /* row cut by a full batch: resume inside it */
+    }
+    *ip = i;
+    *kp = k;
+    return nb;
+}
+
 /* The pairs of mobile grains i0 <= i < i1 (their half lists). Forces on both grains of a pair go to out. */
 static inline __attribute__((always_inline)) void pair_loop(struct sim *restrict s, int i0, int i1,
                                                             struct force_out *o, const int model,
                                                             const int cohesive)
 {
-    const double *restrict x = s->x, *restrict y = s->y, *restrict z = s->z, *restrict r = s->r;
-    const uint32_t *restrict entry = s->nb.entry;
-    struct contact_hist *restrict hist = s->nb.hist;
-    const int64_t *restrict start = s->nb.start;
-    const double *ox = s->nb.ox, *oy = s->nb.oy;
     struct batch b;
-    int nb = 0;
+    int i = i0;
+    int64_t k = 0;
     o->max_overlap = 0;
     o->ncontacts = 0;
-    for (int i = i0; i < i1; i++) {
-        const double xi = x[i], yi = y[i], zi = z[i], ri = r[i];
-        for (int64_t k = start[i]; k < start[i + 1]; k++) {
-            const uint32_t e = entry[k];
-            const int j = (int)(e & NEIGH_J_MASK), img = (int)(e >> NEIGH_IMG_SHIFT);
-            const double dx = xi - x[j] - ox[img], dy = yi - y[j] - oy[img], dz = zi - z[j];
-            const double rsum = ri + r[j];
-            const int in = dx * dx + dy * dy + dz * dz < rsum * rsum;
-            const double keep = in ? 1.0 : 0.0;
-            hist[k].sx *= keep, hist[k].sy *= keep, hist[k].sz *= keep;
-            b.i[nb] = i, b.j[nb] = j, b.k[nb] = (int32_t)k;
-            nb += in;
-            if (nb == BATCH) {
-                batch_flush(s, &b, nb, o, model, cohesive);
-                nb = 0;
-            }
-        }
+    while (i < i1) {
+        int nb = collect(s, i1, &i, &k, &b);
+        if (nb) batch_flush(s, &b, nb, o, model, cohesive);
     }
-    if (nb) batch_flush(s, &b, nb, o, model, cohesive);
 }
 
 /* The optional external force (tests, scenes) is part of F so that a_old and a_new both contain it. */
@@ -243,9 +263,23 @@ static void zero6(double *const a[6], size_t n)
  * own), then the arrays are summed grain by grain in the fixed order 0, 1, ..., T-1. The result is
  * deterministic for a given T and equal to the serial one up to rounding (a grain's contributions are
  * grouped per thread before being added). The pair-force record (tests) is serial only. */
+/* Pack positions and radii (x, y, z, R) per grain for the pair search: one cache line per neighbour. */
+static void pack_positions(struct sim *s)
+{
+    if (s->xr_cap < s->cap) {
+        free(s->xr);
+        s->xr = xmalloc((size_t)s->cap * 4 * sizeof *s->xr);
+        s->xr_cap = s->cap;
+    }
+    double *restrict xr = s->xr;
+    const double *restrict x = s->x, *restrict y = s->y, *restrict z = s->z, *restrict r = s->r;
+    for (int i = 0; i < s->n; i++) xr[4 * i] = x[i], xr[4 * i + 1] = y[i], xr[4 * i + 2] = z[i], xr[4 * i + 3] = r[i];
+}
+
 void force_compute(struct sim *s)
 {
     const size_t n = (size_t)s->n;
+    pack_positions(s);
     int nt = (int)s->p.threads;
     if (nt < 1 || s->record || s->nm < 256) nt = 1;
     s->nrec = 0;

@@ -1,6 +1,7 @@
 /* main.c: the `dem` command line (contract: schema/dem-cli.md). Dispatches to a scene, writes the run
  * directory files, and maps failures to the exit status table of params.h. */
 #include <errno.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -24,6 +25,8 @@ static void usage(FILE *f)
 
 int main(int argc, char **argv)
 {
+    /* a file-size limit (ulimit -f) must surface as a write error with a message, not kill the run */
+    signal(SIGXFSZ, SIG_IGN);
     if (argc < 2) {
         usage(stderr);
         return EXIT_BADINPUT;

@@ -56,6 +56,7 @@ void sim_destroy(struct sim *s)
     free(s->rec_dz);
     for (int t = 0; t < s->tbuf_n; t++) free(s->tbuf[t]);
     free(s->tbuf);
+    free(s->xr);
     free(s->error);
     free(s);
 }

@@ -60,6 +60,8 @@ struct sim {
     double *rec_f;  /* 3 per pair: force on i from j */
     double *rec_dz; /* z_i - z_j */
 
+    double *xr; /* packed x, y, z, R per grain (force.c, refreshed every force evaluation) */
+    int xr_cap;
     /* per-thread force buffers (threads > 1): tbuf[t] holds 6 arrays of cap doubles */
     int tbuf_n, tbuf_cap;
     double **tbuf;
