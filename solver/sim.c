@@ -328,11 +328,50 @@ static void correct(struct sim *s)
     }
 }
 
+/* correct() of this step followed by drift() of the next one, in one pass over memory (the integrator is
+ * memory-bound): per grain exactly the operations of correct, swap, drift, in that order, so the result is
+ * bit-identical to calling them one after the other. The caller swaps the force buffers afterwards. */
+static int correct_drift(struct sim *s)
+{
+    const int nm = s->nm;
+    const double dt = s->dt, hdt = 0.5 * dt, hdt2 = 0.5 * dt * dt, gx = s->g[0], gy = s->g[1], gz = s->g[2];
+    const double half_skin2 = 0.25 * s->nb.skin * s->nb.skin;
+    double *restrict x = s->x, *restrict y = s->y, *restrict z = s->z;
+    double *restrict vx = s->vx, *restrict vy = s->vy, *restrict vz = s->vz;
+    double *restrict wx = s->wx, *restrict wy = s->wy, *restrict wz = s->wz;
+    const double *restrict fx = s->fx, *restrict fy = s->fy, *restrict fz = s->fz;
+    const double *restrict tx = s->tx, *restrict ty = s->ty, *restrict tz = s->tz;
+    const double *restrict ofx = s->ofx, *restrict ofy = s->ofy, *restrict ofz = s->ofz;
+    const double *restrict otx = s->otx, *restrict oty = s->oty, *restrict otz = s->otz;
+    const double *restrict invm = s->invm, *restrict invI = s->invI;
+    const double *restrict x0 = s->nb.x0, *restrict y0 = s->nb.y0, *restrict z0 = s->nb.z0;
+    int moved = 0;
+#pragma GCC ivdep
+    for (int i = 0; i < nm; i++) {
+        const double im = invm[i], iI = invI[i], imh = im * hdt, iIh = iI * hdt;
+        double ux = vx[i] + (fx[i] - ofx[i]) * imh, uy = vy[i] + (fy[i] - ofy[i]) * imh;
+        double uz = vz[i] + (fz[i] - ofz[i]) * imh;
+        double px = wx[i] + (tx[i] - otx[i]) * iIh, py = wy[i] + (ty[i] - oty[i]) * iIh;
+        double pz = wz[i] + (tz[i] - otz[i]) * iIh;
+        const double ax = fx[i] * im + gx, ay = fy[i] * im + gy, az = fz[i] * im + gz;
+        x[i] += dt * ux + hdt2 * ax;
+        y[i] += dt * uy + hdt2 * ay;
+        z[i] += dt * uz + hdt2 * az;
+        vx[i] = ux + dt * ax, vy[i] = uy + dt * ay, vz[i] = uz + dt * az;
+        wx[i] = px + dt * tx[i] * iI, wy[i] = py + dt * ty[i] * iI, wz[i] = pz + dt * tz[i] * iI;
+        const double ddx = x[i] - x0[i], ddy = y[i] - y0[i], ddz = z[i] - z0[i];
+        moved |= !(ddx * ddx + ddy * ddy + ddz * ddz <= half_skin2);
+    }
+    return moved;
+}
+
 int sim_run(struct sim *s, int64_t nsteps)
 {
+    if (nsteps <= 0) return 0;
+    swap_forces(s); /* o* = forces of the previous step */
+    int moved = drift(s);
     for (int64_t st = 0; st < nsteps; st++) {
-        swap_forces(s); /* o* = forces of the previous step */
-        if (drift(s)) {
+        if (moved) {
             for (int i = 0; i < s->nm; i++)
                 if (!isfinite(s->x[i] + s->y[i] + s->z[i])) {
                     s->step++;
@@ -343,17 +382,29 @@ int sim_run(struct sim *s, int64_t nsteps)
         s->time += s->dt;
         s->step++;
         force_compute(s);
-        correct(s);
-        if (s->max_overlap > s->p.overlap_limit)
-            return trouble(s, "overlap beyond --overlap-limit (fraction of a diameter)", s->max_overlap);
-        if ((s->step & 127) == 0) {
-            double ke = sim_kinetic_energy(s);
-            if (!isfinite(ke)) return trouble(s, "kinetic energy is not finite", ke);
-            /* energy blow-up: a tenfold jump within 128 steps from a state that already moves (KE per
-             * grain above 1 m g d) is not physics at these time steps */
-            if (ke > 10.0 * s->ke_check && ke > 1.0 * s->nm)
-                return trouble(s, "energy blow-up: kinetic energy jumped more than tenfold in 128 steps", ke);
-            s->ke_check = ke;
+        /* the velocities are completed (correct) at the end of the call and every 128 steps, for the
+         * checks; in between, correct and the next drift are fused */
+        const int last = st == nsteps - 1, check = (s->step & 127) == 0;
+        if (last || check || s->max_overlap > s->p.overlap_limit) {
+            correct(s);
+            if (s->max_overlap > s->p.overlap_limit)
+                return trouble(s, "overlap beyond --overlap-limit (fraction of a diameter)", s->max_overlap);
+            if (check) {
+                double ke = sim_kinetic_energy(s);
+                if (!isfinite(ke)) return trouble(s, "kinetic energy is not finite", ke);
+                /* energy blow-up: a tenfold jump within 128 steps from a state that already moves (KE per
+                 * grain above 1 m g d) is not physics at these time steps */
+                if (ke > 10.0 * s->ke_check && ke > 1.0 * s->nm)
+                    return trouble(s, "energy blow-up: kinetic energy jumped more than tenfold in 128 steps", ke);
+                s->ke_check = ke;
+            }
+            if (!last) {
+                swap_forces(s);
+                moved = drift(s);
+            }
+        } else {
+            moved = correct_drift(s);
+            swap_forces(s);
         }
     }
     s->ke_last = sim_kinetic_energy(s);
