@@ -111,10 +111,11 @@ int checkpoint_write(struct flow *f, const char *path, char **cause)
     h5io_group(h, "/scene", "state of the scene's protocol (solver/scene_flow.h)");
     struct attr_ctx sc = {h, "/scene"};
     flow_visit_scalars(f, put_scalar, &sc);
-    h5io_write_f64_2d(h, "/scene/windows", (size_t)f->nwin, 3, f->win, "-",
-                      "window means: KE per grain (m g d), base balance x, z");
-    h5io_write_f64_2d(h, "/scene/series", (size_t)f->nts, 5, f->ts, "-",
-                      "per sample: t ((d/g)^1/2), theta (deg), KE per grain (m g d), base balance x, z");
+    h5io_write_f64_2d(h, "/scene/windows", (size_t)f->nwin, FLOW_WIN_COLS, f->win, "-",
+                      "window means: KE per grain (m g d), base balance x, z, mean v_x ((g d)^1/2)");
+    h5io_write_f64_2d(h, "/scene/series", (size_t)f->nts, FLOW_TS_COLS, f->ts, "-",
+                      "per sample: t ((d/g)^1/2), theta (deg), KE per grain (m g d), base balance x, z, "
+                      "mean v_x ((g d)^1/2)");
     if (f->cg) write_cg(h, "/scene/cg", f->cg);
     if (f->cg_last) write_cg(h, "/scene/cg_last", f->cg_last);
     if (h5io_commit(h)) {
@@ -252,10 +253,10 @@ struct flow *checkpoint_read(const char *path, char **cause)
         flow_visit_scalars(f, get_scalar, &rc);
         if (rc.failed) goto fail_h5;
         sim_set_theta(s, f->st.theta_now);
-        size_t dims[2] = {0, 5};
+        size_t dims[2] = {0, FLOW_TS_COLS};
         if (h5io_read(h, "/scene/series", H5IO_F64, 2, dims, (void **)&f->ts)) goto fail_h5;
         f->nts = f->tscap = (int64_t)dims[0];
-        dims[0] = 0, dims[1] = 3;
+        dims[0] = 0, dims[1] = FLOW_WIN_COLS;
         if (h5io_read(h, "/scene/windows", H5IO_F64, 2, dims, (void **)&f->win)) goto fail_h5;
         f->nwin = f->wincap = (int64_t)dims[0];
     }

@@ -155,14 +155,16 @@ static int write_result_h5(const char *dir, const struct params *p, const struct
         }
     }
     if (f && f->nts > 0) {
-        static const char *names[5] = {"t", "theta", "ke_per_grain", "base_balance_x", "base_balance_z"};
-        static const char *units[5] = {"(d/g)^1/2", "deg", "m g d", "-", "-"};
-        static const char *what[5] = {"time of the sample", "inclination", "kinetic energy per mobile grain",
-                                      "base traction x / (M g sin theta)", "base traction z / (M g cos theta)"};
+        static const char *names[FLOW_TS_COLS] = {"t", "theta", "ke_per_grain", "base_balance_x", "base_balance_z",
+                                                  "mean_vx"};
+        static const char *units[FLOW_TS_COLS] = {"(d/g)^1/2", "deg", "m g d", "-", "-", "(g d)^1/2"};
+        static const char *what[FLOW_TS_COLS] = {"time of the sample", "inclination", "kinetic energy per mobile grain",
+                                                 "base traction x / (M g sin theta)", "base traction z / (M g cos theta)",
+                                                 "mass-averaged downslope velocity of the mobile grains"};
         h5io_group(h, "/timeseries", "one row per sample (every sample-every)");
         double *col = xmalloc((size_t)f->nts * sizeof *col);
-        for (int c = 0; c < 5; c++) {
-            for (int64_t k = 0; k < f->nts; k++) col[k] = f->ts[5 * k + c];
+        for (int c = 0; c < FLOW_TS_COLS; c++) {
+            for (int64_t k = 0; k < f->nts; k++) col[k] = f->ts[FLOW_TS_COLS * k + c];
             char ds[64];
             snprintf(ds, sizeof ds, "/timeseries/%s", names[c]);
             h5io_write_f64(h, ds, (size_t)f->nts, col, units[c], what[c]);

@@ -17,7 +17,8 @@
 #include "xdmf.h"
 
 #define WIN_STEADY 3           /* windows compared by the steady test */
-#define KE_ARREST 1e-6         /* KE per grain (m g d) below which a flow has stopped */
+#define KE_ARREST 1e-3         /* arrest: window KE per grain (m g d) below this ... */
+#define U_ARREST 1e-3          /* ... and mass-averaged downslope velocity ((g d)^1/2) below this */
 #define RAMP_REST_FRAC 1e-3    /* ramp: at rest below this fraction of ke-threshold */
 #define PILE_KE_REST 1e-8      /* pile: settled (ACCEPTANCE C3) */
 #define REST_SAMPLES 4
@@ -170,24 +171,33 @@ static int cg_snapshot(struct flow *f, struct cg *acc)
     return rc;
 }
 
-static void push_window(struct flow *f, double ke, double bx, double bz)
+static void push_window(struct flow *f, double ke, double bx, double bz, double u)
 {
     if (f->nwin == f->wincap) {
         f->wincap = f->wincap ? 2 * f->wincap : 64;
-        f->win = xrealloc(f->win, (size_t)f->wincap * 3 * sizeof *f->win);
+        f->win = xrealloc(f->win, (size_t)f->wincap * FLOW_WIN_COLS * sizeof *f->win);
     }
-    double *w = f->win + 3 * f->nwin++;
-    w[0] = ke, w[1] = bx, w[2] = bz;
+    double *w = f->win + FLOW_WIN_COLS * f->nwin++;
+    w[0] = ke, w[1] = bx, w[2] = bz, w[3] = u;
 }
 
-static void push_series(struct flow *f, double ke, double bx, double bz)
+static void push_series(struct flow *f, double ke, double bx, double bz, double u)
 {
     if (f->nts == f->tscap) {
         f->tscap = f->tscap ? 2 * f->tscap : 1024;
-        f->ts = xrealloc(f->ts, (size_t)f->tscap * 5 * sizeof *f->ts);
+        f->ts = xrealloc(f->ts, (size_t)f->tscap * FLOW_TS_COLS * sizeof *f->ts);
     }
-    double *t = f->ts + 5 * f->nts++;
-    t[0] = f->s->time, t[1] = f->st.theta_now, t[2] = ke, t[3] = bx, t[4] = bz;
+    double *t = f->ts + FLOW_TS_COLS * f->nts++;
+    t[0] = f->s->time, t[1] = f->st.theta_now, t[2] = ke, t[3] = bx, t[4] = bz, t[5] = u;
+}
+
+/* Mass-averaged downslope velocity of the mobile grains. */
+static double mean_vx(const struct flow *f)
+{
+    const struct sim *s = f->s;
+    double p = 0;
+    for (int i = 0; i < s->nm; i++) p += s->m[i] * s->vx[i];
+    return p / f->st.mass;
 }
 
 /* Base traction, the force of the flow on the base, in units of the pile weight components:
@@ -207,9 +217,9 @@ static int steady_now(struct flow *f)
 {
     if (f->nwin < WIN_STEADY) return 0;
     double ke[WIN_STEADY];
-    for (int k = 0; k < WIN_STEADY; k++) ke[k] = f->win[3 * (f->nwin - WIN_STEADY + k)];
+    for (int k = 0; k < WIN_STEADY; k++) ke[k] = f->win[FLOW_WIN_COLS * (f->nwin - WIN_STEADY + k)];
     double tol = f->s->p.steady_tol;
-    const double *last = f->win + 3 * (f->nwin - 1);
+    const double *last = f->win + FLOW_WIN_COLS * (f->nwin - 1);
     return measure_steady(WIN_STEADY, ke, WIN_STEADY, tol, NULL) == 1 && fabs(last[1] - 1) < tol &&
            fabs(last[2] - 1) < tol;
 }
@@ -219,10 +229,10 @@ static void next_stage(struct flow *f, int stage)
     f->st.stage = stage;
     f->st.stage_samples = 0;
     f->st.win_samples = 0;
-    f->st.win_ke = f->st.win_bx = f->st.win_bz = 0;
+    f->st.win_ke = f->st.win_bx = f->st.win_bz = f->st.win_u = 0;
 }
 
-static int sample_incline(struct flow *f, double ke, double bx, double bz, char **cause)
+static int sample_incline(struct flow *f, double ke, double bx, double bz, double u, char **cause)
 {
     const struct params *p = &f->s->p;
     struct flow_scalars *st = &f->st;
@@ -235,18 +245,19 @@ static int sample_incline(struct flow *f, double ke, double bx, double bz, char 
         return 0;
     }
     if (st->stage == ST_SEEK) {
-        st->win_ke += ke, st->win_bx += bx, st->win_bz += bz, st->win_samples++;
+        st->win_ke += ke, st->win_bx += bx, st->win_bz += bz, st->win_u += u, st->win_samples++;
         int rc = cg_snapshot(f, f->cg);
         if (rc) return rc;
         if (st->win_samples < samples_of(f, p->window)) return 0;
         double w = (double)st->win_samples;
-        push_window(f, st->win_ke / w, st->win_bx / w, st->win_bz / w);
+        push_window(f, st->win_ke / w, st->win_bx / w, st->win_bz / w, st->win_u / w);
         struct cg *t = f->cg_last; /* the window just completed becomes "last" */
         f->cg_last = f->cg, f->cg = t;
         cg_reset(f->cg);
         st->win_samples = 0;
-        st->win_ke = st->win_bx = st->win_bz = 0;
-        if (f->win[3 * (f->nwin - 1)] < KE_ARREST) st->arrested = 1, st->steady = 1;
+        st->win_ke = st->win_bx = st->win_bz = st->win_u = 0;
+        const double *lw = f->win + FLOW_WIN_COLS * (f->nwin - 1);
+        if (lw[0] < KE_ARREST && fabs(lw[3]) < U_ARREST) st->arrested = 1, st->steady = 1;
         else if (steady_now(f)) st->steady = 1;
         if (st->steady) {
             cg_reset(f->cg);
@@ -334,12 +345,12 @@ static int sample_pile(struct flow *f, double ke, char **cause)
 
 static int take_sample(struct flow *f, char **cause)
 {
-    double ke = sim_kinetic_energy(f->s) / f->s->nm, bx, bz;
+    double ke = sim_kinetic_energy(f->s) / f->s->nm, bx, bz, u = mean_vx(f);
     base_traction(f, &bx, &bz);
-    push_series(f, ke, bx, bz);
+    push_series(f, ke, bx, bz, u);
     f->st.stage_samples++;
     switch (f->s->p.scene) {
-    case SCENE_INCLINE: return sample_incline(f, ke, bx, bz, cause);
+    case SCENE_INCLINE: return sample_incline(f, ke, bx, bz, u, cause);
     case SCENE_RAMP: return sample_ramp(f, ke, bx, bz);
     default: return sample_pile(f, ke, cause);
     }
@@ -388,7 +399,7 @@ void flow_visit_scalars(struct flow *f, flow_scalar_fn fn, void *ctx)
     struct flow_scalars *st = &f->st;
 #define I64(x) fn(ctx, #x, &st->x, 0)
 #define F64(x) fn(ctx, #x, &st->x, 1)
-    I64(stage), I64(stage_samples), I64(n_sample), I64(win_samples), F64(win_ke), F64(win_bx), F64(win_bz);
+    I64(stage), I64(stage_samples), I64(n_sample), I64(win_samples), F64(win_ke), F64(win_bx), F64(win_bz), F64(win_u);
     F64(theta_now), I64(steady), I64(arrested), I64(settled), I64(flow_started), I64(rest_run);
     I64(extensions), F64(theta_start), F64(base_sigma_meas), F64(base_tau_meas), F64(hold_bx), F64(hold_bz);
     I64(hold_n), F64(mass), F64(base_top), F64(cg_z0), F64(cg_dz), I64(cg_nz), I64(timed_out), I64(done);

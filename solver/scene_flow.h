@@ -8,7 +8,8 @@
  * incline: COLLAPSE at theta0 for t-collapse, then SEEK at theta: windows of `window` time units; steady
  *   when the window means of the kinetic energy of the last 3 windows agree within steady-tol and the
  *   base traction of the last window balances gravity within steady-tol in x and z (ACCEPTANCE F1, C5);
- *   arrested when the window-mean KE per grain is below 1e-6 m g d. Then AVERAGE for t-avg (CG snapshots
+ *   arrested when the window-mean mass-averaged downslope velocity is below 1e-3 (g d)^1/2 and the
+ *   window-mean KE per grain below 1e-3 m g d (a cohesive pile at rest keeps ringing at ~1e-4 for long). Then AVERAGE for t-avg (CG snapshots
  *   every sample) and DONE. If t-max comes first: steady = 0 and the profiles are those of the last
  *   complete window (reported, flagged unsteady).
  * ramp: SETTLE at theta until KE per grain < 1e-3 ke-threshold for 4 consecutive samples; then HOLD steps
@@ -32,6 +33,11 @@ struct cg_profile;
 struct xdmf;
 struct results;
 
+/* Columns of the window table (per window: means of KE per grain, base balance x, z, mass-averaged
+ * downslope velocity) and of the sample series (t, theta, KE per grain, base balance x, z, velocity). */
+#define FLOW_WIN_COLS 4
+#define FLOW_TS_COLS 6
+
 enum flow_stage {
     ST_COLLAPSE, ST_SEEK, ST_AVERAGE, ST_SETTLE, ST_HOLD, ST_DONE
 };
@@ -42,7 +48,7 @@ struct flow_scalars {
     int64_t stage_samples;  /* samples taken in this stage */
     int64_t n_sample;       /* steps per sample */
     int64_t win_samples;    /* samples in the current window */
-    double win_ke, win_bx, win_bz; /* sums over the current window */
+    double win_ke, win_bx, win_bz, win_u; /* sums over the current window */
     double theta_now;       /* current inclination (deg) */
     int64_t steady, arrested, settled, flow_started, rest_run, extensions;
     double theta_start, base_sigma_meas, base_tau_meas;
@@ -59,10 +65,10 @@ struct flow_scalars {
 struct flow {
     struct sim *s;
     struct flow_scalars st;
-    /* window means (ke per grain, bx, bz), 3 per window */
+    /* window means, FLOW_WIN_COLS per window */
     int64_t nwin, wincap;
     double *win;
-    /* time series per sample: t, theta, ke per grain, bx, bz (5 per sample) */
+    /* time series per sample, FLOW_TS_COLS per sample */
     int64_t nts, tscap;
     double *ts;
     struct cg *cg;      /* averaging accumulator (AVERAGE stage, or the current window in SEEK) */
