@@ -80,7 +80,7 @@ static const struct pdef table[] = {
      "relative tolerance of the steady-state test"},
     {"t-avg", T_DOUBLE, F(t_avg), "(d/g)^1/2", 200, 0, 1e9, 1, SC_INCL | SC_PILE,
      "averaging time once steady"},
-    {"sample-every", T_DOUBLE, F(sample_every), "(d/g)^1/2", 0.5, 0, 1e6, 1, SC_FLOW,
+    {"sample-every", T_DOUBLE, F(sample_every), "(d/g)^1/2", 0.1, 0, 1e6, 1, SC_FLOW,
      "time between coarse-graining snapshots"},
     {"cg-width", T_DOUBLE, F(cg_width), "d", 0.5, 0, 10, 1, SC_FLOW, "coarse-graining kernel width c"},
     {"dtheta", T_DOUBLE, F(dtheta), "deg", 0.2, 0, 10, 1, SC_RAMP, "ramp step of theta"},
