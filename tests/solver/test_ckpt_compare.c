@@ -8,6 +8,9 @@
  *   test_ckpt_compare attr FILE /OBJ/NAME     print a scalar attribute (%.17g, %lld or the string); 2 if absent
  *   test_ckpt_compare rows FILE DATASET       print the first dimension of a dataset (0 for none); 2 if absent
  *   test_ckpt_compare col FILE DATASET C      print column C of a 2-D float64 dataset, one value per line
+ *   test_ckpt_compare offset FILE DATASET     print the file offset of a contiguous dataset's raw data
+ *   test_ckpt_compare seti64 FILE /OBJ/NAME V set (or create) an int64 attribute in place (damage tests)
+ *   test_ckpt_compare delattr FILE /OBJ/NAME  delete an attribute in place (damage tests)
  *
  * "The same" (cmp): the same set of groups and datasets (every link, recursively, by name); for each object
  * the same set of attribute names, and for every attribute and dataset the same datatype (H5Tequal), the same
@@ -309,6 +312,47 @@ done:
     return rc;
 }
 
+/* offset FILE DATASET: where the raw bytes of a contiguous dataset start (for flipping a byte of data). */
+static int print_offset(const char *file, const char *path)
+{
+    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    int rc = 2;
+    hid_t f = H5Fopen(file, H5F_ACC_RDONLY, H5P_DEFAULT), d = f >= 0 ? H5Dopen2(f, path, H5P_DEFAULT) : -1;
+    haddr_t off = d >= 0 ? H5Dget_offset(d) : HADDR_UNDEF;
+    if (off != HADDR_UNDEF) printf("%llu\n", (unsigned long long)off), rc = 0;
+    if (d >= 0) H5Dclose(d);
+    if (f >= 0) H5Fclose(f);
+    return rc;
+}
+
+/* seti64 (value != NULL) or delattr (value == NULL) on FILE, in place. */
+static int edit_attr(const char *file, const char *path, const char *value)
+{
+    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    const char *slash = strrchr(path, '/');
+    if (!slash) return 2;
+    char *obj = slash == path ? xstrdup("/") : xasprintf("%.*s", (int)(slash - path), path);
+    const char *name = slash + 1;
+    int rc = 2;
+    hid_t f = H5Fopen(file, H5F_ACC_RDWR, H5P_DEFAULT), o = f >= 0 ? H5Oopen(f, obj, H5P_DEFAULT) : -1;
+    if (o < 0) goto done;
+    if (H5Aexists(o, name) > 0 && H5Adelete(o, name) < 0) goto done;
+    if (value) {
+        long long v = atoll(value);
+        hid_t sp = H5Screate(H5S_SCALAR), a = H5Acreate2(o, name, H5T_STD_I64LE, sp, H5P_DEFAULT, H5P_DEFAULT);
+        if (a >= 0 && H5Awrite(a, H5T_NATIVE_LLONG, &v) >= 0) rc = 0;
+        if (a >= 0) H5Aclose(a);
+        H5Sclose(sp);
+    } else {
+        rc = 0;
+    }
+done:
+    if (o >= 0) H5Oclose(o);
+    if (f >= 0 && H5Fclose(f) < 0) rc = 2;
+    free(obj);
+    return rc;
+}
+
 /* ---- self test ---- */
 
 static char dir[256];
@@ -398,7 +442,11 @@ int main(int argc, char **argv)
     if (strcmp(argv[1], "attr") == 0 && argc == 4) return print_attr(argv[2], argv[3]);
     if (strcmp(argv[1], "rows") == 0 && argc == 4) return print_dataset(argv[2], argv[3], -1);
     if (strcmp(argv[1], "col") == 0 && argc == 5) return print_dataset(argv[2], argv[3], atoi(argv[4]));
-    fprintf(stderr, "usage: %s [cmp A B [ATTR...] | attr FILE /OBJ/NAME | rows FILE DATASET | col FILE DATASET C]\n",
+    if (strcmp(argv[1], "offset") == 0 && argc == 4) return print_offset(argv[2], argv[3]);
+    if (strcmp(argv[1], "seti64") == 0 && argc == 5) return edit_attr(argv[2], argv[3], argv[4]);
+    if (strcmp(argv[1], "delattr") == 0 && argc == 4) return edit_attr(argv[2], argv[3], NULL);
+    fprintf(stderr, "usage: %s [cmp A B [ATTR...] | attr FILE /OBJ/NAME | rows|offset FILE DATASET |\n"
+                    "       col FILE DATASET C | seti64 FILE /OBJ/NAME V | delattr FILE /OBJ/NAME]\n",
             argv[0]);
     return 2;
 }
