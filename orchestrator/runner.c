@@ -1027,6 +1027,7 @@ static int tick(struct runner *r)
     }
     struct claim *cl = NULL;
     int ncl = 0;
+    if (r->launch_blocked) want = 0; /* a launch failure just recorded stops launching */
     if (want > 0) {
         int tf = capacity - threads_used;
         if (claim_jobs(r, want, tf, nrun == 0, &cl, &ncl) != 0) goto fail;

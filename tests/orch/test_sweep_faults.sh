@@ -8,7 +8,7 @@ source "$COHESIM_ROOT/tests/orch/orchlib.sh"
 cat >modes.yaml <<'Y'
 campaign: modes
 scene: incline
-params: {theta: 24, H: 10, fake-sleep: 0.2, fake-steps: 2}
+params: {theta: 24, H: 10, fake-sleep: 0.1, fake-steps: 2}
 axes:
   fake-mode: [ok, crash, crash-once, instability, badinput, exit75-once, nosummary]
 run: {max_attempts: 2}
@@ -69,8 +69,8 @@ check "no process group is left behind" [ $alive -eq 0 ]
 cat >slow.yaml <<'Y'
 campaign: slow
 scene: incline
-params: {theta: 25, H: 10, fake-sleep: 2.4, fake-steps: 6}
-run: {max_attempts: 10, time_limit: 1, grace: 5}
+params: {theta: 25, H: 10, fake-sleep: 1.6, fake-steps: 4}
+run: {max_attempts: 10, time_limit: 0.8, grace: 5}
 Y
 "$SWEEP" run slow.yaml -j 1 >slow.out 2>&1; rc=$?
 check "slow job finishes through successive checkpoints" [ "$rc|$(q "SELECT state FROM jobs WHERE theta = 25")" = "0|done" ]

@@ -7,7 +7,7 @@ source "$COHESIM_ROOT/tests/orch/orchlib.sh"
 cat >c.yaml <<'Y'
 campaign: pool
 scene: incline
-params: {fake-sleep: 0.3, fake-steps: 2}
+params: {fake-sleep: 0.2, fake-steps: 2}
 axes:
   theta: [21, 22, 23, 24, 25, 26]
 Y

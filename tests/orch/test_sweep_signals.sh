@@ -8,7 +8,7 @@ source "$COHESIM_ROOT/tests/orch/orchlib.sh"
 cat >c.yaml <<'Y'
 campaign: sig
 scene: incline
-params: {H: 10, fake-sleep: 1.5, fake-steps: 15}
+params: {H: 10, fake-sleep: 1.0, fake-steps: 10}
 axes:
   theta: [22, 23, 24, 25]
 Y
