@@ -11,8 +11,9 @@
 # hooke_dmt_hyst) with N_c = 5, B stopped between two samples; an incline stopped in its averaging stage
 # (stage read from B's half-way checkpoint, enum flow_stage of solver/scene_flow.h); a ramp stopped in a hold
 # above its start angle; a pile that settles and averages across a chain of two resumes; a stop exactly on
-# a sample step; a run stopped by SIGTERM (exit 75) and one by SIGINT, resumed to the end; --threads 2; a
-# finished run resumed with a larger --t-max (a no-op). Negative controls show the comparison can fail.
+# a sample step; a run stopped by SIGTERM (exit 75) and one by SIGINT, resumed to the end; --threads 2;
+# ParaView snapshots (--snapshot-every) across a resume; a finished run resumed with a larger --t-max (a
+# no-op). The matrix runs cross a spatial re-sort of the grains (every 20 neighbour-list builds) after B's stop. Negative controls show the comparison can fail.
 # Grains: 5 x 5 footprint, H = 4 (110 mobile + 50 base) or H = 2; every run lasts well under a second.
 # Scratch files live in a private temporary directory, removed at exit.
 set -u
@@ -110,6 +111,11 @@ done
 check "the incline crossed SEEK -> AVERAGE between the half-way and final checkpoints" \
     test "$(attr "$TMP/incline-hooke_jkr.half.h5" /scene/stage)" = "$ST_SEEK" -a \
     "$(attr "$TMP/incline-hooke_jkr.a/checkpoint.h5" /scene/stage)" = "$ST_AVERAGE"
+
+b_half=$(attr "$TMP/incline-hooke_jkr.half.h5" /contacts/builds)
+b_end=$(attr "$TMP/incline-hooke_jkr.a/checkpoint.h5" /contacts/builds)
+check "the incline re-sorted its grains (every 20 list builds) after the restart: builds $b_half -> $b_end" \
+    test $((b_end / 20)) -gt $((b_half / 20))
 
 # --- negative controls: the comparison sees a difference --------------------------------------------------
 same_h5 "$TMP/incline-hooke_jkr.half.h5" "$TMP/incline-hooke_jkr.a/checkpoint.h5" wall_s >/dev/null
@@ -217,6 +223,18 @@ signal_case ramp-int INT 5 "${RAMP[@]}" --model hooke_dmt_hyst --checkpoint-ever
 # --- two threads: restart is exact for a fixed thread count -------------------------------------------------
 restart_case incline-threads2 1.5 0.73 "${INCLINE[@]}" --threads 2
 restart_case pile-threads2 1.5 0.73 "${PILE[@]}" --threads 2 --model hertz_dmt
+
+# --- ParaView snapshots across a resume: the same files as straight ---------------------------------------
+restart_case incline-snap 1.5 0.73 "${INCLINE[@]}" --snapshot-every 0.1
+ns_a=$(ls "$TMP/incline-snap.a/snap" 2>/dev/null | wc -l)
+ns_b=$(ls "$TMP/incline-snap.b/snap" 2>/dev/null | wc -l)
+check "incline-snap: the same number of snapshots straight and resumed ($ns_a, $ns_b)" test "$ns_a" -ge 10 -a "$ns_a" -eq "$ns_b"
+bad_snap=""
+for f in "$TMP/incline-snap.a/snap"/*.h5; do
+    "$CK" cmp "$f" "$TMP/incline-snap.b/snap/$(basename "$f")" >/dev/null || bad_snap="$bad_snap $(basename "$f")"
+done
+check "incline-snap: every snapshot file equal bit for bit${bad_snap:+ (differ:$bad_snap)}" test -z "$bad_snap"
+check "incline-snap: snapshots.xmf equal" cmp -s "$TMP/incline-snap.a/snapshots.xmf" "$TMP/incline-snap.b/snapshots.xmf"
 
 # --- a finished run resumed with a larger --t-max stays finished --------------------------------------------
 cp -r "$TMP/incline-avg.a" "$TMP/incline-done.a"
