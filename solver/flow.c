@@ -39,7 +39,8 @@ void flow_build(struct sim *s)
     struct rng geo;
     rng_seed(&geo, rng_mix((uint64_t)s->p.seed) ^ 0x5a17ULL);
     int nl = base_layers(s->p.base_thickness);
-    double zbase_top = 0.5 + 0.65 * (nl - 1) + 0.5;
+    /* highest possible base surface: top layer centre + jitter + largest radius (no initial overlap) */
+    double zbase_top = 0.5 + 0.65 * (nl - 1) + 0.15 + 0.5 * (1.0 + p);
 
     /* flowing grains on a loose cubic lattice (indices first: mobile grains precede frozen ones) */
     int nflow = flow_grain_count(s);

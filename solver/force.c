@@ -157,14 +157,17 @@ static inline __attribute__((always_inline)) void batch_flush(struct sim *restri
 }
 
 /* Pass 1 for rows i0 <= i < i1, resumable: fills the batch with the entries in contact, starting at row
- * *i and entry *k, until the batch is full or the rows are done; resets the spring of the entries not in
- * contact. Model-independent and kept out of line so its loop has the registers to itself. Positions and
- * radii come from the packed array xr (x, y, z, R per grain). */
+ * *ip and entry *kp, until the batch has no room for the next row or the rows are done. Model-independent
+ * and kept out of line so that its loop has the registers to itself; scalar (on this hardware a gathered
+ * SIMD version measured 15-20% slower). Positions and radii come from the packed xr (x, y, z, R). The
+ * spring of an entry whose contact just opened (live but no longer in contact) is reset here: a rare,
+ * well-predicted branch instead of a write to every entry. */
 static __attribute__((noinline)) int collect(struct sim *restrict s, int i1, int *ip, int64_t *kp,
                                              struct batch *restrict b)
 {
     const double *restrict xr = s->xr;
     const uint32_t *restrict entry = s->nb.entry;
+    uint8_t *restrict live = s->nb.live;
     struct contact_hist *restrict hist = s->nb.hist;
     const int64_t *restrict start = s->nb.start;
     const double *ox = s->nb.ox, *oy = s->nb.oy;
@@ -183,8 +186,8 @@ static __attribute__((noinline)) int collect(struct sim *restrict s, int i1, int
             const double dx = xi - xj[0] - ox[img], dy = yi - xj[1] - oy[img], dz = zi - xj[2];
             const double rsum = ri + xj[3];
             const int in = dx * dx + dy * dy + dz * dz < rsum * rsum;
-            const double keep = in ? 1.0 : 0.0;
-            hist[k].sx *= keep, hist[k].sy *= keep, hist[k].sz *= keep;
+            if (live[k] > in) hist[k] = (struct contact_hist){0, 0, 0}; /* contact opened */
+            live[k] = (uint8_t)in;
             b->i[nb] = i, b->j[nb] = j, b->k[nb] = (int32_t)k;
             nb += in;
         }

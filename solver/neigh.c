@@ -35,6 +35,7 @@ void neigh_free(struct neigh *nb)
     free(nb->cell_of);
     free(nb->cell_start);
     free(nb->cell_list);
+    free(nb->live);
     memset(nb, 0, sizeof *nb);
 }
 
@@ -220,6 +221,7 @@ int neigh_build(struct neigh *nb, const struct neigh_input *in, char **cause)
     }
     nb->start[nm] = ne;
     nb->nentries = ne;
+    neigh_derive(nb, nm);
     memcpy(nb->x0, in->x, (size_t)n * sizeof(double));
     memcpy(nb->y0, in->y, (size_t)n * sizeof(double));
     memcpy(nb->z0, in->z, (size_t)n * sizeof(double));
@@ -306,4 +308,19 @@ void neigh_permute(struct neigh *nb, int nm, const int *new_of_old)
     nb->start = start;
     nb->cap = total ? total : 1;
     nb->nentries = total;
+    neigh_derive(nb, nm);
+}
+
+void neigh_derive(struct neigh *nb, int nm)
+{
+    (void)nm;
+    if (nb->derived_cap < nb->nentries || !nb->live) {
+        nb->derived_cap = nb->nentries > nb->derived_cap * 2 ? nb->nentries : nb->derived_cap * 2 + 1;
+        free(nb->live);
+        nb->live = xmalloc((size_t)nb->derived_cap * sizeof *nb->live);
+    }
+    for (int64_t k = 0; k < nb->nentries; k++) {
+        const struct contact_hist *h = &nb->hist[k];
+        nb->live[k] = h->sx != 0 || h->sy != 0 || h->sz != 0;
+    }
 }

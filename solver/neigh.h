@@ -26,6 +26,11 @@ struct neigh {
     struct contact_hist *hist;  /* parallel to entry */
     int64_t *start;             /* nm + 1 */
     double ox[9], oy[9];        /* image offsets */
+    /* derived per entry (neigh_derive): 1 whenever the entry's spring may be non-zero (invariant:
+     * hist[k] != 0 implies live[k] = 1), so the pair loop resets only the springs of contacts that just
+     * opened */
+    uint8_t *live;
+    int64_t derived_cap;
     double skin;
     /* positions at the last build, for the displacement test */
     double *x0, *y0, *z0;
@@ -51,6 +56,8 @@ void neigh_free(struct neigh *nb);
 /* Build the list for the current positions, carrying history from the previous list. Returns 0, or -1
  * with *cause when the periodic box is too small for the cell stencil (fewer than 3 cells across). */
 int neigh_build(struct neigh *nb, const struct neigh_input *in, char **cause);
+/* Recompute live[] from hist[] (after a build, a permutation, a checkpoint load). */
+void neigh_derive(struct neigh *nb, int nm);
 /* Renumber the mobile grains: new_of_old[i] is the new index of old grain i (frozen grains map to
  * themselves). Rewrites the current list into the new numbering, keeping only the pairs with a live
  * tangential spring (the others carry no state), so that the next neigh_build carries every history. */
