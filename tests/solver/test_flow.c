@@ -537,6 +537,35 @@ static void test_ramp(void)
     run_free(&r);
 }
 
+/* ---- C1 with a wide kernel: the scene's grid must hold every support --------------------------------------- */
+
+/* An incline's first window (t-collapse 0, window 2) with c = 1 d: the grid starts at z = 0 (cg_grid_now),
+ * so the supports (3c = 3 d) of the lowest flowing grains (centres from ~1.5 d) leave it. */
+static void test_c1_wide_kernel(void)
+{
+    const char *label = "incline-c1";
+    struct params p;
+    params_defaults(&p, SCENE_INCLINE);
+    p.Lx = p.Ly = 5, p.H = 4, p.theta = 24, p.kn = 2e4, p.dt_factor = 10, p.t_collapse = 0, p.window = 2;
+    p.t_max = 2.05, p.cg_width = 1.0;
+    printf("--- %s: incline Lx = Ly = %g, H = %g, cg-width %g, one window of %g\n", label, p.Lx, p.H, p.cg_width,
+           p.window);
+    struct run r;
+    if (run_scene(&p, &r, label)) {
+        CHECK(0, "%s: the incline scene did not run", label);
+        run_free(&r);
+        return;
+    }
+    double zlo, zhi;
+    z_range(r.f->s, 0, &zlo, &zhi);
+    printf("%s: lowest flowing centre %.3f, grid from z = %.3f, lost mass fraction %.3g\n", label, zlo,
+           r.prof ? r.prof->z[0] : NAN, cg_lost_fraction(r.f->cg_last));
+    check_c1_scene(&r, label);
+    CHECK(cg_lost_fraction(r.f->cg_last) == 0, "C1 %s: the scene's grid loses mass fraction %g (c = %g)", label,
+          cg_lost_fraction(r.f->cg_last), p.cg_width);
+    run_free(&r);
+}
+
 /* ---- flags of a strongly cohesive incline -------------------------------------------------------------- */
 
 static int is01(double v) { return v == 0 || v == 1; }
@@ -606,6 +635,7 @@ int main(void)
     test_pile(0, 8.7, 150, "pile-Nc0");
     test_pile(100, 1.0, 200, "pile-Nc100");
     test_ramp();
+    test_c1_wide_kernel();
     test_incline_cohesive();
     test_incline_steady();
     printf("test_flow: wall %.1f s, cpu %.1f s\n", wall_seconds() - w0, cpu_seconds() - c0);
