@@ -212,6 +212,20 @@ struct flow *checkpoint_read(const char *path, char **cause)
         if (h5io_read_into(h, pth, H5IO_F64, 1, &dn, *garr_ptr(s, &grain_arrays[k]))) goto fail_h5;
     }
     if (h5io_read_into(h, "/grains/id", H5IO_I64, 1, &dn, s->id)) goto fail_h5;
+    {
+        uint8_t *frozen = xmalloc(dn);
+        int bad = h5io_read_into(h, "/grains/frozen", H5IO_U8, 1, &dn, frozen);
+        int64_t wrong = -1;
+        for (int64_t i = 0; !bad && i < n && wrong < 0; i++)
+            if (frozen[i] != (i >= nm)) wrong = i;
+        free(frozen);
+        if (bad) goto fail_h5;
+        if (wrong >= 0) {
+            *cause = xasprintf("%s: /grains/frozen[%lld] contradicts n_mobile = %lld", path, (long long)wrong,
+                               (long long)nm);
+            goto fail;
+        }
+    }
     sim_set_theta(s, 0); /* replaced from the scene state below */
     neigh_init(&s->nb, s->nm, s->cap, p.skin);
     struct neigh *nb = &s->nb;

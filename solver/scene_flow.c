@@ -436,7 +436,8 @@ int flow_results(struct flow *f, struct results *res, struct cg_profile **profil
         results_add(res, "base_tau_measured", f->st.base_tau_meas);
         results_add(res, "flow_started", (double)f->st.flow_started);
         results_add(res, "settled", (double)f->st.settled);
-        results_add(res, "H_pile", f->st.mass / (A * 6.0 / M_PI * 0.6));
+        const double pd = p->polydispersity; /* grain volume = mass pi (1 + p^2)/6 */
+        results_add(res, "H_pile", f->st.mass * M_PI * (1.0 + pd * pd) / 6.0 / (FLOW_PHI0 * A));
         return 0;
     }
     /* profile: the averaging accumulator when the run got there, else the last complete window */
