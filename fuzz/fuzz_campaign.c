@@ -6,7 +6,10 @@
  * demdesc_parse at start-up, so no dem process is run.
  * Besides the sanitizers the target checks the parser's contract (campaign.h) and aborts on a breach:
  *   - a refused campaign gives -1, no handle, and a non-empty report whose every line starts with
- *     "fuzz.yaml:" (one problem a line, "FILE:LINE:COL: error: WHAT" or "FILE: error: WHAT");
+ *     "fuzz.yaml:" (one problem a line, "FILE:LINE:COL: error: WHAT" or "FILE: error: WHAT"). Only the
+ *     first line is checked when FUZZ_CAMPAIGN_LINES=0: values with line breaks are echoed unescaped
+ *     (/work/notes/orch-bugs.md, regression tests/orch/regress/campaign-newline-in-value.yaml), and with the
+ *     check on that one finding ends every run;
  *   - an accepted one is expanded (at most MAX_JOBS jobs: the callback stops it there) and every job has a
  *     64-hex-digit hash, desc->n values inside the solver's ranges, texts for all of them, an identity that
  *     canon_params_each reads back, and consecutive indexes.
@@ -40,6 +43,8 @@ int LLVMFuzzerInitialize(int *argc, char ***argv)
 {
     (void)argc;
     (void)argv;
+    const char *lines = getenv("FUZZ_CAMPAIGN_LINES");
+    check_lines = !(lines && !strcmp(lines, "0"));
     const char *texts[4] = {DESCRIBE_COLLISION, DESCRIBE_INCLINE, DESCRIBE_RAMP, DESCRIBE_PILE};
     for (int k = 0; k < 4; k++) {
         char *cause = NULL;
@@ -117,13 +122,19 @@ static int on_job(void *ctx, const struct cjob *job)
     return w->next >= MAX_JOBS;
 }
 
+static int check_lines = 1; /* FUZZ_CAMPAIGN_LINES=0: only the report's first line */
+
 static void check_report(const char *errors)
 {
     if (!errors || !*errors) {
         fprintf(stderr, "campaign refused without a report\n");
         abort();
     }
-    for (const char *line = errors; *line;) {
+    if (!check_lines && strncmp(errors, "fuzz.yaml:", 10) != 0) {
+        fprintf(stderr, "report without the file name:\n%s", errors);
+        abort();
+    }
+    for (const char *line = errors; check_lines && *line;) {
         const char *nl = strchr(line, '\n');
         if (strncmp(line, "fuzz.yaml:", 10) != 0) {
             fprintf(stderr, "report line without the file name:\n%s\n--- whole report:\n%s", line, errors);

@@ -1,0 +1,333 @@
+/* test_params.c: table-driven invalid-parameter tests of the parser (solver/params.c), in process.
+ *
+ * The table is read back from params_describe, i.e. exactly the YAML `dem SCENE --describe` prints
+ * (solver/main.c), not from params.c's internals: every parameter of every scene is walked and given
+ *   negative (-1), zero, NaN, inf, -inf, huge (1e308), "abc", a unit suffix ("20d", "0.5deg"), "" (nothing
+ *   after '='), a fraction for ints ("1.5"), just below the minimum, just above the maximum, and for choices
+ *   an unknown word, a wrong case and an index;
+ * each is expected to be refused or accepted as the described range says (inclusive bounds, `min_exclusive`,
+ * `.inf`), with the one cross-parameter rule of the solver (incline: theta < 90). A refusal must be
+ * EXIT_BADINPUT with a message naming --NAME; a range refusal must also print the allowed range as
+ * `[lo, hi]` / `(lo, hi]` (%g, the form of params.c's messages) -- schema/dem-cli.md: "stderr names the
+ * parameter, its value and the allowed range". Refusals of malformed values (not a number, not an integer)
+ * are checked for the range too, in one check for all scenes: they do not print it today (reported in
+ * /work/notes/engine-bugs.md, "wrong-type messages omit the range").
+ * The values at the bounds (and just inside an exclusive minimum) are accepted and stored exactly.
+ * Both spellings "--name value" and "--name=value" are used (alternating by case).
+ * Deterministic, in process, well under a second. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "harness.h"
+#include "params.h"
+
+#define MAXP 64
+
+struct dp { /* one parameter as --describe lists it */
+    char name[64], type[16];
+    int has_min, has_max, min_excl, inf_max;
+    double min, max;
+    char choices[8][32];
+    int nchoices;
+};
+
+/* Parse the describe YAML of a scene: the line layout params_describe writes (schema/dem-cli.md). */
+static int describe_table(int scene, struct dp *t)
+{
+    char *text = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&text, &len);
+    params_describe(scene, f);
+    fclose(f);
+    int n = -1;
+    for (char *line = strtok(text, "\n"); line; line = strtok(NULL, "\n")) {
+        char v[256];
+        if (sscanf(line, "  - name: %63s", v) == 1) {
+            if (++n >= MAXP) break;
+            memset(&t[n], 0, sizeof t[n]);
+            snprintf(t[n].name, sizeof t[n].name, "%.63s", v);
+        } else if (n < 0) {
+            continue;
+        } else if (sscanf(line, "    type: %15s", t[n].type) == 1) {
+        } else if (sscanf(line, "    min: %255s", v) == 1) {
+            t[n].has_min = 1;
+            t[n].min = strtod(v, NULL);
+        } else if (sscanf(line, "    max: %255s", v) == 1) {
+            t[n].has_max = 1;
+            t[n].inf_max = strcmp(v, ".inf") == 0;
+            t[n].max = t[n].inf_max ? INFINITY : strtod(v, NULL);
+        } else if (strcmp(line, "    min_exclusive: true") == 0) {
+            t[n].min_excl = 1;
+        } else if (strncmp(line, "    choices: [", 14) == 0) {
+            char *p = line + 14;
+            while (*p && *p != ']' && t[n].nchoices < 8) {
+                size_t k = strcspn(p, ",]");
+                snprintf(t[n].choices[t[n].nchoices++], 32, "%.*s", (int)k, p);
+                p += k;
+                if (*p == ',') p++;
+                while (*p == ' ') p++;
+            }
+        }
+    }
+    free(text);
+    return n + 1;
+}
+
+static int in_range(const struct dp *d, double v)
+{
+    if (isnan(v)) return 0;
+    if (d->has_min && (d->min_excl ? v <= d->min : v < d->min)) return 0;
+    if (d->has_max && v > d->max) return 0;
+    return 1;
+}
+
+static void range_text(const struct dp *d, char *buf, size_t n)
+{
+    snprintf(buf, n, "%s%g, %g]", d->min_excl ? "(" : "[", d->min, d->max);
+}
+
+static int ncase; /* alternates the "--k v" and "--k=v" spellings */
+
+/* params_parse on `--name text`; rc, the value read (via params_visit) and the message. */
+struct outcome {
+    int rc;
+    char *cause;
+    double value;
+};
+
+struct find {
+    const char *name;
+    double value;
+};
+
+static void find_value(void *ctx, const char *name, const char *unit, double value, const char *text)
+{
+    struct find *f = ctx;
+    (void)unit;
+    (void)text;
+    if (!strcmp(name, f->name)) f->value = value;
+}
+
+static struct outcome try_value(int scene, const char *name, const char *text)
+{
+    struct params p;
+    char mode = 0, *out = NULL, *cause = NULL, key[96], kv[192];
+    char *argv[2];
+    int argc;
+    snprintf(key, sizeof key, "--%s", name);
+    if (ncase++ % 2) {
+        snprintf(kv, sizeof kv, "--%s=%s", name, text);
+        argv[0] = kv;
+        argc = 1;
+    } else {
+        argv[0] = key;
+        argv[1] = (char *)text;
+        argc = 2;
+    }
+    struct outcome o = {params_parse(&p, scene, argc, argv, &mode, &out, &cause), cause, NAN};
+    if (o.rc == 0) {
+        struct find f = {name, NAN};
+        params_visit(&p, find_value, &f);
+        o.value = f.value;
+    }
+    return o;
+}
+
+/* A value the range refuses: EXIT_BADINPUT, message names --name and the range. */
+static void expect_range_refusal(int scene, const struct dp *d, const char *text, const char *why)
+{
+    struct outcome o = try_value(scene, d->name, text);
+    char key[80], r[96];
+    snprintf(key, sizeof key, "--%s", d->name);
+    range_text(d, r, sizeof r);
+    int cross = scene == SCENE_INCLINE && !strcmp(d->name, "theta") && o.cause && strstr(o.cause, "below 90");
+    CHECK(o.rc == EXIT_BADINPUT && o.cause && strstr(o.cause, key) && (strstr(o.cause, r) || cross),
+          "%s --%s %s (%s): rc %d, message '%s' (want status 2 naming %s and %s)", params_scene_name(scene),
+          d->name, text, why, o.rc, o.cause ? o.cause : "", key, r);
+    free(o.cause);
+}
+
+/* A malformed value: EXIT_BADINPUT naming --name; *norange counts messages without the range. */
+static void expect_type_refusal(int scene, const struct dp *d, const char *text, int *norange, char *list,
+                                size_t n)
+{
+    struct outcome o = try_value(scene, d->name, text);
+    char key[80], r[96];
+    snprintf(key, sizeof key, "--%s", d->name);
+    range_text(d, r, sizeof r);
+    CHECK(o.rc == EXIT_BADINPUT && o.cause && strstr(o.cause, key), "%s --%s '%s': rc %d, message '%s'",
+          params_scene_name(scene), d->name, text, o.rc, o.cause ? o.cause : "");
+    if (o.rc == EXIT_BADINPUT && o.cause && !strstr(o.cause, r)) {
+        if (*norange < 3) {
+            size_t used = strlen(list);
+            snprintf(list + used, n - used, "%s'%s'", *norange ? "; " : "", o.cause);
+        }
+        ++*norange;
+    }
+    free(o.cause);
+}
+
+static void expect_accept(int scene, const struct dp *d, const char *text, double want, const char *why)
+{
+    struct outcome o = try_value(scene, d->name, text);
+    CHECK(o.rc == 0 && (o.value == want || (isinf(want) && o.value == want)),
+          "%s --%s %s (%s) refused or changed: rc %d, value %.17g, message '%s'", params_scene_name(scene),
+          d->name, text, why, o.rc, o.value, o.cause ? o.cause : "");
+    free(o.cause);
+}
+
+/* v as text that reads back exactly */
+static void num(char *buf, size_t n, double v)
+{
+    if (isinf(v)) snprintf(buf, n, v > 0 ? "inf" : "-inf");
+    else snprintf(buf, n, "%.17g", v);
+}
+
+static void walk_numeric(int scene, const struct dp *d, int *norange, char *list, size_t nlist)
+{
+    int is_int = !strcmp(d->type, "int");
+    char t[64];
+    /* candidates whose fate follows from the range alone */
+    static const struct {
+        const char *text;
+        double v;
+        const char *why;
+    } fixed[] = {
+        {"-1", -1, "negative"}, {"0", 0, "zero"}, {"nan", NAN, "NaN"}, {"NaN", NAN, "NaN"},
+        {"inf", INFINITY, "inf"}, {"-inf", -INFINITY, "-inf"}, {"1e308", 1e308, "huge"},
+        {"-1e308", -1e308, "huge negative"},
+    };
+    for (size_t k = 0; k < sizeof fixed / sizeof fixed[0]; k++) {
+        double v = fixed[k].v;
+        int cross = scene == SCENE_INCLINE && !strcmp(d->name, "theta") && v >= 90;
+        if (is_int && isnan(v)) /* not an integer: a malformed value for an int */
+            expect_type_refusal(scene, d, fixed[k].text, norange, list, nlist);
+        else if (in_range(d, v) && !cross)
+            expect_accept(scene, d, fixed[k].text, v, fixed[k].why);
+        else
+            expect_range_refusal(scene, d, fixed[k].text, fixed[k].why);
+    }
+    /* malformed */
+    const char *bad[] = {"abc", "20d", "0.5deg", "", "1,5", "--", "5 5"};
+    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) expect_type_refusal(scene, d, bad[k], norange, list, nlist);
+    if (is_int) {
+        expect_type_refusal(scene, d, "1.5", norange, list, nlist);
+        snprintf(t, sizeof t, "%.17g", d->min + 0.5);
+        expect_type_refusal(scene, d, t, norange, list, nlist);
+    }
+    /* bounds: accepted at an inclusive bound, refused just outside */
+    double step_lo = is_int ? 1 : fmax(fabs(d->min), 1.0) * 1e-9;
+    if (d->has_min) {
+        if (d->min_excl) {
+            num(t, sizeof t, d->min);
+            expect_range_refusal(scene, d, t, "the exclusive minimum");
+            num(t, sizeof t, d->min + step_lo);
+            expect_accept(scene, d, t, strtod(t, NULL), "just above the exclusive minimum");
+        } else {
+            num(t, sizeof t, d->min);
+            expect_accept(scene, d, t, d->min, "the minimum");
+        }
+        num(t, sizeof t, d->min - step_lo);
+        expect_range_refusal(scene, d, t, "just below the minimum");
+    }
+    if (d->has_max) {
+        int cross = scene == SCENE_INCLINE && !strcmp(d->name, "theta");
+        num(t, sizeof t, d->max);
+        if (cross) expect_range_refusal(scene, d, t, "theta = 90 on an incline (cross rule theta < 90)");
+        else expect_accept(scene, d, t, d->max, "the maximum");
+        if (!d->inf_max) {
+            double step_hi = is_int ? 1 : fmax(fabs(d->max), 1.0) * 1e-9;
+            num(t, sizeof t, d->max + step_hi);
+            expect_range_refusal(scene, d, t, "just above the maximum");
+        }
+    }
+}
+
+static void walk_choice(int scene, const struct dp *d)
+{
+    for (int i = 0; i < d->nchoices; i++) {
+        struct outcome o = try_value(scene, d->name, d->choices[i]);
+        CHECK(o.rc == 0 && o.value == i, "%s --%s %s: rc %d, index %g", params_scene_name(scene), d->name,
+              d->choices[i], o.rc, o.value);
+        free(o.cause);
+    }
+    const char *bad[] = {"abc", "", "0", "HOOKE_JKR", "hooke_jkr ", "-1"};
+    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+        struct outcome o = try_value(scene, d->name, bad[k]);
+        char key[80];
+        snprintf(key, sizeof key, "--%s", d->name);
+        int lists = o.cause != NULL;
+        for (int i = 0; i < d->nchoices && lists; i++) lists = strstr(o.cause, d->choices[i]) != NULL;
+        CHECK(o.rc == EXIT_BADINPUT && o.cause && strstr(o.cause, key) && lists,
+              "%s --%s '%s': rc %d, message '%s' (want status 2 naming %s and every choice)",
+              params_scene_name(scene), d->name, bad[k], o.rc, o.cause ? o.cause : "", key);
+        free(o.cause);
+    }
+}
+
+/* The cases named in issue 9, spelled out (they are also covered by the walk). */
+static void named_cases(void)
+{
+    struct dp d = {0};
+    struct outcome o;
+    o = try_value(SCENE_INCLINE, "theta", "90");
+    CHECK(o.rc == EXIT_BADINPUT && o.cause && strstr(o.cause, "--theta") && strstr(o.cause, "90"),
+          "incline theta = 90: rc %d '%s'", o.rc, o.cause ? o.cause : "");
+    free(o.cause);
+    o = try_value(SCENE_INCLINE, "theta", "89.999");
+    CHECK(o.rc == 0, "incline theta = 89.999 accepted: rc %d", o.rc);
+    free(o.cause);
+    const char *refused[][3] = {
+        {"incline", "theta", "90.5"}, {"incline", "theta", "180"}, {"ramp", "theta", "91"},
+        {"incline", "Q", "0"},        {"incline", "Q", "-8.7"},    {"collision", "Q", "-inf"},
+        {"collision", "kn", "0"},     {"pile", "kn", "-2e5"},      {"incline", "polydispersity", "1"},
+        {"incline", "polydispersity", "0.5000001"}, {"pile", "polydispersity", "1.5"},
+        {"incline", "Lx", "0"},       {"incline", "Lx", "-20"},    {"collision", "d1", "0"},
+    };
+    for (size_t k = 0; k < sizeof refused / sizeof refused[0]; k++) {
+        int scene = params_scene_from_name(refused[k][0]);
+        o = try_value(scene, refused[k][1], refused[k][2]);
+        snprintf(d.name, sizeof d.name, "--%s", refused[k][1]);
+        CHECK(o.rc == EXIT_BADINPUT && o.cause && strstr(o.cause, d.name), "%s %s %s: rc %d '%s'", refused[k][0],
+              d.name, refused[k][2], o.rc, o.cause ? o.cause : "");
+        free(o.cause);
+    }
+    /* polydispersity: the range caps it at 0.5 (diameters in [0.5, 1.5] d), well below the p >= 1 at which
+     * diameters would reach zero */
+    o = try_value(SCENE_INCLINE, "polydispersity", "0.5");
+    CHECK(o.rc == 0 && o.value == 0.5, "polydispersity 0.5 (the cap) accepted: rc %d", o.rc);
+    free(o.cause);
+    o = try_value(SCENE_INCLINE, "Q", "inf");
+    CHECK(o.rc == 0 && isinf(o.value), "Q = inf (no damping) accepted: rc %d", o.rc);
+    free(o.cause);
+}
+
+int main(void)
+{
+    int norange = 0;
+    char list[1024] = "";
+    for (int scene = 0; scene < SCENE_COUNT; scene++) {
+        struct dp t[MAXP];
+        int n = describe_table(scene, t);
+        CHECK(n >= 10 && n < MAXP, "%s --describe lists %d parameters", params_scene_name(scene), n);
+        for (int i = 0; i < n && i < MAXP; i++) {
+            if (!strcmp(t[i].type, "choice")) {
+                walk_choice(scene, &t[i]);
+                continue;
+            }
+            CHECK(!strcmp(t[i].type, "double") || !strcmp(t[i].type, "int"), "%s: type %s", t[i].name, t[i].type);
+            CHECK(t[i].has_min && t[i].has_max, "%s %s: describe gives min and max", params_scene_name(scene),
+                  t[i].name);
+            walk_numeric(scene, &t[i], &norange, list, sizeof list);
+        }
+        printf("ok   %s: walked %d parameters\n", params_scene_name(scene), n);
+    }
+    /* one check for the whole class (engine-bugs.md: wrong-type messages omit the range) */
+    CHECK(norange == 0,
+          "%d refusals of malformed values (all scenes) do not state the allowed range (schema/dem-cli.md), e.g. %s",
+          norange, list);
+    named_cases();
+    return test_report();
+}
