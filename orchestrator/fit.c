@@ -132,7 +132,10 @@ int fit_proportional(const double *x, const double *y, const double *w, size_t n
     return f->status = FIT_OK;
 }
 
-double fit_line_eval(const struct fit_line *f, double x) { return f->intercept + f->slope * x; }
+double fit_line_eval(const struct fit_line *f, double x)
+{
+    return f->intercept + f->slope * x;
+}
 
 double fit_line_predict_se(const struct fit_line *f, double x, double w0)
 {
@@ -178,8 +181,8 @@ static int by_key_desc(const void *a, const void *b)
     return p->i < q->i ? -1 : p->i > q->i;
 }
 
-int fit_line_upper(const double *x, const double *y, size_t n, const struct fit_trim_opts *o, unsigned char *used,
-                   struct fit_line *f)
+int fit_line_upper(const double *x, const double *y, size_t n, const struct fit_trim_opts *o,
+                   unsigned char *used, struct fit_line *f)
 {
     struct fit_trim_opts def;
     if (!o) {
@@ -216,7 +219,8 @@ int fit_line_upper(const double *x, const double *y, size_t n, const struct fit_
         in++;
         fit_line(xs, ys, NULL, in, f);
     }
-    for (size_t j = 0; j < in; j++) used[k[j].i] = 1;
+    for (size_t j = 0; j < in; j++)
+        used[k[j].i] = 1;
     free(k);
     free(xs);
     free(ys);
@@ -262,24 +266,31 @@ static double unexplained(const double *t, const double *c1, const double *c2, s
         }
         for (int k = 0; k < ne; k++) {
             double d = 0;
-            for (size_t i = 0; i < n; i++) d += v[i] * e[k][i];
-            for (size_t i = 0; i < n; i++) v[i] -= d * e[k][i];
+            for (size_t i = 0; i < n; i++)
+                d += v[i] * e[k][i];
+            for (size_t i = 0; i < n; i++)
+                v[i] -= d * e[k][i];
         }
-        for (size_t i = 0; i < n; i++) vv += v[i] * v[i];
+        for (size_t i = 0; i < n; i++)
+            vv += v[i] * v[i];
         if (!(vv > 1e-18 * vv0) || !(vv0 > (double)n * 1e-24 * cmax * cmax)) {
             free(v);
             continue;
         }
-        for (size_t i = 0; i < n; i++) v[i] /= sqrt(vv);
+        for (size_t i = 0; i < n; i++)
+            v[i] /= sqrt(vv);
         e[ne++] = v;
     }
     for (int k = 0; k < ne; k++) {
         double d = 0;
-        for (size_t i = 0; i < n; i++) d += r[i] * e[k][i];
-        for (size_t i = 0; i < n; i++) r[i] -= d * e[k][i];
+        for (size_t i = 0; i < n; i++)
+            d += r[i] * e[k][i];
+        for (size_t i = 0; i < n; i++)
+            r[i] -= d * e[k][i];
     }
     double rr = 0;
-    for (size_t i = 0; i < n; i++) rr += r[i] * r[i];
+    for (size_t i = 0; i < n; i++)
+        rr += r[i] * r[i];
     frac = rr / tt;
 done:
     free(e[0]);
@@ -294,8 +305,8 @@ struct logpts {
     double *lnc, *lkn, *lq, *lvs, *lhc, *lx;
 };
 
-static void logpts_make(const double *Nc, const double *kn, const double *Q, const double *vs, const double *hc,
-                        size_t n, struct logpts *p)
+static void logpts_make(const double *Nc, const double *kn, const double *Q, const double *vs,
+                        const double *hc, size_t n, struct logpts *p)
 {
     size_t cap = n ? n : 1;
     p->n = 0;
@@ -308,7 +319,8 @@ static void logpts_make(const double *Nc, const double *kn, const double *Q, con
     for (size_t i = 0; i < n; i++) {
         double v[5] = {Nc[i], kn[i], Q[i], vs[i], hc[i]};
         int ok = 1;
-        for (int k = 0; k < 5; k++) ok = ok && isfinite(v[k]) && v[k] > 0;
+        for (int k = 0; k < 5; k++)
+            ok = ok && isfinite(v[k]) && v[k] > 0;
         if (!ok) continue;
         p->lnc[p->n] = log(Nc[i]);
         p->lkn[p->n] = log(kn[i]);
@@ -332,28 +344,49 @@ static void logpts_free(struct logpts *p)
 /* both log-space fits at (a, b): ln N_c^eff = ln N_c + a (ln N_c − ln k_n) − b ln Q */
 static void fits_at(struct logpts *p, double a, double b, struct fit_line *fv, struct fit_line *fh)
 {
-    for (size_t i = 0; i < p->n; i++) p->lx[i] = p->lnc[i] + a * (p->lnc[i] - p->lkn[i]) - b * p->lq[i];
+    for (size_t i = 0; i < p->n; i++)
+        p->lx[i] = p->lnc[i] + a * (p->lnc[i] - p->lkn[i]) - b * p->lq[i];
     fit_line(p->lx, p->lvs, NULL, p->n, fv);
     fit_line(p->lx, p->lhc, NULL, p->n, fh);
 }
 
-double fit_collapse_r2_at(const double *Nc, const double *kn, const double *Q, const double *vs, const double *hc,
-                          size_t n, double a, double b, double *r2_vs, double *r2_hc)
+/* L(a, b) of fit.h from the two log-space fits; NaN when either is undefined */
+static double loglik(const struct fit_line *fv, const struct fit_line *fh, size_t n)
+{
+    if (!isfinite(fv->r2) || !isfinite(fh->r2)) return NAN;
+    double rv = fmax(fv->rss, 1e-12 * fv->tss), rh = fmax(fh->rss, 1e-12 * fh->tss);
+    return (double)n * (log(rv) + log(rh));
+}
+
+void fit_collapse_at(const double *Nc, const double *kn, const double *Q, const double *vs, const double *hc,
+                     size_t n, double a, double b, const struct fit_collapse *ref, struct fit_cell *cell)
 {
     struct logpts p;
     struct fit_line fv, fh;
     logpts_make(Nc, kn, Q, vs, hc, n, &p);
     fits_at(&p, a, b, &fv, &fh);
+    cell->a = a;
+    cell->b = b;
+    cell->r2_vs = fv.r2;
+    cell->r2_hc = fh.r2;
+    cell->r2_sum = fv.r2 + fh.r2;
+    cell->lr = NAN;
+    cell->in_region = 0;
+    if (ref && ref->status == FIT_OK && p.n >= 3) {
+        double L = loglik(&fv, &fh, p.n);
+        cell->lr = isfinite(L) ? fmax(L - ref->L_min, 0.0) : NAN;
+        cell->in_region = isfinite(cell->lr) && cell->lr <= ref->lr_crit;
+    }
     logpts_free(&p);
-    if (r2_vs) *r2_vs = fv.r2;
-    if (r2_hc) *r2_hc = fh.r2;
-    return fv.r2 + fh.r2;
 }
 
-static double grid_at(double lo, double hi, int n, int i) { return n > 1 ? lo + (hi - lo) * i / (n - 1) : lo; }
+static double grid_at(double lo, double hi, int n, int i)
+{
+    return n > 1 ? lo + (hi - lo) * i / (n - 1) : lo;
+}
 
-int fit_collapse(const double *Nc, const double *kn, const double *Q, const double *vs, const double *hc, size_t n,
-                 const struct fit_grid *g, double lr_crit, struct fit_collapse *c)
+int fit_collapse(const double *Nc, const double *kn, const double *Q, const double *vs, const double *hc,
+                 size_t n, const struct fit_grid *g, double lr_crit, struct fit_collapse *c)
 {
     memset(c, 0, sizeof *c);
     c->status = FIT_TOO_FEW;
@@ -384,10 +417,8 @@ int fit_collapse(const double *Nc, const double *kn, const double *Q, const doub
             cell->r2_vs = fv.r2;
             cell->r2_hc = fh.r2;
             cell->r2_sum = fv.r2 + fh.r2;
-            L[k] = NAN;
-            if (isfinite(cell->r2_sum)) {
-                double rv = fmax(fv.rss, 1e-12 * fv.tss), rh = fmax(fh.rss, 1e-12 * fh.tss);
-                L[k] = (double)p.n * (log(rv) + log(rh));
+            L[k] = loglik(&fv, &fh, p.n);
+            if (isfinite(L[k])) {
                 if (L[k] < Lmin) Lmin = L[k];
                 if (cell->r2_sum > best) {
                     best = cell->r2_sum;
@@ -416,11 +447,14 @@ int fit_collapse(const double *Nc, const double *kn, const double *Q, const doub
         c->b_hi = fmax(c->b_hi, cell->b);
     }
     free(L);
+    c->L_min = Lmin;
+    c->lr_crit = lr_crit;
     c->best = ibest;
     c->a = c->cells[ibest].a;
     c->b = c->cells[ibest].b;
     double *x = xcalloc(n, sizeof *x);
-    for (size_t i = 0; i < n; i++) x[i] = fit_nc_eff_ab(Nc[i], kn[i], Q[i], c->a, c->b);
+    for (size_t i = 0; i < n; i++)
+        x[i] = fit_nc_eff_ab(Nc[i], kn[i], Q[i], c->a, c->b);
     /* same usable points as above: fit_power drops x, y ≤ 0; drop the rest of the unusable ones too */
     double *yv = xcalloc(n, sizeof *yv), *yh = xcalloc(n, sizeof *yh);
     for (size_t i = 0; i < n; i++) {
@@ -455,9 +489,18 @@ void fit_stats_add(struct fit_stats *s, double v)
     s->m2 += d * (v - s->mean);
 }
 
-double fit_stats_mean(const struct fit_stats *s) { return s->n ? s->mean : NAN; }
-double fit_stats_sd(const struct fit_stats *s) { return s->n >= 2 ? sqrt(s->m2 / (double)(s->n - 1)) : NAN; }
-double fit_stats_se(const struct fit_stats *s) { return s->n >= 2 ? fit_stats_sd(s) / sqrt((double)s->n) : NAN; }
+double fit_stats_mean(const struct fit_stats *s)
+{
+    return s->n ? s->mean : NAN;
+}
+double fit_stats_sd(const struct fit_stats *s)
+{
+    return s->n >= 2 ? sqrt(s->m2 / (double)(s->n - 1)) : NAN;
+}
+double fit_stats_se(const struct fit_stats *s)
+{
+    return s->n >= 2 ? fit_stats_sd(s) / sqrt((double)s->n) : NAN;
+}
 
 struct binkey {
     long ix, iy;
@@ -472,8 +515,8 @@ static int by_bin(const void *a, const void *b)
     return p->i < q->i ? -1 : p->i > q->i;
 }
 
-int fit_bin2d(const double *x, const double *y, size_t n, double wx, double wy, const double *const *vals, int nv,
-              struct fit_bin **out, size_t *nout)
+int fit_bin2d(const double *x, const double *y, size_t n, double wx, double wy, const double *const *vals,
+              int nv, struct fit_bin **out, size_t *nout)
 {
     *out = NULL;
     *nout = 0;
@@ -501,7 +544,8 @@ int fit_bin2d(const double *x, const double *y, size_t n, double wx, double wy, 
         }
         struct fit_bin *cur = &b[nb - 1];
         cur->n++;
-        for (int v = 0; v < nv; v++) fit_stats_add(&cur->v[v], vals[v][k[j].i]);
+        for (int v = 0; v < nv; v++)
+            fit_stats_add(&cur->v[v], vals[v][k[j].i]);
     }
     free(k);
     *out = b;

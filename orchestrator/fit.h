@@ -37,8 +37,8 @@ struct fit_line {
                                       or status is not FIT_OK */
     double s;                      /* residual standard deviation sqrt(RSS/(n − p)); NaN unless FIT_OK */
     double rss, tss;               /* weighted sums of squares (NaN when undefined) */
-    double wsum, xbar, sxx;        /* Σw, weighted mean of x, Σ w (x − x̄)² (or Σ w x² for fit_proportional) */
-    int proportional;              /* 1: made by fit_proportional */
+    double wsum, xbar, sxx; /* Σw, weighted mean of x, Σ w (x − x̄)² (or Σ w x² for fit_proportional) */
+    int proportional;       /* 1: made by fit_proportional */
 };
 
 /* fit_line: weighted least squares y = α + β x (centred two-pass sums: exact for collinear data, stable for
@@ -75,8 +75,8 @@ struct fit_trim_opts {
 void fit_trim_opts_default(struct fit_trim_opts *o);
 /* fit_line_upper: the rule above on unweighted points; used[i] = 1 for the points of the final fit, 0 for
  * the tail and for skipped (non-finite) points. Returns f->status of the final fit. */
-int fit_line_upper(const double *x, const double *y, size_t n, const struct fit_trim_opts *o, unsigned char *used,
-                   struct fit_line *f);
+int fit_line_upper(const double *x, const double *y, size_t n, const struct fit_trim_opts *o,
+                   unsigned char *used, struct fit_line *f);
 
 /* N_c^eff(a, b) = N_c (N_c/(k_n d))^a / Q^b with d = 1 (paper Eq. 2; a = 1/2, b = 1/4 for Hookean-JKR).
  * NaN unless N_c ≥ 0, k_n > 0, Q > 0. */
@@ -103,28 +103,30 @@ struct fit_cell {
     int in_region;
 };
 struct fit_collapse {
-    int status;            /* FIT_OK, or FIT_TOO_FEW (< 3 usable points: no surface) */
-    size_t n;              /* usable points: N_c, k_n, Q, v^s, h_c finite and > 0 */
-    int a_identified;      /* 0: the design cannot move a (one k_n, or k_n tied to N_c): the surface is flat */
-    int b_identified;      /* 0: likewise for b (one Q, or Q tied to N_c and k_n) */
-    size_t best;           /* index in cells of the largest r2_sum */
-    double a, b;           /* the best cell's exponents */
-    struct fit_power vs;   /* the fits at the best cell */
+    int status;          /* FIT_OK, or FIT_TOO_FEW (< 3 usable points: no surface) */
+    size_t n;            /* usable points: N_c, k_n, Q, v^s, h_c finite and > 0 */
+    int a_identified;    /* 0: the design cannot move a (one k_n, or k_n tied to N_c): the surface is flat */
+    int b_identified;    /* 0: likewise for b (one Q, or Q tied to N_c and k_n) */
+    size_t best;         /* index in cells of the largest r2_sum */
+    double a, b;         /* the best cell's exponents */
+    struct fit_power vs; /* the fits at the best cell */
     struct fit_power hc;
     double a_lo, a_hi, b_lo, b_hi; /* bounding box of the region's cells */
     size_t n_region;
     struct fit_cell *cells; /* na × nb, cells[i * nb + j] is (a_i, b_j); owned, NULL unless FIT_OK */
     int na, nb;
+    double L_min, lr_crit; /* L* and the threshold used */
 };
 /* fit_collapse: the search above over the n points (N_c, k_n, Q, v^s, h_c). lr_crit ≤ 0 means
  * FIT_CHI2_2_95. Returns c->status; release with fit_collapse_free. */
-int fit_collapse(const double *Nc, const double *kn, const double *Q, const double *vs, const double *hc, size_t n,
-                 const struct fit_grid *g, double lr_crit, struct fit_collapse *c);
+int fit_collapse(const double *Nc, const double *kn, const double *Q, const double *vs, const double *hc,
+                 size_t n, const struct fit_grid *g, double lr_crit, struct fit_collapse *c);
 void fit_collapse_free(struct fit_collapse *c);
-/* fit_collapse_r2_at: R²_vs + R²_hc at any (a, b) (for the paper's (1/2, 1/4) when it is off the grid);
- * r2_vs/r2_hc may be NULL. NaN when undefined. */
-double fit_collapse_r2_at(const double *Nc, const double *kn, const double *Q, const double *vs, const double *hc,
-                          size_t n, double a, double b, double *r2_vs, double *r2_hc);
+/* fit_collapse_at: one cell at any (a, b) (for the paper's exponents when they are off the grid): r2_vs,
+ * r2_hc, r2_sum; with ref (a finished FIT_OK search over the same points) also lr against ref's L* and
+ * in_region, else lr NaN and in_region 0. Fields are NaN when undefined. */
+void fit_collapse_at(const double *Nc, const double *kn, const double *Q, const double *vs, const double *hc,
+                     size_t n, double a, double b, const struct fit_collapse *ref, struct fit_cell *cell);
 
 /* Running mean and variance (Welford). Zero-initialise. */
 struct fit_stats {
@@ -148,6 +150,6 @@ struct fit_bin {
 /* fit_bin2d: the non-empty bins sorted by (ix, iy) in fresh memory (*out, caller frees; NULL when none),
  * *nout their count. wx, wy must be > 0 and 0 ≤ nv ≤ FIT_BIN_MAXV: otherwise returns -1 with nothing
  * allocated; 0 on success. */
-int fit_bin2d(const double *x, const double *y, size_t n, double wx, double wy, const double *const *vals, int nv,
-              struct fit_bin **out, size_t *nout);
+int fit_bin2d(const double *x, const double *y, size_t n, double wx, double wy, const double *const *vals,
+              int nv, struct fit_bin **out, size_t *nout);
 #endif

@@ -23,7 +23,10 @@ static double urand(void)
     z ^= z >> 31;
     return ((double)(z >> 11) + 0.5) / 9007199254740992.0;
 }
-static double nrand(void) { return sqrt(-2.0 * log(urand())) * cos(2.0 * M_PI * urand()); }
+static double nrand(void)
+{
+    return sqrt(-2.0 * log(urand())) * cos(2.0 * M_PI * urand());
+}
 
 static void test_exact_line(void)
 {
@@ -65,12 +68,13 @@ static void test_noisy_line(void)
     CHECK(fabs(f.slope - 0.44) <= 3 * f.se_slope, "slope %g +- %g, true 0.44", f.slope, f.se_slope);
     CHECK(f.r2 > 0.9 && f.r2 < 1.0, "R2 %g", f.r2);
     CHECK(f.cov < 0, "positive x: intercept and slope anti-correlated (cov %g)", f.cov);
-    printf("noisy line: tau_c %.4f +- %.4f (1.5), mu %.4f +- %.4f (0.44), R2 %.4f\n", f.intercept, f.se_intercept,
-           f.slope, f.se_slope, f.r2);
+    printf("noisy line: tau_c %.4f +- %.4f (1.5), mu %.4f +- %.4f (0.44), R2 %.4f\n", f.intercept,
+           f.se_intercept, f.slope, f.se_slope, f.r2);
 }
 
 /* the stated standard errors are the real spread: many replicates of a 10-point line. |β̂ − β| ≤ se has
- * probability P(|t_8| ≤ 1) = 0.6534; the spread of β̂ is σ/sqrt(Sxx). Weighted, and through the origin, too. */
+ * probability P(|t_8| ≤ 1) = 0.6534; the spread of β̂ is σ/sqrt(Sxx). Weighted, and through the origin, too.
+ */
 static void test_coverage(void)
 {
     enum { N = 10, R = 4000 };
@@ -92,7 +96,8 @@ static void test_coverage(void)
             sxx += pass == 2 ? x[i] * x[i] : wi * (x[i] - xbar) * (x[i] - xbar);
         }
         for (int r = 0; r < R; r++) {
-            for (int i = 0; i < N; i++) y[i] = (pass == 2 ? 0.0 : 0.8) + 1.31 * x[i] + sig[i] * nrand();
+            for (int i = 0; i < N; i++)
+                y[i] = (pass == 2 ? 0.0 : 0.8) + 1.31 * x[i] + sig[i] * nrand();
             struct fit_line f;
             if (pass == 2)
                 fit_proportional(x, y, NULL, N, &f);
@@ -108,15 +113,16 @@ static void test_coverage(void)
         double want_sd = pass == 1 ? 1.0 / sqrt(sxx) : 0.3 / sqrt(sxx);
         double p_t = pass == 2 ? 0.6567 : 0.6534; /* P(|t_9| ≤ 1), P(|t_8| ≤ 1) */
         const char *name[] = {"plain", "weighted", "proportional"};
-        printf("coverage %s: slope within 1 se %.4f (t: %.4f), spread %.5f (want %.5f), mean %.5f\n", name[pass],
-               (double)inside_b / R, p_t, sd, want_sd, mean);
+        printf("coverage %s: slope within 1 se %.4f (t: %.4f), spread %.5f (want %.5f), mean %.5f\n",
+               name[pass], (double)inside_b / R, p_t, sd, want_sd, mean);
         CHECK(fabs((double)inside_b / R - p_t) < 0.03, "%s: slope 1-se coverage %.3f, want %.3f", name[pass],
               (double)inside_b / R, p_t);
         if (pass < 2)
-            CHECK(fabs((double)inside_a / R - p_t) < 0.03, "%s: intercept 1-se coverage %.3f, want %.3f", name[pass],
-                  (double)inside_a / R, p_t);
+            CHECK(fabs((double)inside_a / R - p_t) < 0.03, "%s: intercept 1-se coverage %.3f, want %.3f",
+                  name[pass], (double)inside_a / R, p_t);
         CHECK_REL(sd, want_sd, 0.06, "slope spread equals the stated error");
-        CHECK(fabs(mean - 1.31) < 4 * want_sd / sqrt((double)R), "%s: unbiased slope (mean %g)", name[pass], mean);
+        CHECK(fabs(mean - 1.31) < 4 * want_sd / sqrt((double)R), "%s: unbiased slope (mean %g)", name[pass],
+              mean);
     }
     /* relative weights: scaling them changes nothing */
     rng_state = 99;
@@ -127,7 +133,8 @@ static void test_coverage(void)
     }
     struct fit_line f1, f2;
     fit_line(x, y, w, N, &f1);
-    for (int i = 0; i < N; i++) w[i] *= 1000;
+    for (int i = 0; i < N; i++)
+        w[i] *= 1000;
     fit_line(x, y, w, N, &f2);
     CHECK_REL(f2.se_slope, f1.se_slope, 1e-12, "weights are relative: se unchanged when scaled");
     CHECK_REL(f2.slope, f1.slope, 1e-12, "weights are relative: slope unchanged when scaled");
@@ -138,7 +145,8 @@ static void test_degenerate(void)
     struct fit_line f;
     double x[4] = {0.1, 0.1, 0.1, 0.1}, y[4] = {1, 2, 3, 4};
     /* 0.3/3 is not exactly 0.1: the vertical test must be relative, not == 0 */
-    for (int i = 0; i < 3; i++) x[i] = 0.3 / 3.0;
+    for (int i = 0; i < 3; i++)
+        x[i] = 0.3 / 3.0;
     CHECK(fit_line(x, y, NULL, 4, &f) == FIT_DEGENERATE, "vertical locus: status %d", f.status);
     CHECK(isnan(f.slope) && isnan(f.intercept) && isnan(f.r2) && isnan(f.se_slope), "vertical: NaN fields");
     CHECK(!strcmp(fit_status_name(f.status), "x_does_not_vary"), "name %s", fit_status_name(f.status));
@@ -176,7 +184,8 @@ static void test_power(void)
     CHECK_REL(p.prefactor, 2.0, 1e-12, "power law: prefactor");
     CHECK_REL(p.exponent, -0.7, 1e-12, "power law: exponent");
     rng_state = 5;
-    for (int i = 0; i < 12; i++) y[i] = 2.0 * pow(x[i], 0.9) * exp(0.05 * nrand());
+    for (int i = 0; i < 12; i++)
+        y[i] = 2.0 * pow(x[i], 0.9) * exp(0.05 * nrand());
     fit_power(x, y, 12, &p);
     CHECK(fabs(p.exponent - 0.9) <= 3 * p.log.se_slope, "noisy power: exponent %g +- %g", p.exponent,
           p.log.se_slope);
@@ -199,27 +208,32 @@ static void test_trim(void)
         x[NT + i] = 10.0 + 5.0 * i;
         yx[NT + i] = 3.0 + 0.48 * x[NT + i];
     }
-    for (int i = 0; i < N; i++) y[i] = yx[i] * (1.0 + 0.01 * nrand());
+    for (int i = 0; i < N; i++)
+        y[i] = yx[i] * (1.0 + 0.01 * nrand());
     struct fit_trim_opts o;
     fit_trim_opts_default(&o);
     struct fit_line f, all;
     CHECK(fit_line_upper(x, y, N, &o, used, &f) == FIT_OK, "trim status");
     int lin_in = 0, tail_in = 0;
     for (int i = 0; i < N; i++) {
-        if (i < NT) tail_in += used[i];
-        else lin_in += used[i];
+        if (i < NT)
+            tail_in += used[i];
+        else
+            lin_in += used[i];
     }
     printf("trim: %d of %d linear points in, %d of %d tail points in; tau_c %.3f +- %.3f, mu %.4f +- %.4f\n",
            lin_in, NL, tail_in, NT, f.intercept, f.se_intercept, f.slope, f.se_slope);
     CHECK(lin_in == NL, "every thick-pile point kept (%d of %d)", lin_in, NL);
     CHECK(!used[0] && !used[1] && !used[2], "the strong tail is dropped");
     CHECK(fabs(f.slope - 0.48) <= 3 * f.se_slope, "trimmed mu %g +- %g", f.slope, f.se_slope);
-    CHECK(fabs(f.intercept - 3.0) <= 3 * f.se_intercept, "trimmed tau_c %g +- %g", f.intercept, f.se_intercept);
+    CHECK(fabs(f.intercept - 3.0) <= 3 * f.se_intercept, "trimmed tau_c %g +- %g", f.intercept,
+          f.se_intercept);
     fit_line(x, y, NULL, N, &all);
-    CHECK(fabs(all.slope - 0.48) > 3 * f.se_slope, "without the rule the tail biases mu (%g, trimmed %g +- %g)",
-          all.slope, f.slope, f.se_slope);
+    CHECK(fabs(all.slope - 0.48) > 3 * f.se_slope,
+          "without the rule the tail biases mu (%g, trimmed %g +- %g)", all.slope, f.slope, f.se_slope);
     /* exact data: the floor makes the tolerance finite, a point 10 % off still ends the part */
-    for (int i = 0; i < N; i++) y[i] = yx[i];
+    for (int i = 0; i < N; i++)
+        y[i] = yx[i];
     y[3] = (3.0 + 0.48 * 8) * 1.10;
     fit_line_upper(x, y, N, &o, used, &f);
     CHECK(used[4] && !used[3] && f.n == NL, "exact data: tail starts at the 10 %% point (n %zu)", f.n);
@@ -273,26 +287,35 @@ static void test_collapse(void)
     rng_state = 2020;
     make_jobs(0.03, 0);
     CHECK(fit_collapse(jNc, jkn, jQ, jvs, jhc, NJ, &g, 0, &c) == FIT_OK, "collapse status");
-    printf("collapse: best a %.3f b %.3f, R2 %.5f + %.5f, region a [%.3f, %.3f] b [%.3f, %.3f] (%zu cells)\n", c.a,
-           c.b, c.cells[c.best].r2_vs, c.cells[c.best].r2_hc, c.a_lo, c.a_hi, c.b_lo, c.b_hi, c.n_region);
+    printf("collapse: best a %.3f b %.3f, R2 %.5f + %.5f, region a [%.3f, %.3f] b [%.3f, %.3f] (%zu cells)\n",
+           c.a, c.b, c.cells[c.best].r2_vs, c.cells[c.best].r2_hc, c.a_lo, c.a_hi, c.b_lo, c.b_hi,
+           c.n_region);
     CHECK(c.n == NJ && c.a_identified && c.b_identified, "n %zu, identified %d %d", c.n, c.a_identified,
           c.b_identified);
     CHECK(fabs(c.a - 0.5) <= 0.025 + 1e-12, "best a %g (true 0.5)", c.a);
     CHECK(fabs(c.b - 0.25) <= 0.05 + 1e-12, "best b %g (true 0.25)", c.b);
     size_t truth = 20 * 41 + 10; /* (a, b) = (0.5, 0.25) on this grid */
-    CHECK(fabs(c.cells[truth].a - 0.5) < 1e-15 && fabs(c.cells[truth].b - 0.25) < 1e-15, "grid holds the truth");
+    CHECK(fabs(c.cells[truth].a - 0.5) < 1e-15 && fabs(c.cells[truth].b - 0.25) < 1e-15,
+          "grid holds the truth");
     CHECK(c.cells[truth].in_region, "truth in the 95%% region (lr %g)", c.cells[truth].lr);
     CHECK(c.n_region < 41 * 41 / 10, "region is small (%zu cells)", c.n_region);
     CHECK(c.a_lo <= 0.5 && c.a_hi >= 0.5 && c.b_lo <= 0.25 && c.b_hi >= 0.25, "bounding box holds the truth");
-    double r2p = fit_collapse_r2_at(jNc, jkn, jQ, jvs, jhc, NJ, 0.5, 0.25, NULL, NULL);
-    CHECK(c.cells[c.best].r2_sum >= r2p - 1e-12, "best is the maximum (%g >= %g)", c.cells[c.best].r2_sum, r2p);
-    CHECK_REL(c.cells[truth].r2_sum, r2p, 1e-12, "r2_at agrees with the grid");
+    struct fit_cell at;
+    fit_collapse_at(jNc, jkn, jQ, jvs, jhc, NJ, 0.5, 0.25, &c, &at);
+    CHECK(c.cells[c.best].r2_sum >= at.r2_sum - 1e-12, "best is the maximum (%g >= %g)",
+          c.cells[c.best].r2_sum, at.r2_sum);
+    CHECK_REL(c.cells[truth].r2_sum, at.r2_sum, 1e-12, "fit_collapse_at agrees with the grid (R2)");
+    CHECK(at.in_region == c.cells[truth].in_region && fabs(at.lr - c.cells[truth].lr) < 1e-9,
+          "fit_collapse_at agrees with the grid (lr %g, %g)", at.lr, c.cells[truth].lr);
+    fit_collapse_at(jNc, jkn, jQ, jvs, jhc, NJ, 0.9, 0.9, &c, &at);
+    CHECK(!at.in_region && at.lr > FIT_CHI2_2_95, "a far point is outside (lr %g)", at.lr);
     CHECK(fabs(c.vs.exponent + 0.8) <= 3 * c.vs.log.se_slope + 0.05, "v^s exponent %g +- %g", c.vs.exponent,
           c.vs.log.se_slope);
     CHECK(fabs(c.hc.exponent - 0.9) <= 3 * c.hc.log.se_slope + 0.05, "h_c exponent %g +- %g", c.hc.exponent,
           c.hc.log.se_slope);
     double lrmin = INFINITY;
-    for (size_t k = 0; k < 41 * 41; k++) lrmin = fmin(lrmin, c.cells[k].lr);
+    for (size_t k = 0; k < 41 * 41; k++)
+        lrmin = fmin(lrmin, c.cells[k].lr);
     CHECK(lrmin == 0, "lr is 0 at its minimum");
     fit_collapse_free(&c);
 
@@ -317,7 +340,8 @@ static void test_collapse(void)
 
     /* degenerate: no plug (h_c = 0 everywhere), two points, nothing */
     double hc0[NJ];
-    for (int i = 0; i < NJ; i++) hc0[i] = 0;
+    for (int i = 0; i < NJ; i++)
+        hc0[i] = 0;
     CHECK(fit_collapse(jNc, jkn, jQ, jvs, hc0, NJ, &g, 0, &c) == FIT_TOO_FEW && !c.cells && c.n == 0,
           "no plug points: not enough data");
     CHECK(isnan(c.a) && isnan(c.vs.exponent), "no plug points: NaN results");
@@ -350,7 +374,8 @@ static void test_bins(void)
     CHECK(fit_bin2d(C, I, 7, 0, 0.01, vals, 2, &b, &nb) == -1 && !b, "width 0 refused");
     struct fit_stats s = {0};
     double v[5] = {2, 4, 4, 4, 6};
-    for (int i = 0; i < 5; i++) fit_stats_add(&s, v[i]);
+    for (int i = 0; i < 5; i++)
+        fit_stats_add(&s, v[i]);
     CHECK_REL(fit_stats_mean(&s), 4.0, 1e-15, "stats mean");
     CHECK_REL(fit_stats_sd(&s), sqrt(2.0), 1e-15, "stats sd");
     CHECK_REL(fit_stats_se(&s), sqrt(2.0 / 5.0), 1e-15, "stats se");
