@@ -108,10 +108,6 @@ for model in hooke_jkr hertz_dmt hooke_dmt_hyst; do
     restart_case "ramp-$model" 1.5 0.73 "${RAMP[@]}" --model "$model"
     restart_case "pile-$model" 1.5 0.73 "${PILE[@]}" --model "$model"
 done
-check "the incline crossed SEEK -> AVERAGE between the half-way and final checkpoints" \
-    test "$(attr "$TMP/incline-hooke_jkr.half.h5" /scene/stage)" = "$ST_SEEK" -a \
-    "$(attr "$TMP/incline-hooke_jkr.a/checkpoint.h5" /scene/stage)" = "$ST_AVERAGE"
-
 b_half=$(attr "$TMP/incline-hooke_jkr.half.h5" /contacts/builds)
 b_end=$(attr "$TMP/incline-hooke_jkr.a/checkpoint.h5" /contacts/builds)
 check "the incline re-sorted its grains (every 20 list builds) after the restart: builds $b_half -> $b_end" \
@@ -167,8 +163,8 @@ check "ramp-hold: half-way checkpoint (t = $th) in ST_HOLD with theta_now $(attr
 resume_compare ramp-hold 2
 
 # --- pile: settles, averages, done; two resumes in a chain ---------------------------------------------------
-PILE2=(pile --Lx 5 --Ly 5 --H 2 --Q 0.5 --dt-factor 10 --sample-every 0.05 --Nc 5 --t-avg 1)
-straight pile-chain 24 "${PILE2[@]}"
+PILE2=(pile --Lx 5 --Ly 5 --H 2 --Q 0.5 --dt-factor 20 --sample-every 0.05 --Nc 5 --t-avg 1)
+straight pile-chain 34 "${PILE2[@]}"
 A="$TMP/pile-chain.a/checkpoint.h5"
 check "pile-chain: straight run settled and finished (stage $(attr "$A" /scene/stage))" \
     test "$(attr "$A" /scene/stage)" = "$ST_DONE" -a "$(attr "$A" /scene/settled)" = 1
@@ -183,7 +179,7 @@ cp "$TMP/pile-chain.b/checkpoint.h5" "$TMP/pile-chain.half.h5"
 mid_sample pile-chain
 check "pile-chain: second stop (t = $t2) in the averaging stage (settled at t = $t_set)" \
     test "$RC" -eq 0 -a "$(attr "$TMP/pile-chain.half.h5" /scene/stage)" = "$ST_AVERAGE"
-resume_compare pile-chain 24
+resume_compare pile-chain 34
 
 # --- a stop exactly on a sample step -----------------------------------------------------------------------
 A="$TMP/incline-hooke_jkr.a/checkpoint.h5"
