@@ -3,7 +3,8 @@
  *
  * Checks (ids of shared/physics/ACCEPTANCE.md; reference values in docs/validation.md):
  *   C1  mass normalisation on real snapshots: a settled pile's grains on an independent grid, and the
- *       scene's own time-averaged profile (its grid must hold every grain's kernel support).
+ *       scene's own time-averaged profile (its grid must hold every grain's kernel support, also for a
+ *       kernel of width c = 1 d: fails while the grid starts at z = 0, /work/notes/engine-bugs.md).
  *   C2  exact stress identity on real snapshots (settled cohesionless and cohesive piles, a flowing incline):
  *       the pair route (forces of one recorded step, sim_record_pairs) equals the net-force route
  *       (cg_add_net_forces), and d sigma^c_az/dz = -(1/A) sum_i F_ia W(z - z_i) on a fine grid, the
@@ -15,13 +16,16 @@
  *   C4-type  steady cohesionless incline: sigma_zz = cos(theta) m_above and tau_xz = sin(theta) m_above within
  *       3% in the bulk (3 d from the base top and the surface), with the incline's flags (h_c = 0, no plug).
  *   ramp  a thin pile ramped in 2 deg steps: flow starts between 15 and 35 deg, base stresses from the pile
- *       weight (base_tau/base_sigma = tan theta_start), measured static-hold stresses near the weight.
+ *       weight (base_tau/base_sigma = tan theta_start), measured static-hold stresses near the weight, and
+ *       H_pile = grain volume / (0.6 A) (fails: H_pile is H/(1+p^2), engine-bugs.md).
  *   flags  a strongly cohesive incline (N_c = 200, k_n = 2e5, Q = 8.7, theta = 29 deg): arrested or a plug,
  *       and every summary key coherent with the others; the layer does not flow.
  *
- * Test-sized parameters (stated per case): box 5 x 5 d, H = 4-7 d, k_n = 2e4 where the check does not depend
- * on the stiffness (static balances, cohesionless flow: ACCEPTANCE D7), dt = t_c/10 (stable: the bound is
- * ~t_c/1.6 at Q = 8.7), short windows. Every case prints its measured values and its wall and CPU time.
+ * Test-sized parameters (stated per case; reasons in docs/validation.md): box 5 x 5 d, H = 4-7 d, k_n = 2e4
+ * where the check does not depend on the stiffness (static balances and exact identities; cohesionless flow,
+ * ACCEPTANCE D7), dt = t_c/10 (stable: the bound is ~t_c/1.6 at Q = 8.7), short windows. The 6 d pile also
+ * shows that the scene reports no z_surface for layers under ~6 d (fails; engine-bugs.md). Every case prints
+ * its measured values and its wall and CPU time.
  * Deterministic: the scenes draw from their fixed seeds. Units: d, (d/g)^1/2, m g; g = 1. */
 #include <math.h>
 #include <stdint.h>
