@@ -1,16 +1,17 @@
 #!/usr/bin/env bash
-# test_ckpt_corrupt.sh: `dem resume` on a damaged or missing checkpoint (schema/checkpoint-h5.md "a file is
-# valid when ...", docs/durability.md). Each damaged checkpoint.h5 must be refused with exit status 2 and one
+# test_ckpt_corrupt.sh: `dem resume` on a damaged or missing checkpoint (schema/checkpoint-h5.md "What dem
+# resume checks", docs/durability.md). Each damaged checkpoint.h5 must be refused with exit status 2 and one
 # message on stderr that names RUN_DIR/checkpoint.h5 and says what is wrong, and the run directory must be
 # left exactly as it was (every file's name, size, mtime and SHA-256; the broken file is neither removed
 # nor overwritten). Damage: truncation at 10 sizes (0 bytes to one byte short), a flipped byte inside the
 # raw data of 7 datasets (one of each role: grains, ids, flags, contacts, RNG, scene series, CG
 # accumulator), the complete marker removed or 0, a newer layout_version, another layout (result.h5 in its
-# place), a text file, a missing file, a missing directory. Then a sweep: one byte flipped at 30 positions
-# spread over the whole file (metadata included); each must be refused as above or, where the byte
-# matters to nothing (free space, padding), the resumed run must equal a resume of the intact file bit for
-# bit: a damaged checkpoint never yields garbage. The checkpoint: a small incline (110 grains) stopped in its
-# averaging stage. Scratch files live in a private temporary directory, removed at exit.
+# place), a text file, a missing file, a missing directory, a collision run directory (no checkpoint).
+# Then a sweep: one byte flipped at 30 positions spread over the whole file (metadata included); each must
+# be refused as above or, where the byte matters to nothing (free space, padding), the resumed run must
+# equal a resume of the intact file bit for bit: a damaged checkpoint never yields garbage. The checkpoint:
+# a small incline (110 grains) past its collapse stage (CG accumulators present). Scratch files live in a
+# private temporary directory, removed at exit.
 set -u
 source "$COHESIM_ROOT/tests/lib.sh"
 DEM="$BUILD/dem"
@@ -27,7 +28,7 @@ check "a checkpoint to damage (t = $T0) is written" test $? -eq 0 -a -s "$TMP/ru
 GOOD="$TMP/good.h5"
 cp "$TMP/run/checkpoint.h5" "$GOOD"
 SIZE=$(stat -c %s "$GOOD")
-check "it holds CG accumulators (averaging stage)" test "$("$CK" rows "$GOOD" /scene/cg 2>/dev/null)" -gt 0 2>/dev/null
+check "it holds CG accumulators" test "$("$CK" rows "$GOOD" /scene/cg 2>/dev/null)" -gt 0 2>/dev/null
 # the reference: the intact checkpoint resumed to T1
 cp -r "$TMP/run" "$TMP/ref"
 "$DEM" resume "$TMP/ref" --t-max "$T1" >"$TMP/ref.log" 2>&1
@@ -105,6 +106,10 @@ refused "no checkpoint.h5" "$d" "no such file"
 check "missing run directory: exit 2 naming $TMP/nowhere/checkpoint.h5 (got $rc)" \
     bash -c "[ $rc -eq 2 ] && grep -qF '$TMP/nowhere/checkpoint.h5' '$TMP/err'"
 check "missing run directory: not created" test ! -e "$TMP/nowhere"
+
+"$DEM" collision --out "$TMP/collision" >/dev/null 2>&1
+check "a collision run writes no checkpoint (it runs in milliseconds)" test ! -e "$TMP/collision/checkpoint.h5"
+refused "collision run directory" "$TMP/collision" "no such file"
 
 # --- sweep: one flipped byte anywhere is refused or harmless ----------------------------------------------
 refusals=0 harmless=0 bad=()
