@@ -17,7 +17,7 @@
  *       3% in the bulk (3 d from the base top and the surface), with the incline's flags (h_c = 0, no plug).
  *   ramp  a thin pile ramped in 2 deg steps: flow starts between 15 and 35 deg, base stresses from the pile
  *       weight (base_tau/base_sigma = tan theta_start), measured static-hold stresses near the weight, and
- *       H_pile = grain volume / (0.6 A) (fails: H_pile is H/(1+p^2), engine-bugs.md).
+ *       H_pile = grain volume / (0.6 A).
  *   flags  a strongly cohesive incline (N_c = 200, k_n = 2e5, Q = 8.7, theta = 29 deg): arrested or a plug,
  *       and every summary key coherent with the others; the layer does not flow.
  *
