@@ -11,7 +11,8 @@
 # hooke_dmt_hyst) with N_c = 5, B stopped between two samples; an incline stopped in its averaging stage
 # (stage read from B's half-way checkpoint, enum flow_stage of solver/scene_flow.h); a ramp stopped in a hold
 # above its start angle; a pile that settles and averages across a chain of two resumes; a stop exactly on
-# a sample step; a run stopped by SIGTERM (exit 75) and one by SIGINT, resumed to the end; --threads 2;
+# a sample step; a run stopped by SIGTERM (exit 75) and one by SIGINT, resumed to the end; SIGTERM while a
+# 10,805-grain run is still being set up (fresh start, resume); --threads 2;
 # ParaView snapshots (--snapshot-every) across a resume; a finished run resumed with a larger --t-max (a
 # no-op). The matrix runs cross a spatial re-sort of the grains (every 20 neighbour-list builds) after B's stop. Negative controls show the comparison can fail.
 # Grains: 5 x 5 footprint, H = 4 (110 mobile + 50 base) or H = 2; every run lasts well under a second.
@@ -215,6 +216,32 @@ signal_case() {
 }
 signal_case incline-term TERM 6 "${INCLINE[@]}" --t-avg 100 --checkpoint-every 0.5
 signal_case ramp-int INT 5 "${RAMP[@]}" --model hooke_dmt_hyst --checkpoint-every 0.5
+
+# --- SIGTERM while dem is still setting up (building the scene, reading the checkpoint) ---------------------
+# schema/dem-cli.md: 75 = stopped by SIGTERM/SIGINT, resumable. A 10,805-grain scene takes ~0.1 s to build and
+# its 2 MB checkpoint ~40 ms to read: the signal is sent once `params` exists (fresh start) or once the
+# process has the checkpoint open (resume). Either way the run must stay resumable: exit 75, then `dem
+# resume` to the end equals the straight run.
+BIG=(incline --Lx 20 --Ly 20 --H 22.7 --t-max 0.002)
+straight setup-term 0.002 "${BIG[@]}"
+mkdir -p "$TMP/setup-term.b"
+"$DEM" "${BIG[@]}" --out "$TMP/setup-term.b" >"$TMP/setup-term.b.log" 2>&1 &
+pid=$!
+while kill -0 "$pid" 2>/dev/null && [ ! -s "$TMP/setup-term.b/params" ]; do :; done
+kill -TERM "$pid" 2>/dev/null
+{ wait "$pid"; } 2>/dev/null; RC=$?
+check "setup-term: SIGTERM while a fresh run builds its scene -> exit 75 (got $RC; 143 = killed by the signal)" \
+    test "$RC" -eq 75
+if [ "$RC" -eq 75 ]; then resume_compare setup-term 0.002; fi
+cp -r "$TMP/setup-term.a" "$TMP/setup-read.b"
+"$DEM" resume "$TMP/setup-read.b" --t-max 0.004 >"$TMP/setup-read.log" 2>&1 &
+pid=$!
+while kill -0 "$pid" 2>/dev/null && ! [ "/proc/$pid/fd/3" -ef "$TMP/setup-read.b/checkpoint.h5" ]; do :; done
+kill -TERM "$pid" 2>/dev/null
+{ wait "$pid"; } 2>/dev/null; RC=$?
+check "setup-term: SIGTERM while dem resume reads the checkpoint -> exit 75 (got $RC)" test "$RC" -eq 75
+dem_run setup-read.r resume "$TMP/setup-read.b" --t-max 0.002
+check "setup-term: the checkpoint is still usable after that" test "$RC" -eq 0
 
 # --- two threads: restart is exact for a fixed thread count -------------------------------------------------
 restart_case incline-threads2 1.5 0.73 "${INCLINE[@]}" --threads 2
