@@ -200,7 +200,6 @@ static int run_flow(struct flow *f, const char *dir)
     struct sim *s = f->s;
     char *ckpt = xasprintf("%s/checkpoint.h5", dir), *cause = NULL;
     atomic_cleanup_stale(ckpt);
-    install_signals();
     f->stop = &stop_signal;
     if (flow_snapshots_open(f, dir, &cause)) {
         fprintf(stderr, "dem: %s\n", cause);
@@ -262,6 +261,7 @@ static int run_flow(struct flow *f, const char *dir)
 int run_start(const struct params *p, const char *out_dir)
 {
     char *cause = NULL;
+    install_signals(); /* before anything slow: a signal while the scene is built is a stop, not a kill */
     if (make_dir(out_dir, &cause) || write_params(p, out_dir, &cause)) {
         fprintf(stderr, "dem: %s\n", cause);
         free(cause);
@@ -297,6 +297,7 @@ int run_start(const struct params *p, const char *out_dir)
 
 int run_resume(const char *out_dir, int argc, char **argv)
 {
+    install_signals(); /* a signal while the checkpoint is read is a stop, not a kill */
     char *ckpt = xasprintf("%s/checkpoint.h5", out_dir), *cause = NULL;
     struct flow *f = checkpoint_read(ckpt, &cause);
     free(ckpt);
