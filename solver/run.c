@@ -284,7 +284,7 @@ int run_start(const struct params *p, const char *out_dir)
     }
     struct results res = {0};
     double t0 = wall_seconds();
-    int rc = scene_run(p, out_dir, &res, &cause);
+    int rc = scene_collision_results(p, &res, &cause);
     if (rc) {
         fprintf(stderr, "dem: %s\n", cause ? cause : "failed");
         free(cause);
@@ -323,24 +323,4 @@ int run_resume(const char *out_dir, int argc, char **argv)
     int rc = run_flow(f, out_dir);
     flow_destroy(f);
     return rc;
-}
-
-int scene_run(const struct params *p, const char *out_dir, struct results *res, char **cause)
-{
-    (void)out_dir;
-    results_add_text(res, "scene", params_scene_name(p->scene));
-    results_add_text(res, "model", params_model_name(p->model));
-    struct collision_out o;
-    int rc = scene_collision(p, &o, cause);
-    if (rc) return rc;
-    results_add(res, "n_grains", 2);
-    results_add(res, "steps", (double)o.steps);
-    results_add(res, "sim_time", o.steps * o.dt);
-    results_add(res, "dt", o.dt);
-    results_add(res, "restitution", o.restitution);
-    results_add(res, "contact_time", o.contact_time);
-    results_add(res, "max_overlap", o.max_overlap);
-    results_add(res, "stuck", o.stuck);
-    results_add(res, "tangential_restitution", o.tangential_restitution);
-    return 0;
 }

@@ -42,7 +42,7 @@ struct collision_out {
 };
 int scene_collision(const struct params *p, struct collision_out *out, char **cause);
 
-/* Common entry used by main: run the scene named in p->scene, fill res. Returns an exit status. */
-int scene_run(const struct params *p, const char *out_dir, struct results *res, char **cause);
+/* The collision run as `dem collision` reports it: scene_collision, then its summary keys into res. */
+int scene_collision_results(const struct params *p, struct results *res, char **cause);
 
 #endif

@@ -97,3 +97,22 @@ int scene_collision(const struct params *p, struct collision_out *out, char **ca
     sim_destroy(s);
     return 0;
 }
+
+int scene_collision_results(const struct params *p, struct results *res, char **cause)
+{
+    struct collision_out o;
+    int rc = scene_collision(p, &o, cause);
+    if (rc) return rc;
+    results_add_text(res, "scene", params_scene_name(p->scene));
+    results_add_text(res, "model", params_model_name(p->model));
+    results_add(res, "n_grains", 2);
+    results_add(res, "steps", (double)o.steps);
+    results_add(res, "sim_time", o.steps * o.dt);
+    results_add(res, "dt", o.dt);
+    results_add(res, "restitution", o.restitution);
+    results_add(res, "contact_time", o.contact_time);
+    results_add(res, "max_overlap", o.max_overlap);
+    results_add(res, "stuck", o.stuck);
+    results_add(res, "tangential_restitution", o.tangential_restitution);
+    return 0;
+}
