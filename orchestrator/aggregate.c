@@ -2097,6 +2097,7 @@ static void plot_tau_c(struct report *r, int stat)
         stat ? plot_create("static cohesive stress", "N_c / (m g)", "{/Symbol t}_c^{stat} d^2/(m g)")
              : plot_create("dynamic cohesive stress", "N_c^{eff} / (m g)", "{/Symbol t}_c^{dyn} d^2/(m g)");
     plot_set_key(p, "inside left top");
+    size_t npts = 0;
     while (sqlite3_step(st) == SQLITE_ROW && !r->failed) {
         const char *model = (const char *)sqlite3_column_text(st, 0);
         struct rows pts = {0};
@@ -2109,6 +2110,7 @@ static void plot_tau_c(struct report *r, int stat)
             break;
         }
         plot_add(p, PLOT_YERRORBARS, model, pts.c[0], pts.c[1], pts.c[2], pts.n);
+        npts += pts.n;
         double k = scaling_slope(r->h, stat ? "tau_c_stat~Nc" : "tau_c_dyn~Nc_eff", model);
         if (isfinite(k) && pts.n) {
             char expr[64], lab[96];
@@ -2119,8 +2121,8 @@ static void plot_tau_c(struct report *r, int stat)
         rows_free(&pts);
     }
     sqlite3_finalize(st);
-    plot_add_function(p, stat ? "paper Eq. 4: 0.07 N_c" : "paper Eq. 3: 1.31 N_c^eff",
-                      stat ? "0.07*x" : "1.31*x");
+    if (npts) /* the paper's line only beside data: a figure without data is not drawn */
+        plot_add_function(p, stat ? "paper Eq. 4: 0.07 N_c" : "paper Eq. 3: 1.31 N_c^eff", stat ? "0.07*x" : "1.31*x");
     plot_set_range(p, 0, NAN, 0, NAN);
     emit(r, p, stat ? "tau_c_stat_vs_Nc.png" : "tau_c_dyn_vs_Nc_eff.png",
          stat ? "tau_c^stat against N_c (pooled static fits)" : "tau_c^dyn against N_c^eff (material fits)");

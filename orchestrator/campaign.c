@@ -1081,7 +1081,9 @@ int campaign_expand(struct campaign *c, campaign_job_fn fn, void *ctx, size_t *c
         struct xcond **rules = xcalloc((size_t)c->nrules + 1, sizeof *rules);
         int seed_i = demdesc_find(d, "seed"), threads_i = demdesc_find(d, "threads");
         char seedbuf[64];
-        struct sbuf js = {0};
+        struct sbuf js = {0}, hin = {0};
+        sbuf_add(&hin, "cohesim-job-v1\n");
+        size_t prefix_len = hin.len;
         /* base: defaults < params < scenes.S */
         for (int i = 0; i < n; i++) tv_make(&base[i], &d->p[i], &d->p[i].def);
         for (int pass = 0; pass < 2; pass++) {
@@ -1177,20 +1179,17 @@ int campaign_expand(struct campaign *c, campaign_job_fn fn, void *ctx, size_t *c
                 sbuf_addf(&js, "},\"replica\":%d,\"scene\":", rep);
                 sbuf_add_json_string(&js, sc->name);
                 sbuf_addc(&js, '}');
-                struct sbuf hin = {0};
-                sbuf_add(&hin, "cohesim-job-v1\n");
+                /* identity hash over "cohesim-job-v1\n" + JSON (the prefix is already in hin) */
+                hin.len = prefix_len;
                 sbuf_addn(&hin, js.s, js.len);
                 char hash[65];
                 sha256_hex(hin.s, hin.len, hash);
-                sbuf_free(&hin);
                 long long seed = 0;
                 if (seed_i >= 0 && !c->seed_explicit) {
-                    char sin[80], sh[65];
-                    snprintf(sin, sizeof sin, "%s/seed", hash);
-                    sha256_hex(sin, strlen(sin), sh);
+                    /* hex digits 16..31 of the job hash (the run directory uses 0..15) */
                     uint64_t u = 0;
-                    for (int b = 0; b < 16; b++) {
-                        char ch = sh[b];
+                    for (int b = 16; b < 32; b++) {
+                        char ch = hash[b];
                         u = u << 4 | (uint64_t)(ch <= '9' ? ch - '0' : ch - 'a' + 10);
                     }
                     const struct dparam *sp = &d->p[seed_i];
@@ -1213,6 +1212,7 @@ int campaign_expand(struct campaign *c, campaign_job_fn fn, void *ctx, size_t *c
             if (dm < 0) break;
         }
         sbuf_free(&js);
+        sbuf_free(&hin);
         for (int r = 0; r < c->nrules; r++) {
             for (int j = 0; j < c->rules[r].n; j++) free(rules[r][j].v);
             free(rules[r]);

@@ -176,16 +176,17 @@ static int apply_one(void *vctx, const struct cjob *job)
     int have_nce = im >= 0 && in >= 0 && ik >= 0 && iq >= 0 &&
                    nc_eff(job->values[im].s, value_num(&d->p[in], &job->values[in]),
                           value_num(&d->p[ik], &job->values[ik]), value_num(&d->p[iq], &job->values[iq]), &ncv);
-    sqlite3_bind_text(st, 1, job->hash, -1, SQLITE_TRANSIENT);
-    sqlite3_bind_text(st, 2, job->scene, -1, SQLITE_TRANSIENT);
+    /* SQLITE_STATIC: every bound string outlives the sqlite3_step below */
+    sqlite3_bind_text(st, 1, job->hash, -1, SQLITE_STATIC);
+    sqlite3_bind_text(st, 2, job->scene, -1, SQLITE_STATIC);
     sqlite3_bind_int(st, 3, job->replica);
-    sqlite3_bind_text(st, 4, job->identity, -1, SQLITE_TRANSIENT);
+    sqlite3_bind_text(st, 4, job->identity, -1, SQLITE_STATIC);
     if (have_nce) sqlite3_bind_double(st, 5, canon_double(ncv));
     sqlite3_bind_int(st, 6, campaign_max_attempts(a->c));
     if (campaign_time_limit(a->c) > 0) sqlite3_bind_double(st, 7, campaign_time_limit(a->c));
     sqlite3_bind_double(st, 8, campaign_grace(a->c));
     if (campaign_threads(a->c) > 0) sqlite3_bind_int(st, 9, campaign_threads(a->c));
-    sqlite3_bind_text(st, 10, run_dir, -1, SQLITE_TRANSIENT);
+    sqlite3_bind_text(st, 10, run_dir, -1, SQLITE_STATIC);
     sqlite3_bind_double(st, 11, a->now);
     sqlite3_bind_double(st, 12, a->now);
     int b = 13;
@@ -199,16 +200,14 @@ static int apply_one(void *vctx, const struct cjob *job)
         else if (!strcmp(ct, "int"))
             sqlite3_bind_int64(st, b, p->type == PT_INT ? v->i : (long long)llround(value_num(p, v)));
         else
-            sqlite3_bind_text(st, b, job->texts[i], -1, SQLITE_TRANSIENT);
+            sqlite3_bind_text(st, b, job->texts[i], -1, SQLITE_STATIC);
         b++;
     }
-    free(run_dir);
-    if (sqlite3_step(st) != SQLITE_DONE) {
-        db_fail(db, "cannot insert job %.12s: %s", job->hash, sqlite3_errmsg(db_sql(db)));
-        sqlite3_reset(st);
-        return -1;
-    }
+    int step = sqlite3_step(st);
     sqlite3_reset(st);
+    free(run_dir);
+    if (step != SQLITE_DONE)
+        return db_fail(db, "cannot insert job %.12s: %s", job->hash, sqlite3_errmsg(db_sql(db)));
     long long id;
     a->counts->n_jobs++;
     if (sqlite3_changes(db_sql(db)) == 1) {
@@ -258,6 +257,9 @@ int jobs_apply(struct db *db, struct campaign *c, const struct jobs_prov *prov, 
     struct apply_ctx a = {db, c, NULL, 0, 0, counts, now_wall(), 0};
     char *axes = campaign_axes_json(c);
     memset(counts, 0, sizeof *counts);
+    /* a large campaign touches every page of the hash index in random order: keep them all in memory for the
+     * transaction (a limit, allocated on demand), instead of spilling to the WAL and reading back */
+    db_exec(db, "PRAGMA cache_size = -262144");
     if (db_begin(db) != 0) {
         free(axes);
         return -1;
@@ -310,12 +312,14 @@ int jobs_apply(struct db *db, struct campaign *c, const struct jobs_prov *prov, 
     sqlite3_bind_double(st, 14, a.now);
     if (db_step_done(db, st) != 0) goto fail;
     if (db_commit(db) != 0) goto fail;
+    db_exec(db, "PRAGMA cache_size = -16384");
     for (int k = 0; k < a.nsc; k++) scene_ins_free(&a.sc[k]);
     free(a.sc);
     free(axes);
     return 0;
 fail:
     db_rollback(db);
+    db_exec(db, "PRAGMA cache_size = -16384");
     for (int k = 0; k < a.nsc; k++) scene_ins_free(&a.sc[k]);
     free(a.sc);
     free(axes);

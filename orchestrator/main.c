@@ -21,6 +21,7 @@
 #include "runner.h"
 #include "sha256.h"
 #include "shim.h"
+#include "spawner.h"
 #include "xalloc.h"
 
 enum { EX_OK = 0, EX_FAILED = 1, EX_USAGE = 2, EX_DB = 3, EX_OWNED = 4, EX_INTERRUPTED = 75 };
@@ -29,6 +30,7 @@ static const char usage_text[] =
     "usage: sweep COMMAND [options]\n"
     "  sweep run CAMPAIGN.yaml [--db FILE] [-j N] [--dem PATH]   add the campaign's jobs and run them\n"
     "  sweep plan CAMPAIGN.yaml [--db FILE] [-v] [--dem PATH]    what run would add, what is done/running\n"
+    "  sweep add CAMPAIGN.yaml [--db FILE] [--dem PATH]          add the jobs only (a running resume picks them up)\n"
     "  sweep resume [--db FILE] [-j N] [--dem PATH] [--campaign NAME]   continue after any interruption\n"
     "  sweep status [--db FILE] [-v]                             counts, progress per axis, running, ETA\n"
     "  sweep cancel [--db FILE] (--all | JOB...)                 JOB: id or hash prefix\n"
@@ -248,6 +250,60 @@ done:
     return rc;
 }
 
+/* sweep add: validate and insert, run nothing (a short write transaction, like cancel and retry) */
+static int cmd_add(struct opts *o, int argc, char **argv)
+{
+    if (o->nargs != 1) return usage("add needs one campaign file");
+    char *cause = NULL, *errors = NULL, *cmdline = command_line(argc, argv), *version = NULL;
+    struct describer ds = {0};
+    struct campaign *c = NULL;
+    struct db *db = NULL;
+    int rc = EX_USAGE;
+    double t0 = now_mono();
+    ds.dem = find_dem(o, &cause);
+    if (!ds.dem || !(version = dem_version_line(ds.dem, &cause))) {
+        fprintf(stderr, "sweep: %s\n", cause);
+        goto done;
+    }
+    if (campaign_load(o->args[0], describe, &ds, &c, &errors) != 0) {
+        fputs(errors, stderr);
+        goto done;
+    }
+    double t1 = now_mono();
+    rc = EX_DB;
+    if (db_open(db_path_of(o), DB_CREATE, &db, &cause) != 0) {
+        fprintf(stderr, "sweep: %s\n", cause);
+        goto done;
+    }
+    char sha[65] = "";
+    int have_sha = sha256_file_hex(ds.dem, sha) == 0;
+    struct jobs_prov prov = {cmdline, ds.dem, version, have_sha ? sha : NULL};
+    struct jobs_counts counts;
+    double t2 = now_mono();
+    if (jobs_apply(db, c, &prov, &counts) != 0) {
+        fprintf(stderr, "sweep: cannot add the campaign's jobs: %s\n", db_errmsg(db));
+        goto done;
+    }
+    double t3 = now_mono();
+    char what[300];
+    snprintf(what, sizeof what, "campaign %s", campaign_name(c));
+    print_counts(what, &counts);
+    if (o->verbose)
+        printf("timing: parse and validate %.3f s (dem --describe included), expand and insert %.3f s, total %.3f s\n",
+               t1 - t0, t3 - t2, t3 - t0);
+    rc = EX_OK;
+done:
+    db_close(db);
+    campaign_destroy(c);
+    describer_free(&ds);
+    free((char *)ds.dem);
+    free(version);
+    free(cause);
+    free(errors);
+    free(cmdline);
+    return rc;
+}
+
 /* run and resume share everything after the campaign is applied */
 static int run_common(struct opts *o, int argc, char **argv, const char *campaign_file)
 {
@@ -257,6 +313,10 @@ static int run_common(struct opts *o, int argc, char **argv, const char *campaig
     struct db *db = NULL;
     long long runner_id = 0;
     int rc = EX_USAGE, have_lease = 0;
+    /* first, while this process is small and has no database open: the helper that forks the shims */
+    struct spawner *sp = getenv("SWEEP_NO_SPAWNER") ? NULL : spawner_start(&cause);
+    free(cause);
+    cause = NULL;
     ds.dem = find_dem(o, &cause);
     if (!ds.dem) {
         fprintf(stderr, "sweep: %s\n", cause);
@@ -334,7 +394,7 @@ static int run_common(struct opts *o, int argc, char **argv, const char *campaig
     if (!o->quiet)
         fprintf(stderr, "sweep: %d slot(s) (%s%s), dem %s\n", slots, o->jobs ? "-j; " : "", ci.why, version);
     struct runner_opts ro = {ds.dem, self, version, slots, ci.cores, campaign_id, runner_id,
-                             !o->no_progress && !o->quiet && isatty(2), o->quiet};
+                             !o->no_progress && !o->quiet && isatty(2), o->quiet, sp};
     int st = runner_run(db, &ro);
     rc = st == RUN_OK ? EX_OK : st == RUN_FAILED ? EX_FAILED : st == RUN_INTERRUPTED ? EX_INTERRUPTED : EX_DB;
     const char *reason = st == RUN_OK ? "finished" : st == RUN_FAILED ? "finished with failures"
@@ -346,6 +406,7 @@ static int run_common(struct opts *o, int argc, char **argv, const char *campaig
     }
 done:
     if (have_lease) db_lease_release(db, runner_id, "error");
+    spawner_stop(sp);
     db_close(db);
     campaign_destroy(c);
     describer_free(&ds);
@@ -393,6 +454,8 @@ int main(int argc, char **argv)
         rc = o.nargs == 0 ? run_common(&o, argc, argv, NULL) : usage("resume takes no campaign (it runs the database)");
     } else if (!strcmp(o.cmd, "plan")) {
         rc = cmd_plan(&o);
+    } else if (!strcmp(o.cmd, "add")) {
+        rc = cmd_add(&o, argc, argv);
     } else if (!strcmp(o.cmd, "status")) {
         struct db *db = NULL;
         if (db_open(db_path_of(&o), DB_READONLY, &db, &cause) != 0) {

@@ -36,7 +36,8 @@ struct live {
     long long job_id, attempt_id;
     int attempt_no;
     pid_t pid, pgid;     /* shim pid = process group; 0 when never spawned */
-    int adopted;         /* inherited from a dead runner: not our child, polled */
+    int adopted;         /* inherited from a dead runner (or its spawner died): not reaped here, polled */
+    int via_spawner;     /* a child of the spawner: its end arrives as a spawner record */
     int reconciled;      /* found at startup: an exit 75 was not requested by us but is not counted */
     int threads;
     double started_wall; /* for the wall-clock limit */
@@ -844,12 +845,36 @@ static void spawn(struct runner *r, struct claim *c)
     }
     char *log = xasprintf("%s/shim.log", sdir);
     free(sdir);
-    int lfd = open(log, O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0666);
+    int lfd = open(log, O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0666); /* also proves the directory writable */
     if (lfd < 0) {
         l->launch_error = xasprintf("cannot write in run directory %s: %s", c->run_dir, strerror(errno));
         l->finished = 1;
         free(log);
         return;
+    }
+    if (spawner_alive(r->o->spawner)) {
+        close(lfd);
+        char *lp = xasprintf("%s/.sweep/shim.log", c->run_dir), *cause = NULL;
+        pid_t pid = 0;
+        int rc = spawner_spawn(r->o->spawner, c->attempt_id, c->run_dir, lp, c->threads, c->argv, &pid, &cause);
+        free(lp);
+        if (rc == 0) {
+            l->pid = l->pgid = pid;
+            l->via_spawner = 1;
+            if (!r->o->quiet && !r->o->progress)
+                say(r, "%s: started (attempt %d%s)", l->label, l->attempt_no,
+                    !strcmp(c->argv[1], "resume") ? ", resuming from its checkpoint" : "");
+            return;
+        }
+        say(r, "the spawner failed (%s); starting jobs with fork and exec from now on", cause);
+        free(cause);
+        lfd = open(log, O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0666);
+        if (lfd < 0) {
+            l->launch_error = xasprintf("cannot write in run directory %s: %s", c->run_dir, strerror(errno));
+            l->finished = 1;
+            free(log);
+            return;
+        }
     }
     free(log);
     int argc = 0;
@@ -899,17 +924,32 @@ static void spawn(struct runner *r, struct claim *c)
 
 /* ---- the tick ---- */
 
+static void reaped(struct runner *r, pid_t pid, int st, int from_spawner)
+{
+    for (int i = 0; i < r->nlive; i++) {
+        struct live *l = &r->live[i];
+        if (l->pid == pid && !l->adopted && !l->finished && l->via_spawner == from_spawner) {
+            l->finished = 1;
+            l->have_wstatus = 1;
+            l->wstatus = st;
+        }
+    }
+}
+
 static void reap(struct runner *r)
 {
     int st;
     pid_t pid;
-    while ((pid = waitpid(-1, &st, WNOHANG)) > 0) {
-        for (int i = 0; i < r->nlive; i++)
-            if (r->live[i].pid == pid && !r->live[i].adopted) {
-                r->live[i].finished = 1;
-                r->live[i].have_wstatus = 1;
-                r->live[i].wstatus = st;
-            }
+    while ((pid = waitpid(-1, &st, WNOHANG)) > 0) reaped(r, pid, st, 0);
+    if (r->o->spawner) {
+        int k;
+        while ((k = spawner_reap(r->o->spawner, &pid, &st)) == 1) reaped(r, pid, st, 1);
+        if (k < 0) /* the spawner is gone: its shims live on; watch them through their run directories */
+            for (int i = 0; i < r->nlive; i++)
+                if (r->live[i].via_spawner && !r->live[i].finished) {
+                    r->live[i].via_spawner = 0;
+                    r->live[i].adopted = 1;
+                }
     }
     for (int i = 0; i < r->nlive; i++) {
         struct live *l = &r->live[i];
@@ -1133,8 +1173,9 @@ int runner_run(struct db *db, const struct runner_opts *o)
             double left = r.next_wake - now_wall();
             if (left > 0 && left < 0.25) ms = (int)(left * 1000) + 1;
         }
-        struct pollfd pfd = {sig_pipe[0], POLLIN, 0};
-        if (poll(&pfd, sig_pipe[0] >= 0 ? 1 : 0, ms) > 0) {
+        struct pollfd pfd[2] = {{sig_pipe[0], POLLIN, 0}, {-1, POLLIN, 0}};
+        if (spawner_alive(o->spawner)) pfd[1].fd = spawner_fd(o->spawner);
+        if (poll(pfd, 2, ms) > 0 && (pfd[0].revents & POLLIN)) {
             char buf[64];
             while (read(sig_pipe[0], buf, sizeof buf) > 0) {
             }

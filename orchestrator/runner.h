@@ -21,6 +21,7 @@
 #ifndef SWEEP_RUNNER_H
 #define SWEEP_RUNNER_H
 #include "db.h"
+#include "spawner.h"
 
 struct runner_opts {
     const char *dem;         /* absolute path of the solver */
@@ -32,6 +33,7 @@ struct runner_opts {
     long long runner_id;     /* the lease holder's row (db_lease_acquire) */
     int progress;            /* 1: a live progress line on stderr; 0: plain log lines */
     int quiet;               /* 1: no per-job lines */
+    struct spawner *spawner; /* forks the shims cheaply; NULL: fork + exec of self_exe */
 };
 
 enum {

@@ -146,7 +146,7 @@ int shim_main(int argc, char **argv)
     char *start = xasprintf("pid %d\npgid %d\npid_start %llu\nboot_id %s\nhost %s\nstarted_at %.6f\n", (int)getpid(),
                             (int)getpgrp(), proc_start_time(getpid()), boot, host, now_wall());
     char *start_path = shim_file(run_dir, id, "start");
-    if (write_file_atomic(start_path, start, strlen(start)) != 0) {
+    if (write_file_replace(start_path, start, strlen(start)) != 0) { /* needed across process crashes only */
         fprintf(stderr, "sweep __shim: cannot write %s: %s\n", start_path, strerror(errno));
         return SHIM_EXIT_SETUP;
     }
@@ -204,7 +204,9 @@ int shim_main(int argc, char **argv)
     sbuf_addf(&b, "wall_s %.6f\nuser_s %.6f\nsys_s %.6f\nmaxrss_kb %ld\nended_at %.6f\n", wall, tv_s(ru.ru_utime),
               tv_s(ru.ru_stime), ru.ru_maxrss, now_wall());
     char *exit_path = shim_file(run_dir, id, "exit");
-    if (write_file_atomic(exit_path, b.s, b.len) != 0)
+    /* no fsync: after a power loss a missing exit record only means a retry from the checkpoint, and the
+     * orchestrator, if alive, has the same status from waitpid */
+    if (write_file_replace(exit_path, b.s, b.len) != 0)
         fprintf(stderr, "sweep __shim: cannot write %s: %s\n", exit_path, strerror(errno));
     sbuf_free(&b);
     /* the lock goes with this process (and dem, already gone) */

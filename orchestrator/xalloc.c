@@ -235,7 +235,13 @@ char *read_file_tail(const char *path, size_t max)
     return buf;
 }
 
-int write_file_atomic(const char *path, const char *data, size_t len)
+static int write_file(const char *path, const char *data, size_t len, int durable);
+
+int write_file_atomic(const char *path, const char *data, size_t len) { return write_file(path, data, len, 1); }
+
+int write_file_replace(const char *path, const char *data, size_t len) { return write_file(path, data, len, 0); }
+
+static int write_file(const char *path, const char *data, size_t len, int durable)
 {
     char *tmp = xasprintf("%s.tmp", path);
     char *dir = NULL;
@@ -251,13 +257,17 @@ int write_file_atomic(const char *path, const char *data, size_t len)
         }
         off += (size_t)n;
     }
-    if (fsync(fd) != 0) goto fail;
+    if (durable && fsync(fd) != 0) goto fail;
     if (close(fd) != 0) {
         fd = -1;
         goto fail;
     }
     fd = -1;
     if (rename(tmp, path) != 0) goto fail;
+    if (!durable) {
+        free(tmp);
+        return 0;
+    }
     dir = path_dirname(path);
     dfd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (dfd >= 0) {

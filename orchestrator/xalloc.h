@@ -46,6 +46,9 @@ int read_file(const char *path, char **out, size_t *len);
 char *read_file_tail(const char *path, size_t max);
 /* write_file_atomic: data to path via path.tmp, fsync, rename, fsync of the directory. 0 or -1 (errno). */
 int write_file_atomic(const char *path, const char *data, size_t len);
+/* write_file_replace: data to path via path.tmp and rename, without fsync: atomic for readers and across
+ * process crashes (not power loss). For records whose loss on power failure only costs a retry. */
+int write_file_replace(const char *path, const char *data, size_t len);
 /* mkdir_p: create a directory and its parents (mode 0777 & ~umask). 0 or -1 (errno). */
 int mkdir_p(const char *path);
 /* path_dirname / path_join: fresh strings. */

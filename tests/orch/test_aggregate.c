@@ -821,11 +821,53 @@ static void test_degenerate(void)
     free(out);
 }
 
+/* plot.c on its own: literal text for enhanced labels, quotes in titles, nothing-to-draw, log axes */
+static void test_plot(void)
+{
+    char *lit = plot_literal("hooke_jkr {x}^2");
+    CHECK(!strcmp(lit, "hooke\\_jkr \\{x\\}\\^2"), "literal: %s", lit);
+    free(lit);
+    char *why = NULL, *cause = NULL;
+    if (!plot_available(&why)) {
+        printf("skipped: plot rendering (%s)\n", why);
+        free(why);
+        return;
+    }
+    struct plot *p = plot_create("a \"quoted\" title", "x", "y");
+    double x[3] = {-1, 1, 10}, y[3] = {1, 2, 3};
+    plot_set_log(p, 1, 1);
+    plot_add(p, PLOT_POINTS, "with \\ and \" inside", x, y, NULL, 3);
+    plot_add_function_range(p, "f", "2*x", 1, 10);
+    char *png = xasprintf("%s/plot-test.png", tmp), *gp = xasprintf("%s/plot-test.gp", tmp), *text = NULL;
+    CHECK(plot_render(p, png, &cause) == 0, "render: %s", cause ? cause : "");
+    size_t len = 0;
+    CHECK(read_file(gp, &text, &len) == 0 && !strstr(text, "\n-1 "), "x <= 0 dropped on a log axis");
+    free(text);
+    plot_destroy(p);
+    p = plot_create("empty", "x", "y");
+    plot_set_log(p, 0, 1);
+    double yn[2] = {-1, 0}, xn[2] = {1, 2};
+    plot_add(p, PLOT_POINTS, "nothing positive", xn, yn, NULL, 2);
+    CHECK(plot_render(p, png, &cause) == 1, "nothing to draw: 1");
+    plot_destroy(p);
+    p = plot_create("bad", "x", "y");
+    plot_add_function(p, "bad", "x +* (");
+    CHECK(plot_render(p, png, &cause) == -1 && cause && strstr(cause, "gnuplot"), "gnuplot error reported: %.80s",
+          cause ? cause : "");
+    plot_destroy(p);
+    plot_destroy(NULL);
+    free(png);
+    free(gp);
+    free(cause);
+    free(why);
+}
+
 int main(void)
 {
     tmp = xasprintf("/tmp/sweep-test-agg-%d", (int)getpid());
     mkdir_p(tmp);
     setenv("SWEEP_BUSY_TIMEOUT_MS", "200", 1);
+    test_plot();
     test_full();
     test_degenerate();
     if (getenv("KEEP")) return test_report();
