@@ -13,7 +13,8 @@
 # Named cases: incline theta >= 90, Q <= 0, k_n <= 0, polydispersity >= 1 (the range caps it at 0.5, so
 # diameters stay in [0.5, 1.5] d), and boxes smaller than a grain, which only a run can see (--check
 # validates the table alone): `dem incline --Lx 1` must exit 2 with a message naming Lx, write no
-# summary.yaml; likewise Ly, a pile, and a pile height H too small to hold one grain.
+# summary.yaml; likewise Ly, a pile, and a pile height H too small to hold one grain. And a box too large for
+# memory: refused with exit 2, not an allocation abort.
 # Scratch files live in a private temporary directory, removed at exit.
 set -u
 source "$COHESIM_ROOT/tests/lib.sh"
@@ -140,6 +141,14 @@ small "ramp --Lx 1" Lx -- ramp --Lx 1 --Ly 5 --H 2
 small "pile --Lx 1 --Ly 1 --H 1" L -- pile --Lx 1 --Ly 1 --H 1
 # a pile height below one grain leaves no mobile grain at all: nothing to simulate or measure
 small "incline --H 0.01 (pile height far below one grain: no mobile grain)" H -- incline --Lx 5 --Ly 5 --H 0.01 --t-collapse 0
+# the other end: a box far too large for memory (Lx = Ly = 1e4 within range: ~3e8 base grains, and the mobile
+# count 2.2e9 overflows an int) must be refused as bad input (exit 2), not abort on allocation failure (134,
+# which sweep would classify as a crash and retry). Under a 1 GB address-space limit so it cannot hurt.
+rm -rf "$TMP/run"
+(ulimit -v 1000000; timeout 60 "$DEM" incline --out "$TMP/run" --Lx 1e4 --Ly 1e4 --H 20 --t-max 0.001 --t-collapse 0) \
+    >"$TMP/out" 2>"$TMP/err"
+RC=$?
+check "incline --Lx 1e4 --Ly 1e4 --H 20 (billions of grains): exit 2 before allocating, got $RC '$(err1)'" test "$RC" -eq 2
 # the polydispersity cap runs
 rm -rf "$TMP/run"
 run_dem incline --out "$TMP/run" --Lx 5 --Ly 5 --H 2 --polydispersity 0.5 --t-max 0.2 --t-collapse 0
