@@ -9,7 +9,8 @@
 struct flow;
 
 #define CHECKPOINT_LAYOUT "cohesim-checkpoint"
-#define CHECKPOINT_VERSION 1
+/* 2: window table of 4 columns and series of 6 (mean v_x added); 1 is refused */
+#define CHECKPOINT_VERSION 2
 
 /* Write f's state to path. Returns 0 or -1 with *cause (names the path); the old file is then intact. */
 int checkpoint_write(struct flow *f, const char *path, char **cause);

@@ -55,6 +55,15 @@ int main(int argc, char **argv)
             else argv[m++] = argv[k];
         }
         int rc = params_parse(&p, SCENE_INCLINE, m - 2, argv + 2, &mode, &out, &cause);
+        if (mode == 'h') {
+            printf("dem bench [incline parameters] [--lammps-data FILE]: time the standard chute (bench.c)\n");
+            params_help(SCENE_INCLINE, stdout);
+            return 0;
+        }
+        if (mode) {
+            fprintf(stderr, "dem: bench is not a scene (no --describe or --check)\n");
+            return EXIT_BADINPUT;
+        }
         if (rc) {
             fprintf(stderr, "dem: %s\n", cause);
             return rc;

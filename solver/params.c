@@ -43,7 +43,7 @@ static const struct pdef table[] = {
     {"Q", T_DOUBLE, F(Q), "-", 8.70, 0, INFINITY, 1, SC_ALL,
      "quality factor Q = sqrt(k_n/m)/gamma_n (inf: no damping)"},
     {"mu", T_DOUBLE, F(mu), "-", 0.5, 0, 100, 0, SC_ALL, "interparticle friction coefficient mu_p"},
-    {"theta", T_DOUBLE, F(theta), "deg", 29, 0, 90, 0, SC_INCL | SC_RAMP, "inclination of the base"},
+    {"theta", T_DOUBLE, F(theta), "deg", 29, 0, 89.99, 0, SC_INCL | SC_RAMP, "inclination of the base (below 90)"},
     {"polydispersity", T_DOUBLE, F(polydispersity), "-", 0.2, 0, 0.5, 0, SC_FLOW,
      "diameters uniform in [1-p, 1+p] d"},
     {"Lx", T_DOUBLE, F(Lx), "d", 20, 0, 1e4, 1, SC_FLOW, "periodic box length along x (downslope)"},
@@ -71,7 +71,7 @@ static const struct pdef table[] = {
     {"d1", T_DOUBLE, F(d1), "d", 1, 0.05, 20, 0, SC_COLL, "diameter of grain 1"},
     {"d2", T_DOUBLE, F(d2), "d", 1, 0.05, 20, 0, SC_COLL, "diameter of grain 2"},
     {"b", T_DOUBLE, F(b), "d", 0, 0, 40, 0, SC_COLL, "impact parameter (0: head-on)"},
-    {"theta0", T_DOUBLE, F(theta0), "deg", 45, 0, 89, 0, SC_INCL, "angle of the initial collapse stage"},
+    {"theta0", T_DOUBLE, F(theta0), "deg", 45, 0, 89.99, 0, SC_INCL, "angle of the initial collapse stage"},
     {"t-collapse", T_DOUBLE, F(t_collapse), "(d/g)^1/2", 10, 0, 1e6, 0, SC_INCL,
      "duration of the collapse stage at theta0"},
     {"window", T_DOUBLE, F(window), "(d/g)^1/2", 50, 0, 1e6, 1, SC_FLOW,
@@ -201,14 +201,16 @@ int params_set(struct params *p, const char *name, const char *text, char **caus
     char *end = NULL;
     errno = 0;
     double v = strtod(text, &end);
+    char r[96];
+    range_text(d, r, sizeof r);
     if (end == text || *end != '\0' || (errno == ERANGE && isinf(v))) {
-        *cause = xasprintf("--%s = '%s': not a number (%s, in %s)", d->name, text,
-                           d->type == T_INT ? "an integer" : "a real number", d->unit);
+        *cause = xasprintf("--%s = '%s': not a number (%s); allowed %s (%s)", d->name, text,
+                           d->type == T_INT ? "an integer" : "a real number", r, d->unit);
         return EXIT_BADINPUT;
     }
     if (isinf(v) && !isinf(d->max)) return check_range(d, v, text, cause);
     if (d->type == T_INT && v != floor(v)) {
-        *cause = xasprintf("--%s = %s: must be an integer", d->name, text);
+        *cause = xasprintf("--%s = %s: must be an integer; allowed %s", d->name, text, r);
         return EXIT_BADINPUT;
     }
     int rc = check_range(d, v, text, cause);
@@ -271,10 +273,28 @@ int params_validate(const struct params *p, char **cause)
         int rc = check_range(d, v, text, cause);
         if (rc) return rc;
     }
-    /* Cross-parameter rules. */
-    if (p->scene == SCENE_INCLINE && p->theta >= 90) {
-        *cause = xasprintf("--theta = %g: must be below 90 deg", p->theta);
-        return EXIT_BADINPUT;
+    /* Cross-parameter rules of the flow scenes (geometry of flow.h): the cell list needs 3 cells of
+     * 2 R_max + skin across the periodic box, the pile at least one grain, and the run a sane size. */
+    if (p->scene != SCENE_COLLISION) {
+        double cell = (1.0 + p->polydispersity) + p->skin;
+        if (p->Lx < 3 * cell || p->Ly < 3 * cell) {
+            *cause = xasprintf("--Lx = %g, --Ly = %g: the periodic box must hold 3 cells of d_max + skin = %g d, "
+                               "so Lx, Ly >= %g",
+                               p->Lx, p->Ly, cell, 3 * cell);
+            return EXIT_BADINPUT;
+        }
+        double vmean = M_PI / 6.0 * (1.0 + p->polydispersity * p->polydispersity);
+        double nflow = 0.6 * p->Lx * p->Ly * p->H / vmean, nbase = floor(p->Lx) * floor(p->Ly) * 3;
+        if (nflow < 1) {
+            *cause = xasprintf("--H = %g: the pile holds no grain in a %g x %g box (need H >= %.3g)", p->H, p->Lx,
+                               p->Ly, vmean / (0.6 * p->Lx * p->Ly));
+            return EXIT_BADINPUT;
+        }
+        if (nflow + nbase > PARAMS_MAX_GRAINS) {
+            *cause = xasprintf("--Lx = %g, --Ly = %g, --H = %g: %.3g grains, more than the limit %.0e", p->Lx, p->Ly,
+                               p->H, nflow + nbase, PARAMS_MAX_GRAINS);
+            return EXIT_BADINPUT;
+        }
     }
     return 0;
 }

@@ -21,6 +21,9 @@ enum {
     EXIT_STOPPED = 75, /* EX_TEMPFAIL: stopped by a signal after writing a checkpoint (resumable) */
 };
 
+/* Largest run accepted (grains, base included): ~250 bytes of state per grain plus the contact list. */
+#define PARAMS_MAX_GRAINS 5e7
+
 enum scene { SCENE_COLLISION, SCENE_INCLINE, SCENE_RAMP, SCENE_PILE, SCENE_COUNT };
 enum model { MODEL_HOOKE_JKR, MODEL_HERTZ_DMT, MODEL_HOOKE_DMT_HYST, MODEL_COUNT };
 

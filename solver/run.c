@@ -268,6 +268,12 @@ int run_start(const struct params *p, const char *out_dir)
         return EXIT_BADINPUT;
     }
     logf_(out_dir, "dem %s (git %s): %s run", COHESIM_VERSION, COHESIM_GIT, params_scene_name(p->scene));
+    static const char *outputs[] = {"result.h5", "summary.yaml", "params"}; /* leftovers of a killed writer */
+    for (size_t k = 0; k < sizeof outputs / sizeof outputs[0]; k++) {
+        char *path = xasprintf("%s/%s", out_dir, outputs[k]);
+        atomic_cleanup_stale(path);
+        free(path);
+    }
     if (p->scene != SCENE_COLLISION) {
         int rc = 0;
         struct flow *f = flow_create(p, &rc, &cause);

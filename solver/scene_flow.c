@@ -68,11 +68,13 @@ int flow_cg_setup(struct flow *f, char **cause)
  * grain (the pile only settles from here on). */
 static int cg_grid_now(struct flow *f, char **cause)
 {
-    double zmax = 0;
-    for (int i = 0; i < f->s->nm; i++) zmax = fmax(zmax, f->s->z[i]);
-    f->st.cg_z0 = 0;
-    f->st.cg_dz = fmin(0.1, 0.25 * f->s->p.cg_width);
-    f->st.cg_nz = (int64_t)ceil((zmax + 2.0 + 12.0 * f->s->p.cg_width) / f->st.cg_dz) + 1;
+    double zmax = -INFINITY, zmin = INFINITY;
+    for (int i = 0; i < f->s->nm; i++) zmax = fmax(zmax, f->s->z[i]), zmin = fmin(zmin, f->s->z[i]);
+    const double c = f->s->p.cg_width;
+    f->st.cg_dz = fmin(0.1, 0.25 * c);
+    /* from below the lowest grain's kernel support (no mass lost at the bottom, ACCEPTANCE C1) */
+    f->st.cg_z0 = fmin(0.0, zmin - 3.0 * c - 2.0 * f->st.cg_dz);
+    f->st.cg_nz = (int64_t)ceil((zmax + 2.0 + 12.0 * c - f->st.cg_z0) / f->st.cg_dz) + 1;
     return flow_cg_setup(f, cause);
 }
 
@@ -456,6 +458,8 @@ int flow_results(struct flow *f, struct results *res, struct cg_profile **profil
         struct measure_opts o;
         measure_opts_default(&o);
         o.z_base = f->st.base_top;
+        /* thin layers: the bulk window excludes at most a fifth of the nominal height at each end */
+        o.excl_base = o.excl_surf = fmin(o.excl_base, 0.2 * p->H);
         mrc = measure_profile(*profile, &o, &m, NULL);
     }
     int surf_ok = have && (mrc == 0 || m.surf.n_bulk > 0);
