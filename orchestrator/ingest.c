@@ -4,6 +4,9 @@
 #include "ingest.h"
 
 #include <errno.h>
+#include <hdf5.h>
+#include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -113,6 +116,184 @@ int ingest_summary(struct db *db, long long job_id, long long attempt_id, const 
 done:
     ydoc_destroy(doc);
     free(text);
+    free(path);
+    return rc;
+}
+
+/* ---- result.h5 profiles (HDF5 1.10 C API) ---- */
+
+static const char *const profile_names[] = {"v_x", "phi", "gamma_dot", "I", "sigma_zz", "tau_xz", "mu",
+                                            "C_eff", "v_rms_x", "v_rms_y", "v_rms_z"};
+
+/* FNV-1a, 64 bits, over the bytes as stored in memory (little-endian on the machines HDF5 files come from) */
+static uint64_t fnv1a64(const void *data, size_t n)
+{
+    const unsigned char *p = data;
+    uint64_t h = 0xcbf29ce484222325ULL;
+    for (size_t i = 0; i < n; i++) {
+        h ^= p[i];
+        h *= 0x100000001b3ULL;
+    }
+    return h;
+}
+
+/* a string attribute (fixed or variable length) into buf; 0 or -1 */
+static int h5_str_attr(hid_t obj, const char *name, char *buf, size_t n)
+{
+    buf[0] = '\0';
+    if (H5Aexists(obj, name) <= 0) return -1;
+    hid_t a = H5Aopen(obj, name, H5P_DEFAULT), t = a >= 0 ? H5Aget_type(a) : -1;
+    int rc = -1;
+    if (t >= 0 && H5Tget_class(t) == H5T_STRING) {
+        if (H5Tis_variable_str(t) > 0) {
+            char *v = NULL;
+            hid_t mt = H5Tcopy(H5T_C_S1);
+            H5Tset_size(mt, H5T_VARIABLE);
+            if (H5Aread(a, mt, &v) >= 0 && v) {
+                snprintf(buf, n, "%s", v);
+                H5free_memory(v);
+                rc = 0;
+            }
+            H5Tclose(mt);
+        } else {
+            size_t sz = H5Tget_size(t);
+            char *v = xcalloc(sz + 1, 1);
+            if (H5Aread(a, t, v) >= 0) {
+                snprintf(buf, n, "%s", v);
+                rc = 0;
+            }
+            free(v);
+        }
+    }
+    if (t >= 0) H5Tclose(t);
+    if (a >= 0) H5Aclose(a);
+    return rc;
+}
+
+static int h5_num_attr(hid_t obj, const char *name, hid_t mtype, void *out)
+{
+    if (H5Aexists(obj, name) <= 0) return -1;
+    hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
+    if (a < 0) return -1;
+    int rc = H5Aread(a, mtype, out) >= 0 ? 0 : -1;
+    H5Aclose(a);
+    return rc;
+}
+
+/* a 1-d float64 dataset of /profiles, checksum verified; fresh array or NULL with *cause */
+static double *h5_profile(hid_t g, const char *name, hsize_t *n, char **cause)
+{
+    hid_t d = H5Dopen2(g, name, H5P_DEFAULT);
+    if (d < 0) return NULL;
+    hid_t sp = H5Dget_space(d);
+    double *v = NULL;
+    hsize_t dims[1] = {0};
+    if (H5Sget_simple_extent_ndims(sp) != 1 || H5Sget_simple_extent_dims(sp, dims, NULL) != 1 || dims[0] == 0 ||
+        dims[0] > 100000000) {
+        set_cause(cause, "/profiles/%s is not a 1-d array", name);
+        goto done;
+    }
+    v = xcalloc((size_t)dims[0], sizeof *v);
+    if (H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) < 0) {
+        set_cause(cause, "cannot read /profiles/%s", name);
+        free(v);
+        v = NULL;
+        goto done;
+    }
+    unsigned long long sum = 0;
+    if (h5_num_attr(d, "fnv1a64", H5T_NATIVE_ULLONG, &sum) == 0 &&
+        fnv1a64(v, (size_t)dims[0] * sizeof *v) != (uint64_t)sum) {
+        set_cause(cause, "/profiles/%s fails its fnv1a64 checksum", name);
+        free(v);
+        v = NULL;
+        goto done;
+    }
+    *n = dims[0];
+done:
+    H5Sclose(sp);
+    H5Dclose(d);
+    return v;
+}
+
+int ingest_profiles(struct db *db, long long job_id, const char *run_dir, long *nrows, char **cause)
+{
+    char *path = path_join(run_dir, "result.h5");
+    struct stat st;
+    int rc = 1;
+    hid_t f = -1, g = -1;
+    double *z = NULL;
+    *nrows = 0;
+    if (stat(path, &st) != 0) {
+        set_cause(cause, "no result.h5");
+        goto done;
+    }
+    H5Eset_auto2(H5E_DEFAULT, NULL, NULL); /* errors are reported here, not printed by the library */
+    f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (f < 0) {
+        set_cause(cause, "%s is not a readable HDF5 file", path);
+        goto done;
+    }
+    char layout[64];
+    long long version = 0, complete = 0;
+    if (h5_str_attr(f, "layout", layout, sizeof layout) != 0 || strcmp(layout, "cohesim-result") != 0 ||
+        h5_num_attr(f, "layout_version", H5T_NATIVE_LLONG, &version) != 0 || version != 1) {
+        set_cause(cause, "%s: not layout cohesim-result version 1", path);
+        goto done;
+    }
+    if (h5_num_attr(f, "complete", H5T_NATIVE_LLONG, &complete) != 0 || complete != 1) {
+        set_cause(cause, "%s is incomplete", path);
+        goto done;
+    }
+    if (H5Lexists(f, "profiles", H5P_DEFAULT) <= 0) {
+        set_cause(cause, "%s has no profiles", path);
+        goto done;
+    }
+    g = H5Gopen2(f, "profiles", H5P_DEFAULT);
+    hsize_t nz = 0;
+    if (g < 0 || !(z = h5_profile(g, "z", &nz, cause))) {
+        if (cause && !*cause) set_cause(cause, "%s: no /profiles/z", path);
+        goto done;
+    }
+    /* read everything first, so that a bad dataset stores nothing */
+    double *q[sizeof profile_names / sizeof *profile_names] = {0};
+    size_t nq = sizeof profile_names / sizeof *profile_names;
+    for (size_t k = 0; k < nq; k++) {
+        if (H5Lexists(g, profile_names[k], H5P_DEFAULT) <= 0) continue;
+        hsize_t n = 0;
+        q[k] = h5_profile(g, profile_names[k], &n, cause);
+        if (!q[k] || n != nz) {
+            if (q[k]) set_cause(cause, "/profiles/%s has %llu nodes, z has %llu", profile_names[k],
+                                (unsigned long long)n, (unsigned long long)nz);
+            for (size_t j = 0; j <= k; j++) free(q[j]);
+            goto done;
+        }
+    }
+    rc = -1;
+    sqlite3_stmt *del = db_stmt(db, "DELETE FROM job_profiles WHERE job_id = ?");
+    if (!del) goto free_q;
+    sqlite3_bind_int64(del, 1, job_id);
+    if (db_step_done(db, del) != 0) goto free_q;
+    for (size_t k = 0; k < nq; k++) {
+        if (!q[k]) continue;
+        for (hsize_t i = 0; i < nz; i++) {
+            sqlite3_stmt *ins = db_stmt(db, "INSERT INTO job_profiles(job_id, quantity, i, z, value) VALUES (?,?,?,?,?)");
+            if (!ins) goto free_q;
+            sqlite3_bind_int64(ins, 1, job_id);
+            sqlite3_bind_text(ins, 2, profile_names[k], -1, SQLITE_STATIC);
+            sqlite3_bind_int64(ins, 3, (sqlite3_int64)i);
+            sqlite3_bind_double(ins, 4, z[i]);
+            if (isfinite(q[k][i])) sqlite3_bind_double(ins, 5, q[k][i]);
+            if (db_step_done(db, ins) != 0) goto free_q;
+            (*nrows)++;
+        }
+    }
+    rc = 0;
+free_q:
+    for (size_t k = 0; k < nq; k++) free(q[k]);
+done:
+    free(z);
+    if (g >= 0) H5Gclose(g);
+    if (f >= 0) H5Fclose(f);
     free(path);
     return rc;
 }

@@ -413,6 +413,22 @@ static char *last_line(const char *text)
     return xstrndup(start, (size_t)(end - start));
 }
 
+/* summary.yaml, then the profiles of result.h5; as ingest_summary (0, 1, -1). A result.h5 that exists but
+ * cannot be used is reported and leaves the job without profiles (the summary is what makes it done). */
+static int ingest_all(struct runner *r, long long job_id, long long attempt_id, const char *run_dir, const char *label,
+                      char **cause)
+{
+    int rc = ingest_summary(r->db, job_id, attempt_id, run_dir, cause);
+    if (rc != 0) return rc;
+    char *pc = NULL;
+    long n = 0;
+    int pr = ingest_profiles(r->db, job_id, run_dir, &n, &pc);
+    if (pr < 0) rc = -1;
+    if (pr == 1 && file_exists(run_dir, "result.h5")) say(r, "%s: profiles not ingested: %s", label, pc);
+    free(pc);
+    return rc;
+}
+
 static int update_attempt(struct runner *r, struct live *l, const char *state, int have_code, int code, int sig,
                           const char *reason, const struct shim_exit *ex, const char *tail)
 {
@@ -525,7 +541,7 @@ static int record_end(struct runner *r, struct live *l)
         int fin = l->run_dir && ingest_summary_exists(l->run_dir);
         if (fin) {
             char *cause = NULL;
-            int ig = ingest_summary(r->db, l->job_id, l->attempt_id, l->run_dir, &cause);
+            int ig = ingest_all(r, l->job_id, l->attempt_id, l->run_dir, l->label, &cause);
             free(cause);
             if (ig < 0) goto done;
             if (ig == 0) {
@@ -548,7 +564,7 @@ static int record_end(struct runner *r, struct live *l)
     if (l->stop == STOP_CANCEL) {
         if (have_code && code == 0) { /* finished anyway: keep the result */
             char *cause = NULL;
-            int ig = ingest_summary(r->db, l->job_id, l->attempt_id, l->run_dir, &cause);
+            int ig = ingest_all(r, l->job_id, l->attempt_id, l->run_dir, l->label, &cause);
             free(cause);
             if (ig < 0) goto done;
         }
@@ -561,7 +577,7 @@ static int record_end(struct runner *r, struct live *l)
     }
     if (have_code && code == 0) {
         char *cause = NULL;
-        int ig = ingest_summary(r->db, l->job_id, l->attempt_id, l->run_dir, &cause);
+        int ig = ingest_all(r, l->job_id, l->attempt_id, l->run_dir, l->label, &cause);
         if (ig < 0) {
             free(cause);
             goto done;
@@ -777,7 +793,7 @@ static int claim_jobs(struct runner *r, int want, int threads_free, int idle, st
         c->attempt_id = sqlite3_last_insert_rowid(db_sql(db));
         if (finished) { /* finished while nobody recorded it: ingest, never rerun */
             char *cause = NULL;
-            int ig = ingest_summary(db, c->job_id, c->attempt_id, c->run_dir, &cause);
+            int ig = ingest_all(r, c->job_id, c->attempt_id, c->run_dir, c->label, &cause);
             if (ig < 0) {
                 free(cause);
                 claim_free(c);
@@ -859,6 +875,7 @@ static void spawn(struct runner *r, struct claim *c)
         int rc = spawner_spawn(r->o->spawner, c->attempt_id, c->run_dir, lp, c->threads, c->argv, &pid, &cause);
         free(lp);
         if (rc == 0) {
+            free(log);
             l->pid = l->pgid = pid;
             l->via_spawner = 1;
             if (!r->o->quiet && !r->o->progress)

@@ -2,7 +2,9 @@
  * detection from cgroup/SLURM fixtures, schema creation and migration from version 1, refusal of newer or
  * foreign files, the state-machine trigger, idempotent and shared job insertion, summary ingestion, and the
  * lease (alive, dead, other host). Scratch files under /tmp/sweep-test-store-PID. */
+#include <hdf5.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -301,6 +303,95 @@ static void test_jobs(void)
     free(path);
 }
 
+/* a minimal result.h5 in the layout of schema/result-h5.md; bad_sum corrupts the checksum of phi */
+static uint64_t fnv(const void *p, size_t n)
+{
+    const unsigned char *b = p;
+    uint64_t h = 0xcbf29ce484222325ULL;
+    for (size_t i = 0; i < n; i++) h = (h ^ b[i]) * 0x100000001b3ULL;
+    return h;
+}
+
+static void h5_dataset(hid_t g, const char *name, const double *v, hsize_t n, int bad_sum)
+{
+    hid_t sp = H5Screate_simple(1, &n, NULL);
+    hid_t d = H5Dcreate2(g, name, H5T_IEEE_F64LE, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v);
+    unsigned long long sum = fnv(v, n * sizeof *v) + (bad_sum ? 1 : 0);
+    hid_t as = H5Screate(H5S_SCALAR);
+    hid_t a = H5Acreate2(d, "fnv1a64", H5T_STD_U64LE, as, H5P_DEFAULT, H5P_DEFAULT);
+    H5Awrite(a, H5T_NATIVE_ULLONG, &sum);
+    H5Aclose(a);
+    H5Sclose(as);
+    H5Dclose(d);
+    H5Sclose(sp);
+}
+
+static void write_result_h5(const char *path, int bad_sum, int complete)
+{
+    hid_t f = H5Fcreate(path, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    hid_t as = H5Screate(H5S_SCALAR), st = H5Tcopy(H5T_C_S1);
+    H5Tset_size(st, 15);
+    hid_t a = H5Acreate2(f, "layout", st, as, H5P_DEFAULT, H5P_DEFAULT);
+    H5Awrite(a, st, "cohesim-result");
+    H5Aclose(a);
+    long long one = 1, comp = complete;
+    a = H5Acreate2(f, "layout_version", H5T_STD_I64LE, as, H5P_DEFAULT, H5P_DEFAULT);
+    H5Awrite(a, H5T_NATIVE_LLONG, &one);
+    H5Aclose(a);
+    a = H5Acreate2(f, "complete", H5T_STD_I64LE, as, H5P_DEFAULT, H5P_DEFAULT);
+    H5Awrite(a, H5T_NATIVE_LLONG, &comp);
+    H5Aclose(a);
+    hid_t g = H5Gcreate2(f, "profiles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    double z[4] = {0.5, 1.5, 2.5, 3.5}, vx[4] = {0.1, 0.4, 0.9, 1.6}, phi[4] = {0.6, 0.59, 0.58, NAN};
+    h5_dataset(g, "z", z, 4, 0);
+    h5_dataset(g, "v_x", vx, 4, 0);
+    h5_dataset(g, "phi", phi, 4, bad_sum);
+    H5Gclose(g);
+    H5Tclose(st);
+    H5Sclose(as);
+    H5Fclose(f);
+}
+
+static void test_profiles(void)
+{
+    char *path = xasprintf("%s/prof.db", tmp), *cause = NULL;
+    struct db *db = NULL;
+    db_open(path, DB_CREATE, &db, &cause);
+    db_exec(db, "INSERT INTO jobs(id, hash, scene, params, run_dir, created_at, state_changed_at) "
+                "VALUES (7, 'p7', 'incline', '{}', 'r', 0, 0)");
+    char *rd = xasprintf("%s/prun", tmp), *h5 = xasprintf("%s/prun/result.h5", tmp);
+    mkdir_p(rd);
+    long n = 0;
+    CHECK(ingest_profiles(db, 7, rd, &n, &cause) == 1 && strstr(cause, "no result.h5"), "no file: nothing, said so");
+    write_result_h5(h5, 0, 1);
+    db_begin(db);
+    CHECK(ingest_profiles(db, 7, rd, &n, &cause) == 0 && n == 8, "two quantities x 4 nodes ingested (%ld)", n);
+    db_commit(db);
+    CHECK_REL(qd(db, "SELECT value FROM job_profiles WHERE job_id = 7 AND quantity = 'v_x' AND i = 2"), 0.9, 0,
+              "v_x at node 2");
+    CHECK_REL(qd(db, "SELECT z FROM job_profiles WHERE job_id = 7 AND quantity = 'phi' AND i = 3"), 3.5, 0, "z of node 3");
+    CHECK(q1(db, "SELECT value IS NULL FROM job_profiles WHERE quantity = 'phi' AND i = 3") == 1, "NaN stored as NULL");
+    db_begin(db);
+    CHECK(ingest_profiles(db, 7, rd, &n, &cause) == 0 && q1(db, "SELECT count(*) FROM job_profiles") == 8,
+          "re-ingestion replaces");
+    db_commit(db);
+    write_result_h5(h5, 1, 1);
+    free(cause);
+    cause = NULL;
+    CHECK(ingest_profiles(db, 7, rd, &n, &cause) == 1 && strstr(cause, "fails its fnv1a64 checksum"),
+          "a corrupt dataset is refused: %s", cause ? cause : "");
+    write_result_h5(h5, 0, 0);
+    CHECK(ingest_profiles(db, 7, rd, &n, &cause) == 1 && strstr(cause, "incomplete"), "an incomplete file is refused");
+    put(h5, "not hdf5");
+    CHECK(ingest_profiles(db, 7, rd, &n, &cause) == 1 && strstr(cause, "not a readable HDF5"), "a non-HDF5 file is refused");
+    db_close(db);
+    free(rd);
+    free(h5);
+    free(path);
+    free(cause);
+}
+
 static void test_lease(void)
 {
     char *path = xasprintf("%s/lease.db", tmp), *cause = NULL;
@@ -350,6 +441,7 @@ int main(void)
     test_schema();
     test_jobs();
     test_lease();
+    test_profiles();
     tables_free(&T);
     char *cmd = xasprintf("rm -rf '%s'", tmp);
     if (system(cmd) != 0) printf("could not remove %s\n", tmp);

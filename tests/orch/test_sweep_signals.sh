@@ -51,7 +51,8 @@ check "second run refuses (exit 4)" [ $rc -eq 4 ]
 check "the refusal names the owner's pid and host" grep -q "is being run by pid $pid on host $(hostname)" second.err
 "$SWEEP" resume >third.out 2>third.err; rc=$?
 check "resume refuses too" [ $rc -eq 4 ]
-check "the refusal changed nothing" [ "$(q "SELECT count(*) FROM runners")|$(q "SELECT count(*) FROM attempts")" = "1|1" ]
+check "the refusals registered no runner and left the lease alone" \
+    [ "$(q "SELECT count(*) FROM runners")|$(q "SELECT r.pid FROM lease l JOIN runners r ON r.id = l.runner_id")" = "1|$pid" ]
 { kill -KILL $pid; wait $pid; } 2>/dev/null
 "$SWEEP" status >status.txt
 check "status sees that the runner is gone" grep -q "runner: none alive (pid $pid" status.txt
