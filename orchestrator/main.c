@@ -11,6 +11,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "aggregate.h"
 #include "campaign.h"
 #include "cores.h"
 #include "db.h"
@@ -35,6 +36,8 @@ static const char usage_text[] =
     "  sweep status [--db FILE] [-v]                             counts, progress per axis, running, ETA\n"
     "  sweep cancel [--db FILE] (--all | JOB...)                 JOB: id or hash prefix\n"
     "  sweep retry [--db FILE] (--failed | --cancelled | JOB...)  back to pending\n"
+    "  sweep aggregate [--db FILE] [--campaign NAME]             fits and derived tables (docs/analysis.md)\n"
+    "  sweep report [--db FILE] [--out DIR]                      report.md and plots of the analysis\n"
     "  sweep query [--db FILE] [--header] SQL                    read-only SQL, rows as sqlite3 prints them\n"
     "  sweep cores                                               the cores this process may use, and why\n"
     "  sweep schema [VERSION]                                    print the embedded SQL schema\n"
@@ -47,6 +50,7 @@ struct opts {
     const char *db;
     const char *dem;
     const char *campaign_name;
+    const char *out;
     int jobs;
     int verbose, quiet, no_progress;
     int all, failed, cancelled, header;
@@ -79,6 +83,8 @@ static int parse(int argc, char **argv, struct opts *o)
             o->dem = val;
         else if (TAKE("--campaign"))
             o->campaign_name = val;
+        else if (TAKE("--out"))
+            o->out = val;
         else if (TAKE("-j") || TAKE("--jobs")) {
             char *end;
             long n = strtol(val, &end, 10);
@@ -488,6 +494,41 @@ int main(int argc, char **argv)
             rc = EX_DB;
         } else
             rc = EX_OK;
+        db_close(db);
+    } else if (!strcmp(o.cmd, "aggregate")) {
+        struct db *db = NULL;
+        struct aggregate_opts ao;
+        struct aggregate_counts ac;
+        aggregate_opts_default(&ao);
+        ao.campaign = o.campaign_name;
+        if (o.nargs) {
+            rc = usage("aggregate takes no arguments");
+        } else if (open_rw(&o, &db) != 0) {
+            rc = EX_DB;
+        } else if (aggregate_run(db, &ao, &ac, &cause) != 0) {
+            fprintf(stderr, "sweep: aggregate: %s\n", cause);
+            rc = EX_DB;
+        } else {
+            printf("aggregated %zu jobs, %zu materials (%zu dynamic and %zu static fits ok), %zu with profiles "
+                   "(%zu without), %zu rheology samples in %zu bins, %zu exponent searches\n",
+                   ac.n_jobs, ac.n_materials, ac.n_dyn_ok, ac.n_stat_ok, ac.n_profiles, ac.n_profiles_missing,
+                   ac.n_samples, ac.n_bins, ac.n_searches);
+            rc = EX_OK;
+        }
+        db_close(db);
+    } else if (!strcmp(o.cmd, "report")) {
+        struct db *db = NULL;
+        if (o.nargs) {
+            rc = usage("report takes no arguments (use --out DIR)");
+        } else if (db_open(db_path_of(&o), DB_READONLY, &db, &cause) != 0) {
+            fprintf(stderr, "sweep: %s\n", cause);
+            rc = EX_DB;
+        } else if (aggregate_report(db, o.out ? o.out : "report", stdout, &cause) != 0) {
+            fprintf(stderr, "sweep: report: %s\n", cause);
+            rc = EX_DB;
+        } else {
+            rc = EX_OK;
+        }
         db_close(db);
     } else if (!strcmp(o.cmd, "query")) {
         struct db *db = NULL;

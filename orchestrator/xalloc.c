@@ -62,6 +62,7 @@ char *xstrndup(const char *s, size_t n)
 
 char *xvasprintf(const char *fmt, va_list ap)
 {
+    if (!fmt) fmt = ""; /* never happens; keeps GCC's sanitizer builds from warning about a null format */
     va_list aq;
     va_copy(aq, ap);
     int n = vsnprintf(NULL, 0, fmt, aq);
@@ -116,6 +117,7 @@ void sbuf_addc(struct sbuf *b, char c) { sbuf_addn(b, &c, 1); }
 
 void sbuf_addf(struct sbuf *b, const char *fmt, ...)
 {
+    if (!fmt) fmt = "";
     va_list ap, aq;
     va_start(ap, fmt);
     va_copy(aq, ap);
