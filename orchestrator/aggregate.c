@@ -2122,7 +2122,8 @@ static void plot_tau_c(struct report *r, int stat)
     }
     sqlite3_finalize(st);
     if (npts) /* the paper's line only beside data: a figure without data is not drawn */
-        plot_add_function(p, stat ? "paper Eq. 4: 0.07 N_c" : "paper Eq. 3: 1.31 N_c^eff", stat ? "0.07*x" : "1.31*x");
+        plot_add_function(p, stat ? "paper Eq. 4: 0.07 N_c" : "paper Eq. 3: 1.31 N_c^eff",
+                          stat ? "0.07*x" : "1.31*x");
     plot_set_range(p, 0, NAN, 0, NAN);
     emit(r, p, stat ? "tau_c_stat_vs_Nc.png" : "tau_c_dyn_vs_Nc_eff.png",
          stat ? "tau_c^stat against N_c (pooled static fits)" : "tau_c^dyn against N_c^eff (material fits)");

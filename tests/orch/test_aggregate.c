@@ -852,8 +852,8 @@ static void test_plot(void)
     plot_destroy(p);
     p = plot_create("bad", "x", "y");
     plot_add_function(p, "bad", "x +* (");
-    CHECK(plot_render(p, png, &cause) == -1 && cause && strstr(cause, "gnuplot"), "gnuplot error reported: %.80s",
-          cause ? cause : "");
+    CHECK(plot_render(p, png, &cause) == -1 && cause && strstr(cause, "gnuplot"),
+          "gnuplot error reported: %.80s", cause ? cause : "");
     plot_destroy(p);
     plot_destroy(NULL);
     free(png);
