@@ -216,18 +216,33 @@ int demdesc_load(const char *dem, const char *scene, struct demdesc **out, char 
     char *text = NULL, *err = NULL, *name = NULL;
     int status = 0, rc = -1;
     *out = NULL;
-    if (proc_capture(argv, 30, &text, &err, &status, cause) != 0) goto done;
+    /* a scene is a word: never hand dem an option or anything else to interpret */
+    int word = scene[0] != '\0' && scene[0] != '-' && strlen(scene) < 64;
+    for (const char *p = scene; *p; p++)
+        if (!((*p >= 'a' && *p <= 'z') || (*p >= 'A' && *p <= 'Z') || (*p >= '0' && *p <= '9') || *p == '_' ||
+              *p == '-'))
+            word = 0;
+    if (!word) return set_cause(cause, "a scene name is a word of letters, digits, '_' and '-'");
+    if (proc_capture(argv, 15, &text, &err, &status, cause) != 0) goto done;
     if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
         char *st = proc_status_text(status);
-        char *nl = err ? strchr(err, '\n') : NULL;
-        if (nl && nl[1] == '\0') *nl = '\0';
-        set_cause(cause, "`%s %s --describe` failed (%s)%s%s", dem, scene, st, err && *err ? ": " : "",
-                  err ? err : "");
+        /* dem's message on one line: trailing newlines dropped, inner ones as "; " */
+        size_t n = err ? strlen(err) : 0;
+        while (n && (err[n - 1] == '\n' || err[n - 1] == '\r')) err[--n] = '\0';
+        for (size_t i = 0; i < n; i++)
+            if (err[i] == '\n' || err[i] == '\r') err[i] = ';';
+        set_cause(cause, "`%s %s --describe` failed (%s)%s%s", dem, scene, st, n ? ": " : "", n ? err : "");
         free(st);
         goto done;
     }
     name = xasprintf("%s %s --describe", dem, scene);
     rc = demdesc_parse(name, text, strlen(text), out, cause);
+    if (rc == 0 && strcmp((*out)->scene, scene) != 0) {
+        set_cause(cause, "`%s %s --describe` described scene '%s'", dem, scene, (*out)->scene);
+        demdesc_destroy(*out);
+        *out = NULL;
+        rc = -1;
+    }
 done:
     free(name);
     free(text);

@@ -147,6 +147,27 @@ void sbuf_add_json_string(struct sbuf *b, const char *s)
     sbuf_addc(b, '"');
 }
 
+void sbuf_add_escaped(struct sbuf *b, const char *s, size_t max)
+{
+    size_t n = 0;
+    for (const unsigned char *p = (const unsigned char *)s; *p; p++, n++) {
+        if (max && n >= max) {
+            sbuf_add(b, "...");
+            return;
+        }
+        if (*p == '\n')
+            sbuf_add(b, "\\n");
+        else if (*p == '\r')
+            sbuf_add(b, "\\r");
+        else if (*p == '\t')
+            sbuf_add(b, "\\t");
+        else if (*p < 0x20 || *p == 0x7f)
+            sbuf_addf(b, "\\x%02x", *p);
+        else
+            sbuf_addc(b, (char)*p);
+    }
+}
+
 void sbuf_add_shell_word(struct sbuf *b, const char *s)
 {
     int plain = *s != '\0';

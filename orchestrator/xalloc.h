@@ -32,6 +32,9 @@ void sbuf_addc(struct sbuf *b, char c);
 void sbuf_addf(struct sbuf *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 /* sbuf_add_json_string: s as a JSON string literal (quotes, escapes for " \ and control bytes). */
 void sbuf_add_json_string(struct sbuf *b, const char *s);
+/* sbuf_add_escaped: s with control bytes written as \n, \r, \t or \xHH (so that it stays on one line), cut
+ * after max bytes with "..." (max 0: no limit). */
+void sbuf_add_escaped(struct sbuf *b, const char *s, size_t max);
 /* sbuf_add_shell_word: s quoted for a POSIX shell when it needs it (for logged command lines). */
 void sbuf_add_shell_word(struct sbuf *b, const char *s);
 const char *sbuf_str(const struct sbuf *b); /* "" when empty */

@@ -5,14 +5,23 @@ FAKE="$COHESIM_ROOT/tests/orch/fake-dem.sh"
 export COHESIM_DEM="$FAKE"
 export SWEEP_BUSY_TIMEOUT_MS=${SWEEP_BUSY_TIMEOUT_MS:-5000}
 SCRATCH=$(mktemp -d "/tmp/sweep-test-$(basename "$0" .sh)-XXXXXX")
+# kill_run_groups RUNS_DIR...: SIGKILL the process group of every run directory whose lock is held. A held
+# lock proves the group is still ours (the shim or its dem lives, so the group id cannot have been reused).
+kill_run_groups() {
+    local d f g
+    for d in "$@"; do
+        for f in "$d"/*/.sweep/attempt-*.start; do
+            [ -f "$f" ] || continue
+            flock -n "$(dirname "$f")/lock" true 2>/dev/null && continue
+            g=$(sed -n 's/^pgid //p' "$f")
+            [ -n "$g" ] && [ "$g" -gt 1 ] && kill -KILL -- "-$g" 2>/dev/null
+        done
+    done
+    return 0
+}
 cleanup_scratch() {
     # stop what this test left running (the process groups its shims recorded), then remove the scratch dir
-    local f g
-    for f in "$SCRATCH"/*.runs/*/.sweep/attempt-*.start; do
-        [ -f "$f" ] || continue
-        g=$(sed -n 's/^pgid //p' "$f")
-        [ -n "$g" ] && [ "$g" -gt 1 ] && kill -KILL -- "-$g" 2>/dev/null
-    done
+    kill_run_groups "$SCRATCH"/*.runs "$SCRATCH"/*/*.runs
     rm -rf "$SCRATCH"
 }
 trap cleanup_scratch EXIT

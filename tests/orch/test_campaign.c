@@ -255,6 +255,38 @@ static void test_errors(void)
     check_error("explicit seed with replicas", HDR "params: {seed: 7}\nreplicas: 3\n", "4:11",
                 "replicas: 3 conflicts with an explicit seed");
     check_error("empty campaign", "", NULL, "empty campaign");
+    check_error("too many jobs", HDR "axes:\n  Nc: {linspace: [0, 1, 1000]}\n  theta: {linspace: [1, 2, 1000]}\n"
+                "  H: {linspace: [1, 2, 1000]}\n", NULL, "the campaign expands to 1e+09 jobs (before exclusions)");
+    /* a value with line breaks stays on its line (tests/orch/regress/campaign-newline-in-value.yaml) */
+    {
+        struct campaign *c = NULL;
+        char *errors = NULL;
+        const char *y = "campaign: x\nscene: \"inc\\nline\"\nparams: {theta: \"20\\n\\rdeg\"}\n";
+        campaign_parse("t.yaml", y, strlen(y), describe, &T, &c, &errors);
+        int lines = 0, bad = 0;
+        for (char *l = errors; l && *l; l = strchr(l, '\n') + 1) {
+            lines++;
+            if (strncmp(l, "t.yaml:", 7) != 0) bad++;
+            if (!strchr(l, '\n')) break;
+        }
+        CHECK(errors && lines >= 1 && bad == 0 && strstr(errors, "'inc\\nline'"),
+              "values with line breaks are escaped, every line names the file:\n%s", errors ? errors : "(none)");
+        free(errors);
+        campaign_destroy(c);
+    }
+    /* duplicate detection is not quadratic: 200000 values (tests/orch/regress/campaign-quadratic-axis.yaml) */
+    {
+        struct campaign *c = NULL;
+        char *errors = NULL;
+        const char *y = HDR "axes:\n  Nc: {range: [0, 199999, 1]}\n";
+        double t0 = now_mono();
+        int rc = campaign_parse("t.yaml", y, strlen(y), describe, &T, &c, &errors);
+        double dt = now_mono() - t0;
+        CHECK(rc == 0, "200000-value axis accepted: %s", errors ? errors : "");
+        printf("ok   200000-value axis validated in %.2f s\n", dt);
+        free(errors);
+        campaign_destroy(c);
+    }
     /* several problems are all reported, each with its own position */
     struct campaign *c = NULL;
     char *errors = NULL;

@@ -12,7 +12,7 @@ if ! mount -t tmpfs -o size=3m tmpfs disk 2>/dev/null; then
     echo "0 passed, 0 failed, 1 skipped"
     exit 0
 fi
-trap 'cd /; umount "$SCRATCH/disk" 2>/dev/null; cleanup_scratch' EXIT
+trap 'kill_run_groups "$SCRATCH"/disk/*.runs; cd /; umount "$SCRATCH/disk" 2>/dev/null; cleanup_scratch' EXIT
 cd disk || exit 1
 cat >c.yaml <<'Y'
 campaign: disk

@@ -59,11 +59,10 @@ check "hang: failed after 2 timeouts, killed by SIGKILL" [ "$(job hang "state ||
 check "hang: the message says it passed its limit" has "passed its wall-clock limit of 1 s" job hang message
 check "hang-once: timed out once, then resumed and done" [ "$(job hang-once "state || ' ' || attempts")|$(att hang-once 2 resumed)" = "done 2|1" ]
 alive=0
-for f in hang.runs/*/.sweep/attempt-*.start campaign.runs/*/.sweep/attempt-*.start; do
-    [ -f "$f" ] || continue
-    g=$(sed -n 's/^pgid //p' "$f"); kill -0 -- "-$g" 2>/dev/null && alive=$((alive + 1))
+for l in campaign.runs/*/.sweep/lock; do   # a held lock means a shim or dem still lives in that directory
+    flock -n "$l" true || alive=$((alive + 1))
 done
-check "no process group is left behind" [ $alive -eq 0 ]
+check "no process is left behind in any run directory ($alive)" [ $alive -eq 0 ]
 
 # a slow job that honours SIGTERM: each attempt stops at the limit with a checkpoint and the next continues
 cat >slow.yaml <<'Y'

@@ -32,10 +32,7 @@ for i in $(seq 1 8); do
     kills=$((kills + 1))
     if [ $((RANDOM % 3)) = 0 ] || [ "$i" = 2 ]; then    # the machine "reboots": every child dies too
         now=$(date +%s%N)
-        for f in campaign.runs/*/.sweep/attempt-*.start; do
-            [ -f "$f" ] || continue
-            g=$(sed -n 's/^pgid //p' "$f"); kill -KILL -- "-$g" 2>/dev/null
-        done
+        kill_run_groups campaign.runs
         sleep 0.05
         # SIGKILL leaves no "end" line: close the open intervals of the processes now dead (zombies count
         # as dead; a shim that was still starting when we looked may have escaped and lives on)
