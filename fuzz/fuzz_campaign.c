@@ -32,6 +32,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 int LLVMFuzzerInitialize(int *argc, char ***argv);
 
 static struct demdesc *tables[4];
+static int check_lines = 1; /* FUZZ_CAMPAIGN_LINES=0: only the report's first line */
 static const char *const scene_names[4] = {"collision", "incline", "ramp", "pile"};
 
 static void free_tables(void)
@@ -121,8 +122,6 @@ static int on_job(void *ctx, const struct cjob *job)
     }
     return w->next >= MAX_JOBS;
 }
-
-static int check_lines = 1; /* FUZZ_CAMPAIGN_LINES=0: only the report's first line */
 
 static void check_report(const char *errors)
 {

@@ -1,7 +1,7 @@
 /* fuzz_summary.c: libFuzzer target for the summary.yaml reader (solver/summary.c, summary_read).
  *
  * summary_read takes a path (there is no in-memory reader), so each input is written to one private
- * temporary file (made once, under $TMPDIR, else /dev/shm when present, else /tmp; removed at exit) and read
+ * temporary file (made once, in /dev/shm when writable, else $TMPDIR, else /tmp; removed at exit) and read
  * from there.
  * Besides the sanitizers the target checks the reader's contract and aborts on a breach:
  *   - failure gives NULL and a non-empty message that starts with the path;
@@ -34,7 +34,8 @@ int LLVMFuzzerInitialize(int *argc, char ***argv)
     (void)argc;
     (void)argv;
     const char *dir = getenv("TMPDIR");
-    if (!dir || !*dir) dir = access("/dev/shm", W_OK) == 0 ? "/dev/shm" : "/tmp";
+    if (access("/dev/shm", W_OK) == 0) dir = "/dev/shm"; /* memory: twice the executions of a disk */
+    else if (!dir || !*dir) dir = "/tmp";
     snprintf(path_in, sizeof path_in, "%s/fuzz-summary.XXXXXX", dir);
     int fd = mkstemp(path_in);
     if (fd < 0) {

@@ -9,7 +9,9 @@
 # Environment:
 #   FUZZ_SECONDS  seconds per target (default 600)
 #   FUZZ_BUILD    where the binaries go (default build-fuzz, relative to the repository root)
-#   FUZZ_WORK     working corpus, artifacts and logs (default ${TMPDIR:-/tmp}/cohesim-fuzz-$USER)
+#   FUZZ_WORK     working corpus, artifacts, logs and libFuzzer's job files (default
+#                 ${TMPDIR:-/tmp}/cohesim-fuzz-$USER)
+#   FUZZ_CAMPAIGN_LINES=0  fuzz_campaign checks only the first line of an error report (see fuzz_campaign.c)
 #   CLANG         the compiler (default clang; needs libFuzzer: Debian packages clang, libclang-rt-14-dev)
 #   DEM           a built dem, for the describe-snapshot freshness check (default build/dem when present)
 #
@@ -135,7 +137,9 @@ for t in $TARGETS; do
     [ -f "fuzz/$t.dict" ] && dict=(-dict="fuzz/$t.dict")
     before=$(ls "$art" | wc -l)
     echo "fuzz $t for ${SECONDS_EACH}s (log $log)"
-    nice -n 19 "$OUTDIR/fuzz_$t" -fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1 \
+    # fork mode keeps its job files under TMPDIR: keep them in the work folder
+    mkdir -p "$WORK/tmp"
+    TMPDIR="$WORK/tmp" nice -n 19 "$OUTDIR/fuzz_$t" -fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1 \
         -max_total_time="$SECONDS_EACH" -timeout=10 -rss_limit_mb=2048 -max_len="$(maxlen_of "$t")" \
         -artifact_prefix="$art" "${dict[@]}" "$corpus" "fuzz/corpus/$t" >"$log" 2>&1
     stats=$(grep -E '^#[0-9]+: cov:' "$log" | tail -1)
