@@ -181,7 +181,7 @@ static int apply_one(void *vctx, const struct cjob *job)
     sqlite3_bind_text(st, 2, job->scene, -1, SQLITE_STATIC);
     sqlite3_bind_int(st, 3, job->replica);
     sqlite3_bind_text(st, 4, job->identity, -1, SQLITE_STATIC);
-    if (have_nce) sqlite3_bind_double(st, 5, canon_double(ncv));
+    if (have_nce) sqlite3_bind_double(st, 5, ncv);
     sqlite3_bind_int(st, 6, campaign_max_attempts(a->c));
     if (campaign_time_limit(a->c) > 0) sqlite3_bind_double(st, 7, campaign_time_limit(a->c));
     sqlite3_bind_double(st, 8, campaign_grace(a->c));

@@ -347,7 +347,13 @@ static int run_common(struct opts *o, int argc, char **argv, const char *campaig
     int slots = o->jobs > 0 ? o->jobs : ci.cores;
     const char *path = db_path_of(o);
     rc = EX_DB;
-    if (db_open(path, DB_CREATE, &db, &cause) != 0) {
+    struct stat sb;
+    if (!campaign_file && stat(path, &sb) != 0) { /* resume never creates a database */
+        fprintf(stderr, "sweep: no database %s to resume (%s); start one with `sweep run CAMPAIGN.yaml --db %s`\n",
+                path, strerror(errno), path);
+        goto done;
+    }
+    if (db_open(path, campaign_file ? DB_CREATE : 0, &db, &cause) != 0) {
         fprintf(stderr, "sweep: %s\n", cause);
         goto done;
     }

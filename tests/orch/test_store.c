@@ -258,7 +258,7 @@ static void test_jobs(void)
                  "model = 'hooke_jkr' AND steps = 10 AND tag = 'x' AND seed IS NOT NULL") == 1,
           "parameters are columns, including ones added for this solver (steps, tag)");
     CHECK(q1(db, "SELECT count(*) FROM param_columns WHERE param IN ('steps', 'tag')") == 2, "new columns recorded");
-    CHECK_REL(qd(db, "SELECT Nc_eff FROM jobs LIMIT 1"), canon_double(pow(100, 1.5) * pow(2e5, -0.5) * pow(8.7, -0.25)),
+    CHECK_REL(qd(db, "SELECT Nc_eff FROM jobs LIMIT 1"), pow(100, 1.5) * pow(2e5, -0.5) * pow(8.7, -0.25),
               1e-12, "Nc_eff stored");
     struct jobs_counts p;
     CHECK(jobs_plan(db, b, 0, stdout, &p) == 0 && p.n_jobs == 4 && p.n_new == 0 && p.by_state[JS_PENDING] == 4,

@@ -84,6 +84,9 @@ printf 'campaign: bad\nscene: incline\naxes: [\n' >broken.yaml
 "$SWEEP" plan broken.yaml 2>broken.err; rc=$?
 check "malformed YAML: exit 2 with a position" bash -c "[ $rc -eq 2 ] && grep -q 'broken.yaml:4:1: error: malformed YAML' broken.err"
 
+"$SWEEP" resume --db nothing.db 2>resume.err; rc=$?
+check "resume of a missing database refuses (exit 3) and creates nothing" bash -c "[ $rc -eq 3 ] && [ ! -e nothing.db ] && grep -q 'no database nothing.db to resume' resume.err"
+
 # the dem is found from --dem, COHESIM_DEM, or next to sweep
 env -u COHESIM_DEM "$SWEEP" plan c.yaml --dem "$FAKE" >/dev/null 2>&1
 check "--dem PATH is used" [ $? -eq 0 ]
