@@ -44,10 +44,10 @@ void campaign_destroy(struct campaign *c);
 const char *campaign_name(const struct campaign *c);
 const char *campaign_file(const struct campaign *c);
 const char *campaign_text(const struct campaign *c);
-int campaign_max_attempts(const struct campaign *c); /* default 3 */
+int campaign_max_attempts(const struct campaign *c);  /* default 3 */
 double campaign_time_limit(const struct campaign *c); /* seconds, 0: none */
 double campaign_grace(const struct campaign *c);      /* seconds between SIGTERM and SIGKILL, default 30 */
-int campaign_threads(const struct campaign *c);        /* 0: decided by sweep from -j and the cores */
+int campaign_threads(const struct campaign *c);       /* 0: decided by sweep from -j and the cores */
 int campaign_naxes(const struct campaign *c);
 const char *campaign_axis(const struct campaign *c, int i);
 /* campaign_axes_json: ["Nc","theta"] (fresh). */
@@ -57,13 +57,13 @@ char *campaign_axes_json(const struct campaign *c);
 struct cjob {
     const char *scene;
     const struct demdesc *desc;
-    const struct pval *values;  /* desc->n canonical values in desc order; seed already derived */
-    const char *const *texts;   /* desc->n canonical texts (pval_format), same order */
+    const struct pval *values; /* desc->n canonical values in desc order; seed already derived */
+    const char *const *texts;  /* desc->n canonical texts (pval_format), same order */
     int replica;
-    const char *identity;       /* the canonical JSON that is hashed */
-    const char *hash;           /* 64 hex digits */
-    long long seed;             /* 0 when the scene has no seed parameter */
-    size_t index;               /* position in the expansion, from 0 */
+    const char *identity; /* the canonical JSON that is hashed */
+    const char *hash;     /* 64 hex digits */
+    long long seed;       /* 0 when the scene has no seed parameter */
+    size_t index;         /* position in the expansion, from 0 */
 };
 /* campaign_expand: call fn for every job in order; a non-zero return stops the expansion and is returned.
  * *count (optional) gets the number of jobs passed to fn. */

@@ -6,10 +6,10 @@
 #define SWEEP_CORES_H
 
 struct cores_info {
-    int affinity; /* 0: unknown */
-    int cgroup;   /* 0: no quota */
-    int slurm;    /* 0: not in a SLURM allocation */
-    int cores;    /* the result, >= 1 */
+    int affinity;  /* 0: unknown */
+    int cgroup;    /* 0: no quota */
+    int slurm;     /* 0: not in a SLURM allocation */
+    int cores;     /* the result, >= 1 */
     char why[160]; /* "affinity 16, cgroup quota 4 -> 4" */
 };
 

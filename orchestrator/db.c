@@ -67,16 +67,28 @@ static int db_fail_sqlite(struct db *db, const char *what)
 {
     int code = sqlite3_errcode(db->h);
     if (code == SQLITE_BUSY || code == SQLITE_LOCKED)
-        return db_fail(db, "%s: database %s is locked by another process (gave up after the busy timeout)", what,
-                       db->path);
+        return db_fail(db, "%s: database %s is locked by another process (gave up after the busy timeout)",
+                       what, db->path);
     if (code == SQLITE_FULL) return db_fail(db, "%s: disk full while writing %s", what, db->path);
     return db_fail(db, "%s: %s", what, sqlite3_errmsg(db->h));
 }
 
-const char *db_errmsg(const struct db *db) { return db->err ? db->err : "no error"; }
-sqlite3 *db_sql(struct db *db) { return db->h; }
-const char *db_path(const struct db *db) { return db->path; }
-const char *db_dir(const struct db *db) { return db->dir; }
+const char *db_errmsg(const struct db *db)
+{
+    return db->err ? db->err : "no error";
+}
+sqlite3 *db_sql(struct db *db)
+{
+    return db->h;
+}
+const char *db_path(const struct db *db)
+{
+    return db->path;
+}
+const char *db_dir(const struct db *db)
+{
+    return db->dir;
+}
 
 sqlite3_stmt *db_stmt(struct db *db, const char *sql)
 {
@@ -142,7 +154,10 @@ void db_rollback(struct db *db)
     if (!sqlite3_get_autocommit(db->h)) sqlite3_exec(db->h, "ROLLBACK", NULL, NULL, NULL);
 }
 
-int db_in_tx(struct db *db) { return !sqlite3_get_autocommit(db->h); }
+int db_in_tx(struct db *db)
+{
+    return !sqlite3_get_autocommit(db->h);
+}
 
 int db_step_done(struct db *db, sqlite3_stmt *st)
 {
@@ -166,7 +181,10 @@ static long long pragma_int(struct db *db, const char *sql)
     return v;
 }
 
-int db_version(struct db *db) { return (int)pragma_int(db, "PRAGMA user_version"); }
+int db_version(struct db *db)
+{
+    return (int)pragma_int(db, "PRAGMA user_version");
+}
 
 static int migrate(struct db *db)
 {
@@ -180,8 +198,9 @@ static int migrate(struct db *db)
     }
     if (ver > DB_SCHEMA_VERSION) {
         db_rollback(db);
-        return db_fail(db, "%s has schema version %lld, newer than this sweep understands (%d): use a newer sweep",
-                       db->path, ver, DB_SCHEMA_VERSION);
+        return db_fail(
+            db, "%s has schema version %lld, newer than this sweep understands (%d): use a newer sweep",
+            db->path, ver, DB_SCHEMA_VERSION);
     }
     for (int v = (int)ver + 1; v <= DB_SCHEMA_VERSION; v++) {
         if (db_exec(db, db_schema_sql(v)) != 0) {
@@ -192,7 +211,8 @@ static int migrate(struct db *db)
             return -1;
         }
         char sql[96];
-        snprintf(sql, sizeof sql, "PRAGMA user_version = %d; PRAGMA application_id = %d", v, DB_APPLICATION_ID);
+        snprintf(sql, sizeof sql, "PRAGMA user_version = %d; PRAGMA application_id = %d", v,
+                 DB_APPLICATION_ID);
         if (db_exec(db, sql) != 0) {
             db_rollback(db);
             return -1;
@@ -215,9 +235,11 @@ int db_open(const char *path, int flags, struct db **out, char **cause)
         set_cause(cause, "cannot open database %s: %s", path, strerror(errno));
         goto fail;
     }
-    int oflags = db->readonly ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | (flags & DB_CREATE ? SQLITE_OPEN_CREATE : 0);
+    int oflags = db->readonly ? SQLITE_OPEN_READONLY
+                              : SQLITE_OPEN_READWRITE | (flags & DB_CREATE ? SQLITE_OPEN_CREATE : 0);
     if (sqlite3_open_v2(path, &db->h, oflags | SQLITE_OPEN_NOMUTEX, NULL) != SQLITE_OK) {
-        set_cause(cause, "cannot open database %s: %s", path, db->h ? sqlite3_errmsg(db->h) : "out of memory");
+        set_cause(cause, "cannot open database %s: %s", path,
+                  db->h ? sqlite3_errmsg(db->h) : "out of memory");
         goto fail;
     }
     const char *bt = getenv("SWEEP_BUSY_TIMEOUT_MS");
@@ -234,8 +256,8 @@ int db_open(const char *path, int flags, struct db **out, char **cause)
             goto fail;
         }
         if (v < DB_SCHEMA_VERSION) {
-            set_cause(cause, "%s has schema version %d, older than %d: `sweep resume --db %s` upgrades it", path, v,
-                      DB_SCHEMA_VERSION, path);
+            set_cause(cause, "%s has schema version %d, older than %d: `sweep resume --db %s` upgrades it",
+                      path, v, DB_SCHEMA_VERSION, path);
             goto fail;
         }
         if (v > DB_SCHEMA_VERSION) {
@@ -245,8 +267,8 @@ int db_open(const char *path, int flags, struct db **out, char **cause)
         }
         db_exec(db, "PRAGMA query_only = ON");
     } else {
-        if (db_exec(db, "PRAGMA journal_mode = WAL") != 0 || db_exec(db, "PRAGMA synchronous = NORMAL") != 0 ||
-            db_exec(db, "PRAGMA foreign_keys = ON") != 0) {
+        if (db_exec(db, "PRAGMA journal_mode = WAL") != 0 ||
+            db_exec(db, "PRAGMA synchronous = NORMAL") != 0 || db_exec(db, "PRAGMA foreign_keys = ON") != 0) {
             set_cause(cause, "cannot configure %s: %s", path, db_errmsg(db));
             goto fail;
         }
@@ -265,7 +287,8 @@ fail:
 void db_close(struct db *db)
 {
     if (!db) return;
-    for (int i = 0; i < db->ncache; i++) sqlite3_finalize(db->cache[i].st);
+    for (int i = 0; i < db->ncache; i++)
+        sqlite3_finalize(db->cache[i].st);
     if (db->h) {
         db_rollback(db);
         sqlite3_close(db->h);
@@ -278,10 +301,12 @@ void db_close(struct db *db)
 
 /* ---- lease ---- */
 
-static int owner_read(struct db *db, struct db_owner *o, char *boot, unsigned long long *pstart, double *expires)
+static int owner_read(struct db *db, struct db_owner *o, char *boot, unsigned long long *pstart,
+                      double *expires)
 {
-    sqlite3_stmt *st = db_stmt(db, "SELECT r.id, r.host, r.pid, r.pid_start, r.boot_id, r.heartbeat_at, "
-                                   "l.expires_at FROM lease l JOIN runners r ON r.id = l.runner_id WHERE l.id = 1");
+    sqlite3_stmt *st =
+        db_stmt(db, "SELECT r.id, r.host, r.pid, r.pid_start, r.boot_id, r.heartbeat_at, "
+                    "l.expires_at FROM lease l JOIN runners r ON r.id = l.runner_id WHERE l.id = 1");
     if (!st) return -1;
     int rc = sqlite3_step(st);
     if (rc == SQLITE_DONE) return 0;
@@ -338,8 +363,9 @@ int db_lease_acquire(struct db *db, int slots, int cores, const char *cmdline, l
     }
     proc_hostname(host);
     proc_boot_id(boot);
-    sqlite3_stmt *st = db_stmt(db, "INSERT INTO runners(host, pid, pid_start, boot_id, started_at, heartbeat_at, "
-                                   "slots, cores, sweep_version, command_line) VALUES (?,?,?,?,?,?,?,?,?,?)");
+    sqlite3_stmt *st =
+        db_stmt(db, "INSERT INTO runners(host, pid, pid_start, boot_id, started_at, heartbeat_at, "
+                    "slots, cores, sweep_version, command_line) VALUES (?,?,?,?,?,?,?,?,?,?)");
     if (!st) goto fail;
     sqlite3_bind_text(st, 1, host, -1, SQLITE_TRANSIENT);
     sqlite3_bind_int(st, 2, (int)getpid());

@@ -25,7 +25,8 @@ int db_open(const char *path, int flags, struct db **out, char **cause);
 void db_close(struct db *db);
 sqlite3 *db_sql(struct db *db);
 const char *db_path(const struct db *db);
-const char *db_dir(const struct db *db); /* directory of the database file: run directories are relative to it */
+const char *
+db_dir(const struct db *db); /* directory of the database file: run directories are relative to it */
 const char *db_errmsg(const struct db *db);
 /* db_fail: set the handle's message (printf-style); returns -1. */
 int db_fail(struct db *db, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
@@ -52,7 +53,7 @@ struct db_owner { /* who holds, or last held, the lease */
     char host[256];
     int pid;
     double heartbeat_age; /* seconds since its last heartbeat */
-    int alive;            /* 1: provably alive (same host and boot: pid with the same start time) or lease unexpired */
+    int alive; /* 1: provably alive (same host and boot: pid with the same start time) or lease unexpired */
 };
 /* db_lease_acquire: take the lease for this process, registering a runner row. If a live runner holds it,
  * returns 1 with *owner filled (nothing written). A dead holder is marked stopped ('dead') and taken over;

@@ -14,10 +14,14 @@
 const char *ptype_name(enum ptype t)
 {
     switch (t) {
-    case PT_DOUBLE: return "double";
-    case PT_INT: return "int";
-    case PT_CHOICE: return "choice";
-    default: return "string";
+    case PT_DOUBLE:
+        return "double";
+    case PT_INT:
+        return "int";
+    case PT_CHOICE:
+        return "choice";
+    default:
+        return "string";
     }
 }
 
@@ -33,18 +37,26 @@ double canon_double(double x)
 const char *pval_format(enum ptype t, const struct pval *v, char buf[64])
 {
     switch (t) {
-    case PT_DOUBLE: snprintf(buf, 64, "%.12g", v->d); return buf;
-    case PT_INT: snprintf(buf, 64, "%lld", v->i); return buf;
-    default: return v->s ? v->s : "";
+    case PT_DOUBLE:
+        snprintf(buf, 64, "%.12g", v->d);
+        return buf;
+    case PT_INT:
+        snprintf(buf, 64, "%lld", v->i);
+        return buf;
+    default:
+        return v->s ? v->s : "";
     }
 }
 
 int pval_equal(enum ptype t, const struct pval *a, const struct pval *b)
 {
     switch (t) {
-    case PT_DOUBLE: return canon_double(a->d) == canon_double(b->d);
-    case PT_INT: return a->i == b->i;
-    default: return a->s && b->s && !strcmp(a->s, b->s);
+    case PT_DOUBLE:
+        return canon_double(a->d) == canon_double(b->d);
+    case PT_INT:
+        return a->i == b->i;
+    default:
+        return a->s && b->s && !strcmp(a->s, b->s);
     }
 }
 
@@ -60,14 +72,16 @@ static void dparam_free(struct dparam *p)
     free(p->unit);
     free(p->help);
     free((char *)p->def.s);
-    for (int i = 0; i < p->nchoices; i++) free(p->choices[i]);
+    for (int i = 0; i < p->nchoices; i++)
+        free(p->choices[i]);
     free(p->choices);
 }
 
 void demdesc_destroy(struct demdesc *d)
 {
     if (!d) return;
-    for (int i = 0; i < d->n; i++) dparam_free(&d->p[i]);
+    for (int i = 0; i < d->n; i++)
+        dparam_free(&d->p[i]);
     free(d->p);
     free(d->scene);
     free(d->dem_version);
@@ -147,9 +161,9 @@ static int parse_param(struct ydoc *doc, yaml_node_t *n, struct dparam *p, char 
     }
     if (p->type == PT_CHOICE && p->nchoices == 0)
         return set_cause(cause, "%s: error: choice parameter %s lists no choices", name, pname);
-    if ((m = map_get(doc, n, "default")) && !(m->type == YAML_SCALAR_NODE && ynode_plain(m) &&
-                                               (!strcmp(ynode_str(m), "") || !strcmp(ynode_str(m), "~") ||
-                                                !strcmp(ynode_str(m), "null")))) {
+    if ((m = map_get(doc, n, "default")) &&
+        !(m->type == YAML_SCALAR_NODE && ynode_plain(m) &&
+          (!strcmp(ynode_str(m), "") || !strcmp(ynode_str(m), "~") || !strcmp(ynode_str(m), "null")))) {
         p->has_default = 1;
         switch (p->type) {
         case PT_DOUBLE:
@@ -163,7 +177,8 @@ static int parse_param(struct ydoc *doc, yaml_node_t *n, struct dparam *p, char 
             p->def.i = (long long)v;
             break;
         default:
-            if (!ynode_str(m)) return set_cause(cause, "%s: error: default of %s is not a string", name, pname);
+            if (!ynode_str(m))
+                return set_cause(cause, "%s: error: default of %s is not a string", name, pname);
             p->def.s = xstrdup(ynode_str(m));
         }
     }
@@ -188,7 +203,8 @@ int demdesc_parse(const char *name, const char *text, size_t len, struct demdesc
     d->dem_version = xstrdup(ver ? ver : "unknown");
     size_t np = (size_t)(params->data.sequence.items.top - params->data.sequence.items.start);
     d->p = xcalloc(np ? np : 1, sizeof *d->p);
-    for (yaml_node_item_t *it = params->data.sequence.items.start; it < params->data.sequence.items.top; it++) {
+    for (yaml_node_item_t *it = params->data.sequence.items.start; it < params->data.sequence.items.top;
+         it++) {
         if (parse_param(doc, ydoc_node(doc, *it), &d->p[d->n], cause) != 0) {
             d->n++;
             goto fail;
@@ -228,7 +244,8 @@ int demdesc_load(const char *dem, const char *scene, struct demdesc **out, char 
         char *st = proc_status_text(status);
         /* dem's message on one line: trailing newlines dropped, inner ones as "; " */
         size_t n = err ? strlen(err) : 0;
-        while (n && (err[n - 1] == '\n' || err[n - 1] == '\r')) err[--n] = '\0';
+        while (n && (err[n - 1] == '\n' || err[n - 1] == '\r'))
+            err[--n] = '\0';
         for (size_t i = 0; i < n; i++)
             if (err[i] == '\n' || err[i] == '\r') err[i] = ';';
         set_cause(cause, "`%s %s --describe` failed (%s)%s%s", dem, scene, st, n ? ": " : "", n ? err : "");

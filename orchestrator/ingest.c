@@ -20,12 +20,29 @@ static const struct {
     const char *key;
     char kind; /* r real, i integer, t text */
 } columns[] = {
-    {"scene", 't'},       {"model", 't'},      {"n_grains", 'i'},    {"steps", 'i'},
-    {"sim_time", 'r'},    {"wall_s", 'r'},     {"particle_steps_per_s", 'r'},
-    {"dem_version", 't'}, {"restitution", 'r'}, {"contact_time", 'r'}, {"max_overlap", 'r'},
-    {"stuck", 'i'},       {"v_s", 'r'},        {"h_c", 'r'},         {"phi_bulk", 'r'},
-    {"yield_z", 'r'},     {"yield_tau", 'r'},  {"yield_sigma", 'r'}, {"steady", 'i'},
-    {"arrested", 'i'},    {"theta_start", 'r'}, {"base_sigma", 'r'}, {"base_tau", 'r'},
+    {"scene", 't'},
+    {"model", 't'},
+    {"n_grains", 'i'},
+    {"steps", 'i'},
+    {"sim_time", 'r'},
+    {"wall_s", 'r'},
+    {"particle_steps_per_s", 'r'},
+    {"dem_version", 't'},
+    {"restitution", 'r'},
+    {"contact_time", 'r'},
+    {"max_overlap", 'r'},
+    {"stuck", 'i'},
+    {"v_s", 'r'},
+    {"h_c", 'r'},
+    {"phi_bulk", 'r'},
+    {"yield_z", 'r'},
+    {"yield_tau", 'r'},
+    {"yield_sigma", 'r'},
+    {"steady", 'i'},
+    {"arrested", 'i'},
+    {"theta_start", 'r'},
+    {"base_sigma", 'r'},
+    {"base_tau", 'r'},
 };
 #define NCOL ((int)(sizeof columns / sizeof *columns))
 
@@ -72,7 +89,8 @@ int ingest_summary(struct db *db, long long job_id, long long attempt_id, const 
     }
     if (ydoc_load(path, text, len, &doc, cause) != 0) goto done;
     yaml_node_t *root = ydoc_root(doc);
-    if (!root || root->type != YAML_MAPPING_NODE || root->data.mapping.pairs.top == root->data.mapping.pairs.start) {
+    if (!root || root->type != YAML_MAPPING_NODE ||
+        root->data.mapping.pairs.top == root->data.mapping.pairs.start) {
         set_cause(cause, "%s is not a flat key: value mapping", path);
         goto done;
     }
@@ -88,11 +106,12 @@ int ingest_summary(struct db *db, long long job_id, long long attempt_id, const 
             if (!strcmp(k, columns[i].key)) val[i] = v;
     }
     rc = -1;
-    sqlite3_stmt *st = db_stmt(db, "INSERT OR REPLACE INTO results(job_id, attempt_id, ingested_at, scene, model, "
-                                   "n_grains, steps, sim_time, wall_s, particle_steps_per_s, dem_version, "
-                                   "restitution, contact_time, max_overlap, stuck, v_s, h_c, phi_bulk, yield_z, "
-                                   "yield_tau, yield_sigma, steady, arrested, theta_start, base_sigma, base_tau) "
-                                   "VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+    sqlite3_stmt *st =
+        db_stmt(db, "INSERT OR REPLACE INTO results(job_id, attempt_id, ingested_at, scene, model, "
+                    "n_grains, steps, sim_time, wall_s, particle_steps_per_s, dem_version, "
+                    "restitution, contact_time, max_overlap, stuck, v_s, h_c, phi_bulk, yield_z, "
+                    "yield_tau, yield_sigma, steady, arrested, theta_start, base_sigma, base_tau) "
+                    "VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
     if (!st) goto done;
     sqlite3_bind_int64(st, 1, job_id);
     if (attempt_id > 0) sqlite3_bind_int64(st, 2, attempt_id);
@@ -122,8 +141,8 @@ done:
 
 /* ---- result.h5 profiles (HDF5 1.10 C API) ---- */
 
-static const char *const profile_names[] = {"v_x", "phi", "gamma_dot", "I", "sigma_zz", "tau_xz", "mu",
-                                            "C_eff", "v_rms_x", "v_rms_y", "v_rms_z"};
+static const char *const profile_names[] = {"v_x", "phi",   "gamma_dot", "I",       "sigma_zz", "tau_xz",
+                                            "mu",  "C_eff", "v_rms_x",   "v_rms_y", "v_rms_z"};
 
 /* FNV-1a, 64 bits, over the bytes as stored in memory (little-endian on the machines HDF5 files come from) */
 static uint64_t fnv1a64(const void *data, size_t n)
@@ -188,8 +207,8 @@ static double *h5_profile(hid_t g, const char *name, hsize_t *n, char **cause)
     hid_t sp = H5Dget_space(d);
     double *v = NULL;
     hsize_t dims[1] = {0};
-    if (H5Sget_simple_extent_ndims(sp) != 1 || H5Sget_simple_extent_dims(sp, dims, NULL) != 1 || dims[0] == 0 ||
-        dims[0] > 100000000) {
+    if (H5Sget_simple_extent_ndims(sp) != 1 || H5Sget_simple_extent_dims(sp, dims, NULL) != 1 ||
+        dims[0] == 0 || dims[0] > 100000000) {
         set_cause(cause, "/profiles/%s is not a 1-d array", name);
         goto done;
     }
@@ -262,9 +281,11 @@ int ingest_profiles(struct db *db, long long job_id, const char *run_dir, long *
         hsize_t n = 0;
         q[k] = h5_profile(g, profile_names[k], &n, cause);
         if (!q[k] || n != nz) {
-            if (q[k]) set_cause(cause, "/profiles/%s has %llu nodes, z has %llu", profile_names[k],
-                                (unsigned long long)n, (unsigned long long)nz);
-            for (size_t j = 0; j <= k; j++) free(q[j]);
+            if (q[k])
+                set_cause(cause, "/profiles/%s has %llu nodes, z has %llu", profile_names[k],
+                          (unsigned long long)n, (unsigned long long)nz);
+            for (size_t j = 0; j <= k; j++)
+                free(q[j]);
             goto done;
         }
     }
@@ -276,7 +297,8 @@ int ingest_profiles(struct db *db, long long job_id, const char *run_dir, long *
     for (size_t k = 0; k < nq; k++) {
         if (!q[k]) continue;
         for (hsize_t i = 0; i < nz; i++) {
-            sqlite3_stmt *ins = db_stmt(db, "INSERT INTO job_profiles(job_id, quantity, i, z, value) VALUES (?,?,?,?,?)");
+            sqlite3_stmt *ins =
+                db_stmt(db, "INSERT INTO job_profiles(job_id, quantity, i, z, value) VALUES (?,?,?,?,?)");
             if (!ins) goto free_q;
             sqlite3_bind_int64(ins, 1, job_id);
             sqlite3_bind_text(ins, 2, profile_names[k], -1, SQLITE_STATIC);
@@ -289,7 +311,8 @@ int ingest_profiles(struct db *db, long long job_id, const char *run_dir, long *
     }
     rc = 0;
 free_q:
-    for (size_t k = 0; k < nq; k++) free(q[k]);
+    for (size_t k = 0; k < nq; k++)
+        free(q[k]);
 done:
     free(z);
     if (g >= 0) H5Gclose(g);

@@ -10,7 +10,10 @@
 
 static const char *const state_names[JS_NSTATES] = {"pending", "running", "done", "failed", "cancelled"};
 
-const char *job_state_name(int s) { return s >= 0 && s < JS_NSTATES ? state_names[s] : "?"; }
+const char *job_state_name(int s)
+{
+    return s >= 0 && s < JS_NSTATES ? state_names[s] : "?";
+}
 
 int job_state_parse(const char *s)
 {
@@ -63,8 +66,9 @@ struct apply_ctx {
 
 static int column_exists(struct db *db, const char *name)
 {
-    sqlite3_stmt *st = db_stmt(db, "SELECT 1 FROM pragma_table_info('jobs') WHERE lower(name) = lower(?) "
-                                   "UNION ALL SELECT 1 FROM param_columns WHERE lower(column_name) = lower(?)");
+    sqlite3_stmt *st =
+        db_stmt(db, "SELECT 1 FROM pragma_table_info('jobs') WHERE lower(name) = lower(?) "
+                    "UNION ALL SELECT 1 FROM param_columns WHERE lower(column_name) = lower(?)");
     if (!st) return -1;
     sqlite3_bind_text(st, 1, name, -1, SQLITE_TRANSIENT);
     sqlite3_bind_text(st, 2, name, -1, SQLITE_TRANSIENT);
@@ -126,13 +130,15 @@ static int ensure_columns(struct db *db, struct scene_ins *si)
         si->coltype[i] = xstrdup(ptype_name(p->type));
     }
     struct sbuf sql = {0};
-    sbuf_add(&sql, "INSERT INTO jobs(hash, scene, replica, params, Nc_eff, max_attempts, time_limit_s, grace_s, "
-                   "threads, run_dir, created_at, state_changed_at");
+    sbuf_add(&sql,
+             "INSERT INTO jobs(hash, scene, replica, params, Nc_eff, max_attempts, time_limit_s, grace_s, "
+             "threads, run_dir, created_at, state_changed_at");
     int nb = 12;
     for (int i = 0; i < d->n; i++)
         if (si->col[i]) sbuf_addf(&sql, ", \"%s\"", si->col[i]), nb++;
     sbuf_add(&sql, ") VALUES (?");
-    for (int i = 1; i < nb; i++) sbuf_add(&sql, ", ?");
+    for (int i = 1; i < nb; i++)
+        sbuf_add(&sql, ", ?");
     sbuf_add(&sql, ") ON CONFLICT(hash) DO NOTHING");
     int rc = sqlite3_prepare_v3(db_sql(db), sbuf_str(&sql), -1, SQLITE_PREPARE_PERSISTENT, &si->ins, NULL);
     sbuf_free(&sql);
@@ -173,9 +179,10 @@ static int apply_one(void *vctx, const struct cjob *job)
     double ncv = 0;
     int im = demdesc_find(d, "model"), in = demdesc_find(d, "Nc"), ik = demdesc_find(d, "kn"),
         iq = demdesc_find(d, "Q");
-    int have_nce = im >= 0 && in >= 0 && ik >= 0 && iq >= 0 &&
-                   nc_eff(job->values[im].s, value_num(&d->p[in], &job->values[in]),
-                          value_num(&d->p[ik], &job->values[ik]), value_num(&d->p[iq], &job->values[iq]), &ncv);
+    int have_nce =
+        im >= 0 && in >= 0 && ik >= 0 && iq >= 0 &&
+        nc_eff(job->values[im].s, value_num(&d->p[in], &job->values[in]),
+               value_num(&d->p[ik], &job->values[ik]), value_num(&d->p[iq], &job->values[iq]), &ncv);
     /* SQLITE_STATIC: every bound string outlives the sqlite3_step below */
     sqlite3_bind_text(st, 1, job->hash, -1, SQLITE_STATIC);
     sqlite3_bind_text(st, 2, job->scene, -1, SQLITE_STATIC);
@@ -226,7 +233,8 @@ static int apply_one(void *vctx, const struct cjob *job)
         if (s >= 0) a->counts->by_state[s]++;
         sqlite3_reset(q);
     }
-    sqlite3_stmt *m = db_stmt(db, "INSERT OR IGNORE INTO campaign_jobs(campaign_id, job_id, position) VALUES (?,?,?)");
+    sqlite3_stmt *m =
+        db_stmt(db, "INSERT OR IGNORE INTO campaign_jobs(campaign_id, job_id, position) VALUES (?,?,?)");
     if (!m) return -1;
     sqlite3_bind_int64(m, 1, a->campaign_id);
     sqlite3_bind_int64(m, 2, id);
@@ -289,12 +297,13 @@ int jobs_apply(struct db *db, struct campaign *c, const struct jobs_prov *prov, 
     if (db_step_done(db, st) != 0) goto fail;
     char sha[65];
     sha256_hex(campaign_text(c), strlen(campaign_text(c)), sha);
-    st = db_stmt(db, "INSERT INTO campaign_revisions(campaign_id, file, yaml_text, yaml_sha256, axes, command_line, "
-                     "sweep_version, dem_path, dem_version, dem_sha256, n_jobs, n_new, applied_at, last_run_at) "
-                     "VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?) ON CONFLICT(campaign_id, yaml_sha256) DO UPDATE SET "
-                     "last_run_at = excluded.last_run_at, command_line = excluded.command_line, "
-                     "dem_path = excluded.dem_path, dem_version = excluded.dem_version, "
-                     "dem_sha256 = excluded.dem_sha256, file = excluded.file");
+    st = db_stmt(
+        db, "INSERT INTO campaign_revisions(campaign_id, file, yaml_text, yaml_sha256, axes, command_line, "
+            "sweep_version, dem_path, dem_version, dem_sha256, n_jobs, n_new, applied_at, last_run_at) "
+            "VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?) ON CONFLICT(campaign_id, yaml_sha256) DO UPDATE SET "
+            "last_run_at = excluded.last_run_at, command_line = excluded.command_line, "
+            "dem_path = excluded.dem_path, dem_version = excluded.dem_version, "
+            "dem_sha256 = excluded.dem_sha256, file = excluded.file");
     if (!st) goto fail;
     sqlite3_bind_int64(st, 1, a.campaign_id);
     sqlite3_bind_text(st, 2, campaign_file(c), -1, SQLITE_TRANSIENT);
@@ -313,14 +322,16 @@ int jobs_apply(struct db *db, struct campaign *c, const struct jobs_prov *prov, 
     if (db_step_done(db, st) != 0) goto fail;
     if (db_commit(db) != 0) goto fail;
     db_exec(db, "PRAGMA cache_size = -16384");
-    for (int k = 0; k < a.nsc; k++) scene_ins_free(&a.sc[k]);
+    for (int k = 0; k < a.nsc; k++)
+        scene_ins_free(&a.sc[k]);
     free(a.sc);
     free(axes);
     return 0;
 fail:
     db_rollback(db);
     db_exec(db, "PRAGMA cache_size = -16384");
-    for (int k = 0; k < a.nsc; k++) scene_ins_free(&a.sc[k]);
+    for (int k = 0; k < a.nsc; k++)
+        scene_ins_free(&a.sc[k]);
     free(a.sc);
     free(axes);
     return -1;

@@ -22,9 +22,9 @@ struct jobs_prov {
 };
 
 struct jobs_counts {
-    size_t n_jobs;                 /* the campaign's jobs */
-    size_t n_new;                  /* not in the database before */
-    size_t by_state[JS_NSTATES];   /* of the jobs that were already there */
+    size_t n_jobs;               /* the campaign's jobs */
+    size_t n_new;                /* not in the database before */
+    size_t by_state[JS_NSTATES]; /* of the jobs that were already there */
     long long campaign_id;
 };
 

@@ -31,7 +31,8 @@ static const char usage_text[] =
     "usage: sweep COMMAND [options]\n"
     "  sweep run CAMPAIGN.yaml [--db FILE] [-j N] [--dem PATH]   add the campaign's jobs and run them\n"
     "  sweep plan CAMPAIGN.yaml [--db FILE] [-v] [--dem PATH]    what run would add, what is done/running\n"
-    "  sweep add CAMPAIGN.yaml [--db FILE] [--dem PATH]          add the jobs only (a running resume picks them up)\n"
+    "  sweep add CAMPAIGN.yaml [--db FILE] [--dem PATH]          add the jobs only (a running resume picks "
+    "them up)\n"
     "  sweep resume [--db FILE] [-j N] [--dem PATH] [--campaign NAME]   continue after any interruption\n"
     "  sweep status [--db FILE] [-v]                             counts, progress per axis, running, ETA\n"
     "  sweep cancel [--db FILE] (--all | JOB...)                 JOB: id or hash prefix\n"
@@ -42,8 +43,10 @@ static const char usage_text[] =
     "  sweep cores                                               the cores this process may use, and why\n"
     "  sweep schema [VERSION]                                    print the embedded SQL schema\n"
     "  sweep --version | --help\n"
-    "options: --db FILE (default: $SWEEP_DB or ./campaign.db), -j N (default: the cores this process may use),\n"
-    "  --dem PATH (default: $COHESIM_DEM, else the dem next to this sweep binary), -q/--quiet, --no-progress\n";
+    "options: --db FILE (default: $SWEEP_DB or ./campaign.db), -j N (default: the cores this process may "
+    "use),\n"
+    "  --dem PATH (default: $COHESIM_DEM, else the dem next to this sweep binary), -q/--quiet, "
+    "--no-progress\n";
 
 struct opts {
     const char *cmd;
@@ -74,9 +77,10 @@ static int parse(int argc, char **argv, struct opts *o)
     for (int i = 2; i < argc; i++) {
         const char *a = argv[i];
         const char *val = NULL;
-#define TAKE(name)                                                                                                     \
-    (!strncmp(a, name "=", strlen(name) + 1) ? (val = a + strlen(name) + 1, 1)                                       \
-                                               : (!strcmp(a, name) && i + 1 < argc ? (val = argv[++i], 1) : 0))
+#define TAKE(name)                                                                                           \
+    (!strncmp(a, name "=", strlen(name) + 1)                                                                 \
+         ? (val = a + strlen(name) + 1, 1)                                                                   \
+         : (!strcmp(a, name) && i + 1 < argc ? (val = argv[++i], 1) : 0))
         if (TAKE("--db"))
             o->db = val;
         else if (TAKE("--dem"))
@@ -162,8 +166,8 @@ static char *find_dem(const struct opts *o, char **cause)
     }
     char real[PATH_MAX];
     if (!realpath(cand, real) || access(real, X_OK) != 0) {
-        set_cause(cause, "no executable dem at %s (from %s): %s; build it (make) or give --dem PATH", cand, from,
-                  strerror(errno));
+        set_cause(cause, "no executable dem at %s (from %s): %s; build it (make) or give --dem PATH", cand,
+                  from, strerror(errno));
         free(cand);
         return NULL;
     }
@@ -197,15 +201,16 @@ static const struct demdesc *describe(void *ctx, const char *scene, char **cause
 
 static void describer_free(struct describer *ds)
 {
-    for (int i = 0; i < ds->n; i++) demdesc_destroy(ds->d[i]);
+    for (int i = 0; i < ds->n; i++)
+        demdesc_destroy(ds->d[i]);
     free(ds->d);
 }
 
 static void print_counts(const char *what, const struct jobs_counts *c)
 {
-    printf("%s: %zu jobs: %zu new, %zu done, %zu running, %zu pending, %zu failed, %zu cancelled\n", what, c->n_jobs,
-           c->n_new, c->by_state[JS_DONE], c->by_state[JS_RUNNING], c->by_state[JS_PENDING], c->by_state[JS_FAILED],
-           c->by_state[JS_CANCELLED]);
+    printf("%s: %zu jobs: %zu new, %zu done, %zu running, %zu pending, %zu failed, %zu cancelled\n", what,
+           c->n_jobs, c->n_new, c->by_state[JS_DONE], c->by_state[JS_RUNNING], c->by_state[JS_PENDING],
+           c->by_state[JS_FAILED], c->by_state[JS_CANCELLED]);
 }
 
 static int cmd_plan(struct opts *o)
@@ -233,8 +238,9 @@ static int cmd_plan(struct opts *o)
         goto done;
     }
     struct jobs_counts counts;
-    if (o->verbose) printf("campaign %s (%s), database %s%s\n", campaign_name(c), o->args[0], path,
-                           db ? "" : " (does not exist yet)");
+    if (o->verbose)
+        printf("campaign %s (%s), database %s%s\n", campaign_name(c), o->args[0], path,
+               db ? "" : " (does not exist yet)");
     if (jobs_plan(db, c, o->verbose, stdout, &counts) != 0) {
         fprintf(stderr, "sweep: %s\n", db_errmsg(db));
         rc = EX_DB;
@@ -243,8 +249,8 @@ static int cmd_plan(struct opts *o)
     char what[300];
     snprintf(what, sizeof what, "plan for campaign %s", campaign_name(c));
     print_counts(what, &counts);
-    printf("would add %zu job(s); %zu already done; %zu running; %zu to run again or continue\n", counts.n_new,
-           counts.by_state[JS_DONE], counts.by_state[JS_RUNNING], counts.by_state[JS_PENDING]);
+    printf("would add %zu job(s); %zu already done; %zu running; %zu to run again or continue\n",
+           counts.n_new, counts.by_state[JS_DONE], counts.by_state[JS_RUNNING], counts.by_state[JS_PENDING]);
     rc = EX_OK;
 done:
     db_close(db);
@@ -295,7 +301,8 @@ static int cmd_add(struct opts *o, int argc, char **argv)
     snprintf(what, sizeof what, "campaign %s", campaign_name(c));
     print_counts(what, &counts);
     if (o->verbose)
-        printf("timing: parse and validate %.3f s (dem --describe included), expand and insert %.3f s, total %.3f s\n",
+        printf("timing: parse and validate %.3f s (dem --describe included), expand and insert %.3f s, total "
+               "%.3f s\n",
                t1 - t0, t3 - t2, t3 - t0);
     rc = EX_OK;
 done:
@@ -349,7 +356,8 @@ static int run_common(struct opts *o, int argc, char **argv, const char *campaig
     rc = EX_DB;
     struct stat sb;
     if (!campaign_file && stat(path, &sb) != 0) { /* resume never creates a database */
-        fprintf(stderr, "sweep: no database %s to resume (%s); start one with `sweep run CAMPAIGN.yaml --db %s`\n",
+        fprintf(stderr,
+                "sweep: no database %s to resume (%s); start one with `sweep run CAMPAIGN.yaml --db %s`\n",
                 path, strerror(errno), path);
         goto done;
     }
@@ -365,15 +373,17 @@ static int run_common(struct opts *o, int argc, char **argv, const char *campaig
         goto done;
     }
     if (lr == 1) {
-        fprintf(stderr, "sweep: %s is being run by pid %d on host %s (heartbeat %.0f s ago); refusing to run it "
-                        "twice. Use `sweep status --db %s` to watch it.\n",
+        fprintf(stderr,
+                "sweep: %s is being run by pid %d on host %s (heartbeat %.0f s ago); refusing to run it "
+                "twice. Use `sweep status --db %s` to watch it.\n",
                 path, owner.pid, owner.host, owner.heartbeat_age, path);
         rc = EX_OWNED;
         goto done;
     }
     have_lease = 1;
     if (took)
-        fprintf(stderr, "sweep: the previous runner (pid %d on %s, last heartbeat %.0f s ago) is gone; taking over\n",
+        fprintf(stderr,
+                "sweep: the previous runner (pid %d on %s, last heartbeat %.0f s ago) is gone; taking over\n",
                 owner.pid, owner.host, owner.heartbeat_age);
     long long campaign_id = 0;
     if (c) {
@@ -405,12 +415,15 @@ static int run_common(struct opts *o, int argc, char **argv, const char *campaig
     fflush(stdout);
     if (!o->quiet)
         fprintf(stderr, "sweep: %d slot(s) (%s%s), dem %s\n", slots, o->jobs ? "-j; " : "", ci.why, version);
-    struct runner_opts ro = {ds.dem, self, version, slots, ci.cores, campaign_id, runner_id,
-                             !o->no_progress && !o->quiet && isatty(2), o->quiet, sp};
+    struct runner_opts ro = {ds.dem,   self,        version,   slots,
+                             ci.cores, campaign_id, runner_id, !o->no_progress && !o->quiet && isatty(2),
+                             o->quiet, sp};
     int st = runner_run(db, &ro);
     rc = st == RUN_OK ? EX_OK : st == RUN_FAILED ? EX_FAILED : st == RUN_INTERRUPTED ? EX_INTERRUPTED : EX_DB;
-    const char *reason = st == RUN_OK ? "finished" : st == RUN_FAILED ? "finished with failures"
-                         : st == RUN_INTERRUPTED ? "interrupted" : "database error";
+    const char *reason = st == RUN_OK            ? "finished"
+                         : st == RUN_FAILED      ? "finished with failures"
+                         : st == RUN_INTERRUPTED ? "interrupted"
+                                                 : "database error";
     if (db_lease_release(db, runner_id, reason) == 0) have_lease = 0;
     if (!o->quiet) {
         report_status(db, 0, stdout);
@@ -463,7 +476,8 @@ int main(int argc, char **argv)
     if (!strcmp(o.cmd, "run")) {
         rc = o.nargs == 1 ? run_common(&o, argc, argv, o.args[0]) : usage("run needs one campaign file");
     } else if (!strcmp(o.cmd, "resume")) {
-        rc = o.nargs == 0 ? run_common(&o, argc, argv, NULL) : usage("resume takes no campaign (it runs the database)");
+        rc = o.nargs == 0 ? run_common(&o, argc, argv, NULL)
+                          : usage("resume takes no campaign (it runs the database)");
     } else if (!strcmp(o.cmd, "plan")) {
         rc = cmd_plan(&o);
     } else if (!strcmp(o.cmd, "add")) {
@@ -515,10 +529,11 @@ int main(int argc, char **argv)
             fprintf(stderr, "sweep: aggregate: %s\n", cause);
             rc = EX_DB;
         } else {
-            printf("aggregated %zu jobs, %zu materials (%zu dynamic and %zu static fits ok), %zu with profiles "
-                   "(%zu without), %zu rheology samples in %zu bins, %zu exponent searches\n",
-                   ac.n_jobs, ac.n_materials, ac.n_dyn_ok, ac.n_stat_ok, ac.n_profiles, ac.n_profiles_missing,
-                   ac.n_samples, ac.n_bins, ac.n_searches);
+            printf(
+                "aggregated %zu jobs, %zu materials (%zu dynamic and %zu static fits ok), %zu with profiles "
+                "(%zu without), %zu rheology samples in %zu bins, %zu exponent searches\n",
+                ac.n_jobs, ac.n_materials, ac.n_dyn_ok, ac.n_stat_ok, ac.n_profiles, ac.n_profiles_missing,
+                ac.n_samples, ac.n_bins, ac.n_searches);
             rc = EX_OK;
         }
         db_close(db);

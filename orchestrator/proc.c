@@ -172,7 +172,8 @@ void proc_close_from(int fd)
 #endif
     long max = sysconf(_SC_OPEN_MAX);
     if (max < 0 || max > 65536) max = 65536;
-    for (int i = fd; i < max; i++) close(i);
+    for (int i = fd; i < max; i++)
+        close(i);
 }
 
 char *proc_self_exe(void)

@@ -30,7 +30,8 @@ static void owner_line(struct db *db, FILE *out)
     if (have == 1 && o.alive)
         fprintf(out, "runner: pid %d on host %s (heartbeat %.0f s ago)\n", o.pid, o.host, o.heartbeat_age);
     else if (have == 1)
-        fprintf(out, "runner: none alive (pid %d on %s stopped answering %.0f s ago; `sweep resume` takes over)\n",
+        fprintf(out,
+                "runner: none alive (pid %d on %s stopped answering %.0f s ago; `sweep resume` takes over)\n",
                 o.pid, o.host, o.heartbeat_age);
     else
         fprintf(out, "runner: none\n");
@@ -43,25 +44,31 @@ int report_status(struct db *db, int verbose, FILE *out)
     fprintf(out, "database %s (schema %d)\n", db_path(db), db_version(db));
     owner_line(db, out);
     sqlite3_stmt *cs = NULL;
-    sqlite3_prepare_v2(h, "SELECT c.id, c.name, (SELECT axes FROM campaign_revisions r WHERE r.campaign_id = c.id "
-                          "ORDER BY last_run_at DESC LIMIT 1) FROM campaigns c ORDER BY c.id",
-                       -1, &cs, NULL);
+    sqlite3_prepare_v2(
+        h,
+        "SELECT c.id, c.name, (SELECT axes FROM campaign_revisions r WHERE r.campaign_id = c.id "
+        "ORDER BY last_run_at DESC LIMIT 1) FROM campaigns c ORDER BY c.id",
+        -1, &cs, NULL);
     while (cs && sqlite3_step(cs) == SQLITE_ROW) {
         long long cid = sqlite3_column_int64(cs, 0);
         const char *name = (const char *)sqlite3_column_text(cs, 1);
         const char *axes = (const char *)sqlite3_column_text(cs, 2);
         long long n[JS_NSTATES] = {0}, total = 0;
         sqlite3_stmt *st = NULL;
-        sqlite3_prepare_v2(h, "SELECT j.state, count(*) FROM campaign_jobs cj JOIN jobs j ON j.id = cj.job_id "
-                              "WHERE cj.campaign_id = ? GROUP BY j.state", -1, &st, NULL);
+        sqlite3_prepare_v2(h,
+                           "SELECT j.state, count(*) FROM campaign_jobs cj JOIN jobs j ON j.id = cj.job_id "
+                           "WHERE cj.campaign_id = ? GROUP BY j.state",
+                           -1, &st, NULL);
         sqlite3_bind_int64(st, 1, cid);
         while (sqlite3_step(st) == SQLITE_ROW) {
             int s = job_state_parse((const char *)sqlite3_column_text(st, 0));
             if (s >= 0) n[s] = sqlite3_column_int64(st, 1), total += n[s];
         }
         sqlite3_finalize(st);
-        fprintf(out, "campaign %s: %lld jobs: %lld done, %lld running, %lld pending, %lld failed, %lld cancelled\n",
-                name, total, n[JS_DONE], n[JS_RUNNING], n[JS_PENDING], n[JS_FAILED], n[JS_CANCELLED]);
+        fprintf(
+            out,
+            "campaign %s: %lld jobs: %lld done, %lld running, %lld pending, %lld failed, %lld cancelled\n",
+            name, total, n[JS_DONE], n[JS_RUNNING], n[JS_PENDING], n[JS_FAILED], n[JS_CANCELLED]);
         /* progress per axis: done / total for each value */
         st = NULL;
         sqlite3_prepare_v2(h, "SELECT value FROM json_each(?)", -1, &st, NULL);
@@ -70,17 +77,20 @@ int report_status(struct db *db, int verbose, FILE *out)
             const char *ax = (const char *)sqlite3_column_text(st, 0);
             char *path = xasprintf("$.params.\"%s\"", ax);
             sqlite3_stmt *q = NULL;
-            sqlite3_prepare_v2(h, "SELECT json_extract(j.params, ?1) AS v, sum(j.state = 'done'), count(*) "
-                                  "FROM campaign_jobs cj JOIN jobs j ON j.id = cj.job_id WHERE cj.campaign_id = ?2 "
-                                  "GROUP BY v ORDER BY v",
-                               -1, &q, NULL);
+            sqlite3_prepare_v2(
+                h,
+                "SELECT json_extract(j.params, ?1) AS v, sum(j.state = 'done'), count(*) "
+                "FROM campaign_jobs cj JOIN jobs j ON j.id = cj.job_id WHERE cj.campaign_id = ?2 "
+                "GROUP BY v ORDER BY v",
+                -1, &q, NULL);
             sqlite3_bind_text(q, 1, path, -1, SQLITE_TRANSIENT);
             sqlite3_bind_int64(q, 2, cid);
             fprintf(out, "  %-10s", ax);
             int k = 0;
             while (sqlite3_step(q) == SQLITE_ROW) {
                 if (k && k % 6 == 0) fprintf(out, "\n  %-10s", "");
-                fprintf(out, "  %s: %lld/%lld", sqlite3_column_text(q, 0) ? (const char *)sqlite3_column_text(q, 0) : "-",
+                fprintf(out, "  %s: %lld/%lld",
+                        sqlite3_column_text(q, 0) ? (const char *)sqlite3_column_text(q, 0) : "-",
                         sqlite3_column_int64(q, 1), sqlite3_column_int64(q, 2));
                 k++;
             }
@@ -93,10 +103,12 @@ int report_status(struct db *db, int verbose, FILE *out)
     sqlite3_finalize(cs);
     /* running jobs with elapsed time */
     sqlite3_stmt *st = NULL;
-    sqlite3_prepare_v2(h, "SELECT j.hash, j.scene, a.attempt_no, a.started_at, a.pid, a.host, a.resumed "
-                          "FROM attempts a JOIN jobs j ON j.id = a.job_id WHERE a.state IN ('launching', 'running') "
-                          "ORDER BY a.started_at",
-                       -1, &st, NULL);
+    sqlite3_prepare_v2(
+        h,
+        "SELECT j.hash, j.scene, a.attempt_no, a.started_at, a.pid, a.host, a.resumed "
+        "FROM attempts a JOIN jobs j ON j.id = a.job_id WHERE a.state IN ('launching', 'running') "
+        "ORDER BY a.started_at",
+        -1, &st, NULL);
     int nr = 0;
     double now = now_wall();
     while (st && sqlite3_step(st) == SQLITE_ROW) {
@@ -104,18 +116,21 @@ int report_status(struct db *db, int verbose, FILE *out)
         char el[32];
         fmt_dur(now - sqlite3_column_double(st, 3), el, sizeof el);
         fprintf(out, "  %.12s  %-10s attempt %d%s  pid %d on %s  elapsed %s\n", sqlite3_column_text(st, 0),
-                sqlite3_column_text(st, 1), sqlite3_column_int(st, 2), sqlite3_column_int(st, 6) ? " (resumed)" : "",
-                sqlite3_column_int(st, 4), sqlite3_column_text(st, 5), el);
+                sqlite3_column_text(st, 1), sqlite3_column_int(st, 2),
+                sqlite3_column_int(st, 6) ? " (resumed)" : "", sqlite3_column_int(st, 4),
+                sqlite3_column_text(st, 5), el);
         nr++;
     }
     sqlite3_finalize(st);
     /* ETA: unfinished jobs x mean wall time of recent successful attempts / slots of the live runner */
     st = NULL;
-    sqlite3_prepare_v2(h, "SELECT (SELECT count(*) FROM jobs WHERE state IN ('pending', 'running')), "
-                          "(SELECT avg(wall_s) FROM (SELECT wall_s FROM attempts WHERE state = 'done' AND wall_s "
-                          "IS NOT NULL ORDER BY id DESC LIMIT 200)), (SELECT r.slots FROM lease l JOIN runners r "
-                          "ON r.id = l.runner_id)",
-                       -1, &st, NULL);
+    sqlite3_prepare_v2(
+        h,
+        "SELECT (SELECT count(*) FROM jobs WHERE state IN ('pending', 'running')), "
+        "(SELECT avg(wall_s) FROM (SELECT wall_s FROM attempts WHERE state = 'done' AND wall_s "
+        "IS NOT NULL ORDER BY id DESC LIMIT 200)), (SELECT r.slots FROM lease l JOIN runners r "
+        "ON r.id = l.runner_id)",
+        -1, &st, NULL);
     if (st && sqlite3_step(st) == SQLITE_ROW) {
         long long left = sqlite3_column_int64(st, 0);
         int slots = sqlite3_column_type(st, 2) == SQLITE_NULL ? 1 : sqlite3_column_int(st, 2);
@@ -133,7 +148,8 @@ int report_status(struct db *db, int verbose, FILE *out)
     sqlite3_finalize(st);
     if (verbose) {
         st = NULL;
-        sqlite3_prepare_v2(h, "SELECT hash, scene, message FROM jobs WHERE state = 'failed' ORDER BY id", -1, &st, NULL);
+        sqlite3_prepare_v2(h, "SELECT hash, scene, message FROM jobs WHERE state = 'failed' ORDER BY id", -1,
+                           &st, NULL);
         int nf = 0;
         while (st && sqlite3_step(st) == SQLITE_ROW) {
             if (!nf++) fprintf(out, "failed:\n");
@@ -190,8 +206,9 @@ int report_cancel(struct db *db, int all, char **jobs, int njobs, FILE *out, cha
         sqlite3_reset(st);
         if (!all && nids == 0) fprintf(out, "sweep cancel: no pending or running job matches %s\n", jobs[k]);
         for (int i = 0; i < nids; i++) {
-            sqlite3_stmt *u = db_stmt(db, "UPDATE jobs SET state = 'cancelled', message = 'cancelled by sweep "
-                                          "cancel', state_changed_at = ?1, ended_at = ?1 WHERE id = ?2");
+            sqlite3_stmt *u =
+                db_stmt(db, "UPDATE jobs SET state = 'cancelled', message = 'cancelled by sweep "
+                            "cancel', state_changed_at = ?1, ended_at = ?1 WHERE id = ?2");
             if (!u) goto fail_ids;
             sqlite3_bind_double(u, 1, now);
             sqlite3_bind_int64(u, 2, ids[i]);
@@ -201,21 +218,24 @@ int report_cancel(struct db *db, int all, char **jobs, int njobs, FILE *out, cha
             nrunning++;
             if (live_runner) continue; /* the runner sees the state and stops the job itself */
             /* no runner alive: stop the orphaned group, if any, and close its attempt */
-            sqlite3_stmt *a = db_stmt(db, "SELECT a.id, j.run_dir FROM attempts a JOIN jobs j ON j.id = a.job_id "
-                                          "WHERE a.job_id = ? AND a.state IN ('launching', 'running')");
+            sqlite3_stmt *a =
+                db_stmt(db, "SELECT a.id, j.run_dir FROM attempts a JOIN jobs j ON j.id = a.job_id "
+                            "WHERE a.job_id = ? AND a.state IN ('launching', 'running')");
             if (!a) goto fail_ids;
             sqlite3_bind_int64(a, 1, ids[i]);
             while (sqlite3_step(a) == SQLITE_ROW) {
                 long long aid = sqlite3_column_int64(a, 0);
                 char *rd = path_join(db_dir(db), (const char *)sqlite3_column_text(a, 1));
                 struct shim_start ss;
-                if (shim_dir_busy(rd) && shim_read_start(rd, aid, &ss) == 0 && ss.pgid > 1) killpg(ss.pgid, SIGTERM);
+                if (shim_dir_busy(rd) && shim_read_start(rd, aid, &ss) == 0 && ss.pgid > 1)
+                    killpg(ss.pgid, SIGTERM);
                 free(rd);
             }
             sqlite3_reset(a);
-            sqlite3_stmt *ua = db_stmt(db, "UPDATE attempts SET state = 'cancelled', ended_at = ?, reason = "
-                                           "'cancelled by sweep cancel (no runner alive)' WHERE job_id = ? AND "
-                                           "state IN ('launching', 'running')");
+            sqlite3_stmt *ua =
+                db_stmt(db, "UPDATE attempts SET state = 'cancelled', ended_at = ?, reason = "
+                            "'cancelled by sweep cancel (no runner alive)' WHERE job_id = ? AND "
+                            "state IN ('launching', 'running')");
             if (!ua) goto fail_ids;
             sqlite3_bind_double(ua, 1, now);
             sqlite3_bind_int64(ua, 2, ids[i]);
@@ -248,10 +268,11 @@ int report_retry(struct db *db, int failed, int cancelled, char **jobs, int njob
     long long n = 0;
     int nsel = njobs ? njobs : 1;
     for (int k = 0; k < nsel; k++) {
-        sqlite3_stmt *st = db_stmt(db, "UPDATE jobs SET state = 'pending', failures = 0, not_before = NULL, "
-                                       "message = 'retry requested', state_changed_at = ?1 WHERE "
-                                       "((?2 = 1 AND state = 'failed') OR (?3 = 1 AND state = 'cancelled') OR "
-                                       "(?6 = 1 AND state IN ('failed', 'cancelled') AND (id = ?4 OR hash LIKE ?5)))");
+        sqlite3_stmt *st =
+            db_stmt(db, "UPDATE jobs SET state = 'pending', failures = 0, not_before = NULL, "
+                        "message = 'retry requested', state_changed_at = ?1 WHERE "
+                        "((?2 = 1 AND state = 'failed') OR (?3 = 1 AND state = 'cancelled') OR "
+                        "(?6 = 1 AND state IN ('failed', 'cancelled') AND (id = ?4 OR hash LIKE ?5)))");
         if (!st) goto fail;
         sqlite3_bind_double(st, 1, now);
         sqlite3_bind_int(st, 2, failed && !njobs);
@@ -267,7 +288,9 @@ int report_retry(struct db *db, int failed, int cancelled, char **jobs, int njob
     struct db_owner o;
     int live = db_lease_owner(db, &o) == 1 && o.alive;
     fprintf(out, "%lld job(s) back to pending%s\n", n,
-            n == 0 ? "" : live ? "; the running sweep picks them up" : "; run `sweep resume` to run them");
+            n == 0 ? ""
+            : live ? "; the running sweep picks them up"
+                   : "; run `sweep resume` to run them");
     return 0;
 fail:
     set_cause(cause, "%s", db_errmsg(db));
@@ -286,7 +309,8 @@ int report_query(struct db *db, const char *sql, int header, FILE *out, char **c
         if (!st) break; /* whitespace or a comment */
         int nc = sqlite3_column_count(st), rc;
         if (header && nc > 0)
-            for (int i = 0; i < nc; i++) fprintf(out, "%s%s", sqlite3_column_name(st, i), i + 1 < nc ? "|" : "\n");
+            for (int i = 0; i < nc; i++)
+                fprintf(out, "%s%s", sqlite3_column_name(st, i), i + 1 < nc ? "|" : "\n");
         while ((rc = sqlite3_step(st)) == SQLITE_ROW)
             for (int i = 0; i < nc; i++) {
                 const unsigned char *t = sqlite3_column_text(st, i);

@@ -35,10 +35,10 @@ enum stop_why { STOP_NONE, STOP_SHUTDOWN, STOP_TIMEOUT, STOP_CANCEL };
 struct live {
     long long job_id, attempt_id;
     int attempt_no;
-    pid_t pid, pgid;     /* shim pid = process group; 0 when never spawned */
-    int adopted;         /* inherited from a dead runner (or its spawner died): not reaped here, polled */
-    int via_spawner;     /* a child of the spawner: its end arrives as a spawner record */
-    int reconciled;      /* found at startup: an exit 75 was not requested by us but is not counted */
+    pid_t pid, pgid; /* shim pid = process group; 0 when never spawned */
+    int adopted;     /* inherited from a dead runner (or its spawner died): not reaped here, polled */
+    int via_spawner; /* a child of the spawner: its end arrives as a spawner record */
+    int reconciled;  /* found at startup: an exit 75 was not requested by us but is not counted */
     int threads;
     double started_wall; /* for the wall-clock limit */
     double time_limit, grace;
@@ -47,13 +47,13 @@ struct live {
     int killed;          /* SIGKILL sent */
     int finished;        /* the group has ended (reaped, exit file seen, or lock free) */
     int have_wstatus;
-    int wstatus;         /* the shim's status when reaped */
-    int pid_recorded;    /* the attempt row says 'running' with pid */
-    char *launch_error;  /* spawn failed: why */
-    int launch_busy;     /* spawn found the directory locked */
-    char *run_dir;       /* absolute */
+    int wstatus;        /* the shim's status when reaped */
+    int pid_recorded;   /* the attempt row says 'running' with pid */
+    char *launch_error; /* spawn failed: why */
+    int launch_busy;    /* spawn found the directory locked */
+    char *run_dir;      /* absolute */
     char *label;
-    char *log;           /* the line to print once the outcome is committed */
+    char *log; /* the line to print once the outcome is committed */
 };
 
 struct claim {
@@ -80,7 +80,7 @@ struct runner {
     int naxes;
     int interrupted;
     size_t n_done_run, n_failed_run;
-    double next_wake; /* earliest not_before of a pending job */
+    double next_wake;  /* earliest not_before of a pending job */
     double idle_until; /* nothing was pending at the last claim: do not look again before this */
     int progress_shown;
 };
@@ -166,8 +166,9 @@ static void fmt_duration(double s, char *buf, size_t n)
 static int scope_counts(struct runner *r, long long n[JS_NSTATES])
 {
     memset(n, 0, sizeof(long long) * JS_NSTATES);
-    sqlite3_stmt *st = db_stmt(r->db, "SELECT state, count(*) FROM jobs WHERE ?1 = 0 OR id IN "
-                                      "(SELECT job_id FROM campaign_jobs WHERE campaign_id = ?1) GROUP BY state");
+    sqlite3_stmt *st =
+        db_stmt(r->db, "SELECT state, count(*) FROM jobs WHERE ?1 = 0 OR id IN "
+                       "(SELECT job_id FROM campaign_jobs WHERE campaign_id = ?1) GROUP BY state");
     if (!st) return -1;
     sqlite3_bind_int64(st, 1, r->o->campaign_id);
     while (sqlite3_step(st) == SQLITE_ROW) {
@@ -180,8 +181,9 @@ static int scope_counts(struct runner *r, long long n[JS_NSTATES])
 
 static double mean_wall(struct runner *r)
 {
-    sqlite3_stmt *st = db_stmt(r->db, "SELECT avg(wall_s) FROM (SELECT wall_s FROM attempts WHERE state = 'done' "
-                                      "AND wall_s IS NOT NULL ORDER BY id DESC LIMIT 200)");
+    sqlite3_stmt *st =
+        db_stmt(r->db, "SELECT avg(wall_s) FROM (SELECT wall_s FROM attempts WHERE state = 'done' "
+                       "AND wall_s IS NOT NULL ORDER BY id DESC LIMIT 200)");
     double m = -1;
     if (st && sqlite3_step(st) == SQLITE_ROW && sqlite3_column_type(st, 0) != SQLITE_NULL)
         m = sqlite3_column_double(st, 0);
@@ -197,17 +199,20 @@ static void show_progress(struct runner *r, int force)
     long long n[JS_NSTATES];
     if (scope_counts(r, n) != 0) return;
     long long total = 0;
-    for (int i = 0; i < JS_NSTATES; i++) total += n[i];
+    for (int i = 0; i < JS_NSTATES; i++)
+        total += n[i];
     long long finished = n[JS_DONE] + n[JS_FAILED] + n[JS_CANCELLED];
     double m = mean_wall(r);
-    double eta = m >= 0 ? (double)(n[JS_PENDING] + n[JS_RUNNING]) * m / (r->o->slots > 0 ? r->o->slots : 1) : -1;
+    double eta =
+        m >= 0 ? (double)(n[JS_PENDING] + n[JS_RUNNING]) * m / (r->o->slots > 0 ? r->o->slots : 1) : -1;
     char es[32];
     fmt_duration(eta, es, sizeof es);
     if (r->o->progress) {
         int width = 30;
         int fill = total ? (int)(width * finished / total) : 0;
         char bar[64];
-        for (int i = 0; i < width; i++) bar[i] = i < fill ? '#' : '.';
+        for (int i = 0; i < width; i++)
+            bar[i] = i < fill ? '#' : '.';
         bar[width] = '\0';
         fprintf(stderr, "\r\033[K[%s] %lld/%lld done  %lld running  %lld pending  %lld failed  ETA %s", bar,
                 n[JS_DONE], total, n[JS_RUNNING], n[JS_PENDING], n[JS_FAILED], es);
@@ -268,7 +273,8 @@ static void argv_param(void *vctx, const char *name, const char *text)
 static void argv_free(char **argv)
 {
     if (!argv) return;
-    for (char **a = argv; *a; a++) free(*a);
+    for (char **a = argv; *a; a++)
+        free(*a);
     free(argv);
 }
 
@@ -343,10 +349,11 @@ static void signal_group(struct live *l, int sig)
 static int reconcile(struct runner *r)
 {
     struct db *db = r->db;
-    sqlite3_stmt *st = db_stmt(db, "SELECT a.id, a.job_id, a.attempt_no, a.pid, a.pgid, a.started_at, j.run_dir, "
-                                   "j.time_limit_s, j.grace_s, j.threads, j.hash, j.scene, j.params "
-                                   "FROM attempts a JOIN jobs j ON j.id = a.job_id "
-                                   "WHERE a.state IN ('launching', 'running') ORDER BY a.id");
+    sqlite3_stmt *st =
+        db_stmt(db, "SELECT a.id, a.job_id, a.attempt_no, a.pid, a.pgid, a.started_at, j.run_dir, "
+                    "j.time_limit_s, j.grace_s, j.threads, j.hash, j.scene, j.params "
+                    "FROM attempts a JOIN jobs j ON j.id = a.job_id "
+                    "WHERE a.state IN ('launching', 'running') ORDER BY a.id");
     if (!st) return -1;
     int n = 0;
     while (sqlite3_step(st) == SQLITE_ROW) {
@@ -361,8 +368,9 @@ static int reconcile(struct runner *r)
         l->time_limit = sqlite3_column_double(st, 7);
         l->grace = sqlite3_column_double(st, 8);
         l->threads = sqlite3_column_type(st, 9) == SQLITE_NULL ? 1 : sqlite3_column_int(st, 9);
-        l->label = make_label(r, (const char *)sqlite3_column_text(st, 10), (const char *)sqlite3_column_text(st, 11),
-                              (const char *)sqlite3_column_text(st, 12));
+        l->label =
+            make_label(r, (const char *)sqlite3_column_text(st, 10),
+                       (const char *)sqlite3_column_text(st, 11), (const char *)sqlite3_column_text(st, 12));
         l->adopted = 1;
         l->reconciled = 1;
         struct shim_start ss;
@@ -407,16 +415,18 @@ static char *last_line(const char *text)
 {
     if (!text) return xstrdup("");
     const char *end = text + strlen(text);
-    while (end > text && (end[-1] == '\n' || end[-1] == ' ' || end[-1] == '\r')) end--;
+    while (end > text && (end[-1] == '\n' || end[-1] == ' ' || end[-1] == '\r'))
+        end--;
     const char *start = end;
-    while (start > text && start[-1] != '\n') start--;
+    while (start > text && start[-1] != '\n')
+        start--;
     return xstrndup(start, (size_t)(end - start));
 }
 
 /* summary.yaml, then the profiles of result.h5; as ingest_summary (0, 1, -1). A result.h5 that exists but
  * cannot be used is reported and leaves the job without profiles (the summary is what makes it done). */
-static int ingest_all(struct runner *r, long long job_id, long long attempt_id, const char *run_dir, const char *label,
-                      char **cause)
+static int ingest_all(struct runner *r, long long job_id, long long attempt_id, const char *run_dir,
+                      const char *label, char **cause)
 {
     int rc = ingest_summary(r->db, job_id, attempt_id, run_dir, cause);
     if (rc != 0) return rc;
@@ -429,13 +439,14 @@ static int ingest_all(struct runner *r, long long job_id, long long attempt_id, 
     return rc;
 }
 
-static int update_attempt(struct runner *r, struct live *l, const char *state, int have_code, int code, int sig,
-                          const char *reason, const struct shim_exit *ex, const char *tail)
+static int update_attempt(struct runner *r, struct live *l, const char *state, int have_code, int code,
+                          int sig, const char *reason, const struct shim_exit *ex, const char *tail)
 {
-    sqlite3_stmt *st = db_stmt(r->db, "UPDATE attempts SET state = ?, ended_at = ?, exit_code = ?, term_signal = ?, "
-                                      "reason = ?, wall_s = ?, user_s = ?, sys_s = ?, maxrss_kb = ?, "
-                                      "stderr_tail = ?, pid = coalesce(pid, ?), pgid = coalesce(pgid, ?) "
-                                      "WHERE id = ?");
+    sqlite3_stmt *st =
+        db_stmt(r->db, "UPDATE attempts SET state = ?, ended_at = ?, exit_code = ?, term_signal = ?, "
+                       "reason = ?, wall_s = ?, user_s = ?, sys_s = ?, maxrss_kb = ?, "
+                       "stderr_tail = ?, pid = coalesce(pid, ?), pgid = coalesce(pgid, ?) "
+                       "WHERE id = ?");
     if (!st) return -1;
     sqlite3_bind_text(st, 1, state, -1, SQLITE_STATIC);
     sqlite3_bind_double(st, 2, ex && ex->ended_at > 0 ? ex->ended_at : now_wall());
@@ -458,13 +469,14 @@ static int update_attempt(struct runner *r, struct live *l, const char *state, i
 }
 
 /* job: running -> to (only if still running: a cancelled job stays cancelled) */
-static int update_job(struct runner *r, struct live *l, const char *to, int count_failure, const char *message,
-                      double not_before)
+static int update_job(struct runner *r, struct live *l, const char *to, int count_failure,
+                      const char *message, double not_before)
 {
-    sqlite3_stmt *st = db_stmt(r->db, "UPDATE jobs SET state = ?1, failures = failures + ?2, message = ?3, "
-                                      "state_changed_at = ?4, not_before = ?5, "
-                                      "ended_at = CASE WHEN ?1 IN ('done', 'failed') THEN ?4 ELSE ended_at END "
-                                      "WHERE id = ?6 AND state = 'running'");
+    sqlite3_stmt *st =
+        db_stmt(r->db, "UPDATE jobs SET state = ?1, failures = failures + ?2, message = ?3, "
+                       "state_changed_at = ?4, not_before = ?5, "
+                       "ended_at = CASE WHEN ?1 IN ('done', 'failed') THEN ?4 ELSE ended_at END "
+                       "WHERE id = ?6 AND state = 'running'");
     if (!st) return -1;
     sqlite3_bind_text(st, 1, to, -1, SQLITE_STATIC);
     sqlite3_bind_int(st, 2, count_failure);
@@ -545,7 +557,8 @@ static int record_end(struct runner *r, struct live *l)
             free(cause);
             if (ig < 0) goto done;
             if (ig == 0) {
-                if (update_attempt(r, l, "done", 0, 0, 0, "finished (summary.yaml) while unsupervised", NULL, tail) ||
+                if (update_attempt(r, l, "done", 0, 0, 0, "finished (summary.yaml) while unsupervised", NULL,
+                                   tail) ||
                     update_job(r, l, "done", 0, NULL, 0))
                     goto done;
                 r->n_done_run++;
@@ -554,7 +567,8 @@ static int record_end(struct runner *r, struct live *l)
                 goto done;
             }
         }
-        if (update_attempt(r, l, "lost", 0, 0, 0, "its processes vanished without an exit record", NULL, tail) ||
+        if (update_attempt(r, l, "lost", 0, 0, 0, "its processes vanished without an exit record", NULL,
+                           tail) ||
             update_job(r, l, "pending", 0, "resuming: the previous attempt was lost", 0))
             goto done;
         l->log = xasprintf("%s: attempt %d lost; will resume from its checkpoint", l->label, l->attempt_no);
@@ -568,8 +582,8 @@ static int record_end(struct runner *r, struct live *l)
             free(cause);
             if (ig < 0) goto done;
         }
-        if (update_attempt(r, l, "cancelled", have_code, code, sig, "cancelled by sweep cancel", have_ex ? &ex : NULL,
-                           tail))
+        if (update_attempt(r, l, "cancelled", have_code, code, sig, "cancelled by sweep cancel",
+                           have_ex ? &ex : NULL, tail))
             goto done;
         l->log = xasprintf("%s: cancelled", l->label);
         rc = 0;
@@ -588,7 +602,8 @@ static int record_end(struct runner *r, struct live *l)
                 update_job(r, l, "done", 0, NULL, 0))
                 goto done;
             r->n_done_run++;
-            l->log = xasprintf("%s: done in %.1f s", l->label, have_ex ? ex.wall_s : now_wall() - l->started_wall);
+            l->log =
+                xasprintf("%s: done in %.1f s", l->label, have_ex ? ex.wall_s : now_wall() - l->started_wall);
             rc = 0;
             goto done;
         }
@@ -611,7 +626,8 @@ static int record_end(struct runner *r, struct live *l)
             reason = xstrdup("stopped with a checkpoint (exit 75) when sweep was interrupted");
             astate = "interrupted";
         } else if (l->stop == STOP_TIMEOUT) {
-            reason = xasprintf("passed its wall-clock limit of %.0f s; stopped with a checkpoint", l->time_limit);
+            reason =
+                xasprintf("passed its wall-clock limit of %.0f s; stopped with a checkpoint", l->time_limit);
             astate = "timeout";
             count = 1;
         } else {
@@ -679,10 +695,11 @@ static int claim_jobs(struct runner *r, int want, int threads_free, int idle, st
     *out = NULL;
     *nout = 0;
     if (want <= 0) return 0;
-    sqlite3_stmt *st = db_stmt(db, "SELECT id, hash, scene, params, seed, run_dir, attempts, threads, time_limit_s, "
-                                   "grace_s FROM jobs WHERE state = 'pending' AND (not_before IS NULL OR "
-                                   "not_before <= ?1) AND (?2 = 0 OR id IN (SELECT job_id FROM campaign_jobs "
-                                   "WHERE campaign_id = ?2)) ORDER BY id LIMIT ?3");
+    sqlite3_stmt *st =
+        db_stmt(db, "SELECT id, hash, scene, params, seed, run_dir, attempts, threads, time_limit_s, "
+                    "grace_s FROM jobs WHERE state = 'pending' AND (not_before IS NULL OR "
+                    "not_before <= ?1) AND (?2 = 0 OR id IN (SELECT job_id FROM campaign_jobs "
+                    "WHERE campaign_id = ?2)) ORDER BY id LIMIT ?3");
     if (!st) return -1;
     sqlite3_bind_double(st, 1, now);
     sqlite3_bind_int64(st, 2, r->o->campaign_id);
@@ -754,9 +771,10 @@ static int claim_jobs(struct runner *r, int want, int threads_free, int idle, st
         char *cmd = argv_text(c->argv);
         char host[256];
         proc_hostname(host);
-        sqlite3_stmt *u = db_stmt(db, "UPDATE jobs SET state = 'running', attempts = attempts + 1, not_before = NULL, "
-                                      "message = NULL, started_at = coalesce(started_at, ?1), state_changed_at = ?1 "
-                                      "WHERE id = ?2 AND state = 'pending'");
+        sqlite3_stmt *u =
+            db_stmt(db, "UPDATE jobs SET state = 'running', attempts = attempts + 1, not_before = NULL, "
+                        "message = NULL, started_at = coalesce(started_at, ?1), state_changed_at = ?1 "
+                        "WHERE id = ?2 AND state = 'pending'");
         if (!u) {
             free(cmd);
             claim_free(c);
@@ -769,8 +787,9 @@ static int claim_jobs(struct runner *r, int want, int threads_free, int idle, st
             claim_free(c);
             goto fail;
         }
-        u = db_stmt(db, "INSERT INTO attempts(job_id, attempt_no, runner_id, state, resumed, host, command_line, "
-                        "dem_version, started_at) VALUES (?,?,?,?,?,?,?,?,?)");
+        u = db_stmt(db,
+                    "INSERT INTO attempts(job_id, attempt_no, runner_id, state, resumed, host, command_line, "
+                    "dem_version, started_at) VALUES (?,?,?,?,?,?,?,?,?)");
         if (!u) {
             free(cmd);
             claim_free(c);
@@ -833,7 +852,8 @@ static int claim_jobs(struct runner *r, int want, int threads_free, int idle, st
     return 0;
 fail:
     sqlite3_reset(st);
-    for (int i = 0; i < n; i++) claim_free(&cl[i]);
+    for (int i = 0; i < n; i++)
+        claim_free(&cl[i]);
     free(cl);
     return -1;
 }
@@ -861,7 +881,8 @@ static void spawn(struct runner *r, struct claim *c)
     }
     char *log = xasprintf("%s/shim.log", sdir);
     free(sdir);
-    int lfd = open(log, O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0666); /* also proves the directory writable */
+    int lfd =
+        open(log, O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0666); /* also proves the directory writable */
     if (lfd < 0) {
         l->launch_error = xasprintf("cannot write in run directory %s: %s", c->run_dir, strerror(errno));
         l->finished = 1;
@@ -872,7 +893,8 @@ static void spawn(struct runner *r, struct claim *c)
         close(lfd);
         char *lp = xasprintf("%s/.sweep/shim.log", c->run_dir), *cause = NULL;
         pid_t pid = 0;
-        int rc = spawner_spawn(r->o->spawner, c->attempt_id, c->run_dir, lp, c->threads, c->argv, &pid, &cause);
+        int rc =
+            spawner_spawn(r->o->spawner, c->attempt_id, c->run_dir, lp, c->threads, c->argv, &pid, &cause);
         free(lp);
         if (rc == 0) {
             free(log);
@@ -895,7 +917,8 @@ static void spawn(struct runner *r, struct claim *c)
     }
     free(log);
     int argc = 0;
-    while (c->argv[argc]) argc++;
+    while (c->argv[argc])
+        argc++;
     char **sargv = xcalloc((size_t)argc + 8, sizeof *sargv);
     char ids[32], th[16];
     snprintf(ids, sizeof ids, "%lld", c->attempt_id);
@@ -906,7 +929,8 @@ static void spawn(struct runner *r, struct claim *c)
     sargv[3] = c->run_dir;
     sargv[4] = th;
     sargv[5] = "--";
-    for (int i = 0; i < argc; i++) sargv[6 + i] = c->argv[i];
+    for (int i = 0; i < argc; i++)
+        sargv[6 + i] = c->argv[i];
     pid_t pid = fork();
     if (pid == 0) {
         /* child: no SQLite, no stdio buffers; only async-signal-safe calls until exec */
@@ -957,10 +981,12 @@ static void reap(struct runner *r)
 {
     int st;
     pid_t pid;
-    while ((pid = waitpid(-1, &st, WNOHANG)) > 0) reaped(r, pid, st, 0);
+    while ((pid = waitpid(-1, &st, WNOHANG)) > 0)
+        reaped(r, pid, st, 0);
     if (r->o->spawner) {
         int k;
-        while ((k = spawner_reap(r->o->spawner, &pid, &st)) == 1) reaped(r, pid, st, 1);
+        while ((k = spawner_reap(r->o->spawner, &pid, &st)) == 1)
+            reaped(r, pid, st, 1);
         if (k < 0) /* the spawner is gone: its shims live on; watch them through their run directories */
             for (int i = 0; i < r->nlive; i++)
                 if (r->live[i].via_spawner && !r->live[i].finished) {
@@ -972,7 +998,8 @@ static void reap(struct runner *r)
         struct live *l = &r->live[i];
         if (!l->adopted || l->finished) continue;
         struct shim_exit ex;
-        if (shim_read_exit(l->run_dir, l->attempt_id, &ex) == 0 || !shim_dir_busy(l->run_dir)) l->finished = 1;
+        if (shim_read_exit(l->run_dir, l->attempt_id, &ex) == 0 || !shim_dir_busy(l->run_dir))
+            l->finished = 1;
     }
 }
 
@@ -982,7 +1009,8 @@ static void supervise(struct runner *r)
     if (sig_stops && !r->stopping) {
         r->stopping = 1;
         r->interrupted = 1;
-        say(r, "%s: stopping; asking %d running job(s) to checkpoint", strsignal(sig_last), running_count(r, NULL));
+        say(r, "%s: stopping; asking %d running job(s) to checkpoint", strsignal(sig_last),
+            running_count(r, NULL));
         for (int i = 0; i < r->nlive; i++) {
             struct live *l = &r->live[i];
             if (l->finished) continue;
@@ -1032,7 +1060,8 @@ static int tick(struct runner *r)
     int threads_used;
     int nrun = running_count(r, &threads_used);
     int capacity = r->o->cores > r->o->slots ? r->o->cores : r->o->slots;
-    int can_launch = !r->stopping && !r->launch_blocked && !r->lease_lost && !(r->db_fail_since > 0 && nfin > 0);
+    int can_launch =
+        !r->stopping && !r->launch_blocked && !r->lease_lost && !(r->db_fail_since > 0 && nfin > 0);
     int want = can_launch ? r->o->slots - nrun : 0;
     if (want > 0 && (r->next_wake > now || r->idle_until > now)) want = 0; /* nothing to claim yet */
     int hb_due = now - r->last_heartbeat > 2;
@@ -1045,8 +1074,9 @@ static int tick(struct runner *r)
     for (int i = 0; i < r->nlive; i++) {
         struct live *l = &r->live[i];
         if (l->pid_recorded || l->pid <= 0 || l->adopted || l->finished) continue;
-        sqlite3_stmt *st = db_stmt(db, "UPDATE attempts SET state = 'running', pid = ?, pgid = ?, pid_start = ?, "
-                                       "boot_id = ? WHERE id = ? AND state = 'launching'");
+        sqlite3_stmt *st =
+            db_stmt(db, "UPDATE attempts SET state = 'running', pid = ?, pgid = ?, pid_start = ?, "
+                        "boot_id = ? WHERE id = ? AND state = 'launching'");
         if (!st) goto fail;
         char boot[64];
         proc_boot_id(boot);
@@ -1073,7 +1103,8 @@ static int tick(struct runner *r)
             if (l->finished || l->stop == STOP_CANCEL) continue;
             sqlite3_reset(st);
             sqlite3_bind_int64(st, 1, l->job_id);
-            if (sqlite3_step(st) == SQLITE_ROW && !strcmp((const char *)sqlite3_column_text(st, 0), "cancelled")) {
+            if (sqlite3_step(st) == SQLITE_ROW &&
+                !strcmp((const char *)sqlite3_column_text(st, 0), "cancelled")) {
                 l->stop = STOP_CANCEL;
                 signal_group(l, SIGTERM);
                 l->term_sent_at = now;
@@ -1089,8 +1120,9 @@ static int tick(struct runner *r)
         int tf = capacity - threads_used;
         if (claim_jobs(r, want, tf, nrun == 0, &cl, &ncl) != 0) goto fail;
         /* when nothing could be claimed, find out when something will be */
-        sqlite3_stmt *st = db_stmt(db, "SELECT count(*), min(not_before) FROM jobs WHERE state = 'pending' AND "
-                                       "(?1 = 0 OR id IN (SELECT job_id FROM campaign_jobs WHERE campaign_id = ?1))");
+        sqlite3_stmt *st =
+            db_stmt(db, "SELECT count(*), min(not_before) FROM jobs WHERE state = 'pending' AND "
+                        "(?1 = 0 OR id IN (SELECT job_id FROM campaign_jobs WHERE campaign_id = ?1))");
         if (!st) goto fail_claims;
         sqlite3_bind_int64(st, 1, r->o->campaign_id);
         r->next_wake = 0;
@@ -1127,7 +1159,8 @@ static int tick(struct runner *r)
     free(cl);
     return 0;
 fail_claims:
-    for (int i = 0; i < ncl; i++) claim_free(&cl[i]);
+    for (int i = 0; i < ncl; i++)
+        claim_free(&cl[i]);
     free(cl);
 fail:
     db_rollback(db);
@@ -1177,11 +1210,14 @@ int runner_run(struct db *db, const struct runner_opts *o)
         if (r.nlive == 0) {
             if (r.stopping || r.launch_blocked || r.lease_lost) break;
             long long n[JS_NSTATES];
-            if (r.db_fail_since == 0 && scope_counts(&r, n) == 0 && n[JS_PENDING] == 0 && n[JS_RUNNING] == 0) break;
+            if (r.db_fail_since == 0 && scope_counts(&r, n) == 0 && n[JS_PENDING] == 0 && n[JS_RUNNING] == 0)
+                break;
         }
         if (nrun == 0 && r.db_fail_since > 0 && now_wall() - r.db_fail_since > giveup) {
-            say(&r, "giving up: the database stayed unwritable for %.0f s (%s); `sweep resume` records what "
-                    "finished", giveup, db_errmsg(db));
+            say(&r,
+                "giving up: the database stayed unwritable for %.0f s (%s); `sweep resume` records what "
+                "finished",
+                giveup, db_errmsg(db));
             status = RUN_DB_ERROR;
             break;
         }
@@ -1214,9 +1250,11 @@ int runner_run(struct db *db, const struct runner_opts *o)
     }
 out:
     restore_signals();
-    for (int i = 0; i < r.nlive; i++) live_free(&r.live[i]);
+    for (int i = 0; i < r.nlive; i++)
+        live_free(&r.live[i]);
     free(r.live);
-    for (int i = 0; i < r.naxes; i++) free(r.axes[i]);
+    for (int i = 0; i < r.naxes; i++)
+        free(r.axes[i]);
     free(r.axes);
     free(r.blocked_why);
     return status;

@@ -16,7 +16,10 @@ static const uint32_t K[64] = {
     0x19a4c116, 0x1e376c08, 0x2748774c, 0x34b0bcb5, 0x391c0cb3, 0x4ed8aa4a, 0x5b9cca4f, 0x682e6ff3,
     0x748f82ee, 0x78a5636f, 0x84c87814, 0x8cc70208, 0x90befffa, 0xa4506ceb, 0xbef9a3f7, 0xc67178f2};
 
-static uint32_t rotr(uint32_t x, int n) { return (x >> n) | (x << (32 - n)); }
+static uint32_t rotr(uint32_t x, int n)
+{
+    return (x >> n) | (x << (32 - n));
+}
 
 /* one 512-bit block (FIPS 180-4 6.2.2) */
 static void block(uint32_t h[8], const unsigned char *p)
@@ -80,7 +83,8 @@ void sha256_update(struct sha256 *c, const void *data, size_t n)
         block(c->h, c->buf);
         c->nbuf = 0;
     }
-    for (; n >= 64; p += 64, n -= 64) block(c->h, p);
+    for (; n >= 64; p += 64, n -= 64)
+        block(c->h, p);
     memcpy(c->buf, p, n);
     c->nbuf = n;
 }
@@ -91,9 +95,11 @@ void sha256_final(struct sha256 *c, unsigned char out[32])
     unsigned char pad = 0x80;
     unsigned char zero = 0;
     sha256_update(c, &pad, 1);
-    while (c->nbuf != 56) sha256_update(c, &zero, 1);
+    while (c->nbuf != 56)
+        sha256_update(c, &zero, 1);
     unsigned char len[8];
-    for (int i = 0; i < 8; i++) len[i] = (unsigned char)(bits >> (56 - 8 * i));
+    for (int i = 0; i < 8; i++)
+        len[i] = (unsigned char)(bits >> (56 - 8 * i));
     sha256_update(c, len, 8);
     for (int i = 0; i < 8; i++) {
         out[4 * i] = (unsigned char)(c->h[i] >> 24);

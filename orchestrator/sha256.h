@@ -7,9 +7,9 @@
 
 struct sha256 {
     uint32_t h[8];
-    uint64_t nbytes;     /* message length so far */
+    uint64_t nbytes; /* message length so far */
     unsigned char buf[64];
-    size_t nbuf;         /* bytes waiting in buf, < 64 */
+    size_t nbuf; /* bytes waiting in buf, < 64 */
 };
 
 void sha256_init(struct sha256 *c);

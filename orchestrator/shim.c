@@ -53,16 +53,26 @@ static int read_kv(const char *path, int (*fn)(void *ctx, const char *k, const c
 static int exit_kv(void *ctx, const char *k, const char *v)
 {
     struct shim_exit *e = ctx;
-    if (!strcmp(k, "exited")) e->exited = atoi(v);
-    else if (!strcmp(k, "code")) e->code = atoi(v);
-    else if (!strcmp(k, "signal")) e->signal = atoi(v);
-    else if (!strcmp(k, "core")) e->core = atoi(v);
-    else if (!strcmp(k, "wall_s")) e->wall_s = atof(v);
-    else if (!strcmp(k, "user_s")) e->user_s = atof(v);
-    else if (!strcmp(k, "sys_s")) e->sys_s = atof(v);
-    else if (!strcmp(k, "maxrss_kb")) e->maxrss_kb = atol(v);
-    else if (!strcmp(k, "ended_at")) e->ended_at = atof(v);
-    else return 0;
+    if (!strcmp(k, "exited"))
+        e->exited = atoi(v);
+    else if (!strcmp(k, "code"))
+        e->code = atoi(v);
+    else if (!strcmp(k, "signal"))
+        e->signal = atoi(v);
+    else if (!strcmp(k, "core"))
+        e->core = atoi(v);
+    else if (!strcmp(k, "wall_s"))
+        e->wall_s = atof(v);
+    else if (!strcmp(k, "user_s"))
+        e->user_s = atof(v);
+    else if (!strcmp(k, "sys_s"))
+        e->sys_s = atof(v);
+    else if (!strcmp(k, "maxrss_kb"))
+        e->maxrss_kb = atol(v);
+    else if (!strcmp(k, "ended_at"))
+        e->ended_at = atof(v);
+    else
+        return 0;
     return 1;
 }
 
@@ -78,13 +88,20 @@ int shim_read_exit(const char *run_dir, long long attempt_id, struct shim_exit *
 static int start_kv(void *ctx, const char *k, const char *v)
 {
     struct shim_start *s = ctx;
-    if (!strcmp(k, "pid")) s->pid = atoi(v);
-    else if (!strcmp(k, "pgid")) s->pgid = atoi(v);
-    else if (!strcmp(k, "pid_start")) s->pid_start = strtoull(v, NULL, 10);
-    else if (!strcmp(k, "boot_id")) snprintf(s->boot_id, sizeof s->boot_id, "%s", v);
-    else if (!strcmp(k, "host")) snprintf(s->host, sizeof s->host, "%s", v);
-    else if (!strcmp(k, "started_at")) s->started_at = atof(v);
-    else return 0;
+    if (!strcmp(k, "pid"))
+        s->pid = atoi(v);
+    else if (!strcmp(k, "pgid"))
+        s->pgid = atoi(v);
+    else if (!strcmp(k, "pid_start"))
+        s->pid_start = strtoull(v, NULL, 10);
+    else if (!strcmp(k, "boot_id"))
+        snprintf(s->boot_id, sizeof s->boot_id, "%s", v);
+    else if (!strcmp(k, "host"))
+        snprintf(s->host, sizeof s->host, "%s", v);
+    else if (!strcmp(k, "started_at"))
+        s->started_at = atof(v);
+    else
+        return 0;
     return 1;
 }
 
@@ -97,7 +114,10 @@ int shim_read_start(const char *run_dir, long long attempt_id, struct shim_start
     return rc;
 }
 
-static double tv_s(struct timeval t) { return (double)t.tv_sec + 1e-6 * (double)t.tv_usec; }
+static double tv_s(struct timeval t)
+{
+    return (double)t.tv_sec + 1e-6 * (double)t.tv_usec;
+}
 
 int shim_main(int argc, char **argv)
 {
@@ -143,8 +163,8 @@ int shim_main(int argc, char **argv)
     proc_hostname(host);
     proc_boot_id(boot);
     double t0 = now_mono();
-    char *start = xasprintf("pid %d\npgid %d\npid_start %llu\nboot_id %s\nhost %s\nstarted_at %.6f\n", (int)getpid(),
-                            (int)getpgrp(), proc_start_time(getpid()), boot, host, now_wall());
+    char *start = xasprintf("pid %d\npgid %d\npid_start %llu\nboot_id %s\nhost %s\nstarted_at %.6f\n",
+                            (int)getpid(), (int)getpgrp(), proc_start_time(getpid()), boot, host, now_wall());
     char *start_path = shim_file(run_dir, id, "start");
     if (write_file_replace(start_path, start, strlen(start)) != 0) { /* needed across process crashes only */
         fprintf(stderr, "sweep __shim: cannot write %s: %s\n", start_path, strerror(errno));
@@ -201,8 +221,8 @@ int shim_main(int argc, char **argv)
     sbuf_addf(&b, "exited %d\ncode %d\nsignal %d\ncore %d\n", WIFEXITED(status) ? 1 : 0,
               WIFEXITED(status) ? WEXITSTATUS(status) : -1, WIFSIGNALED(status) ? WTERMSIG(status) : 0,
               WIFSIGNALED(status) && WCOREDUMP(status) ? 1 : 0);
-    sbuf_addf(&b, "wall_s %.6f\nuser_s %.6f\nsys_s %.6f\nmaxrss_kb %ld\nended_at %.6f\n", wall, tv_s(ru.ru_utime),
-              tv_s(ru.ru_stime), ru.ru_maxrss, now_wall());
+    sbuf_addf(&b, "wall_s %.6f\nuser_s %.6f\nsys_s %.6f\nmaxrss_kb %ld\nended_at %.6f\n", wall,
+              tv_s(ru.ru_utime), tv_s(ru.ru_stime), ru.ru_maxrss, now_wall());
     char *exit_path = shim_file(run_dir, id, "exit");
     /* no fsync: after a power loss a missing exit record only means a retry from the checkpoint, and the
      * orchestrator, if alive, has the same status from waitpid */

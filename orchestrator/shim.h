@@ -23,7 +23,7 @@
 #define SHIM_EXIT_EXEC 127  /* dem could not be executed */
 
 struct shim_exit {
-    int exited;   /* 1: dem exited with code; 0: dem was killed by signal */
+    int exited; /* 1: dem exited with code; 0: dem was killed by signal */
     int code;
     int signal;
     int core;

@@ -1,6 +1,7 @@
 /* spawner.c: see spawner.h.
- * Request (sweep -> zygote): uint32 length, then length bytes: "ATTEMPT_ID\0RUN_DIR\0LOG\0THREADS\0ARG0\0...".
- * Record (zygote -> sweep): struct rec, written whole (smaller than PIPE_BUF, so never interleaved). */
+ * Request (sweep -> zygote): uint32 length, then length bytes:
+ * "ATTEMPT_ID\0RUN_DIR\0LOG\0THREADS\0ARG0\0...". Record (zygote -> sweep): struct rec, written whole
+ * (smaller than PIPE_BUF, so never interleaved). */
 #include "spawner.h"
 
 #include <errno.h>
@@ -30,8 +31,8 @@ struct rec {
 
 struct spawner {
     pid_t zygote;
-    int req;  /* write end of the request pipe */
-    int rep;  /* read end of the record pipe (non-blocking) */
+    int req; /* write end of the request pipe */
+    int rep; /* read end of the record pipe (non-blocking) */
     int dead;
     struct rec *queue; /* REC_EXITED records read while waiting for a REC_STARTED */
     int nq, cq;
@@ -93,7 +94,8 @@ static void run_shim(char *blob, size_t len)
     argv[3] = fields[1];
     argv[4] = fields[3];
     argv[5] = "--";
-    for (int i = 4; i < n; i++) argv[6 + i - 4] = fields[i];
+    for (int i = 4; i < n; i++)
+        argv[6 + i - 4] = fields[i];
     _exit(shim_main(6 + n - 4, argv));
 }
 
@@ -186,8 +188,14 @@ struct spawner *spawner_start(char **cause)
     return s;
 }
 
-int spawner_fd(const struct spawner *s) { return s->rep; }
-int spawner_alive(const struct spawner *s) { return s && !s->dead; }
+int spawner_fd(const struct spawner *s)
+{
+    return s->rep;
+}
+int spawner_alive(const struct spawner *s)
+{
+    return s && !s->dead;
+}
 
 /* one record, waiting up to timeout_ms (-1: forever); 1 read, 0 none, -1 zygote gone */
 static int read_rec(struct spawner *s, struct rec *r, int timeout_ms)
@@ -219,8 +227,8 @@ static int read_rec(struct spawner *s, struct rec *r, int timeout_ms)
     }
 }
 
-int spawner_spawn(struct spawner *s, long long attempt_id, const char *run_dir, const char *log_path, int threads,
-                  char *const argv[], pid_t *pid, char **cause)
+int spawner_spawn(struct spawner *s, long long attempt_id, const char *run_dir, const char *log_path,
+                  int threads, char *const argv[], pid_t *pid, char **cause)
 {
     if (!s || s->dead) return set_cause(cause, "the spawner is gone");
     struct sbuf b = {0};
@@ -233,7 +241,8 @@ int spawner_spawn(struct spawner *s, long long attempt_id, const char *run_dir, 
     sbuf_addn(&b, log_path, strlen(log_path) + 1);
     snprintf(num, sizeof num, "%d", threads);
     sbuf_addn(&b, num, strlen(num) + 1);
-    for (int i = 0; argv[i]; i++) sbuf_addn(&b, argv[i], strlen(argv[i]) + 1);
+    for (int i = 0; argv[i]; i++)
+        sbuf_addn(&b, argv[i], strlen(argv[i]) + 1);
     uint32_t len = (uint32_t)(b.len - sizeof len);
     memcpy(b.s, &len, sizeof len);
     struct sigaction old, ign = {0};

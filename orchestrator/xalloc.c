@@ -98,7 +98,8 @@ static void sbuf_grow(struct sbuf *b, size_t extra)
 {
     if (b->len + extra + 1 <= b->cap) return;
     size_t cap = b->cap ? b->cap : 64;
-    while (cap < b->len + extra + 1) cap *= 2;
+    while (cap < b->len + extra + 1)
+        cap *= 2;
     b->s = xrealloc(b->s, cap);
     b->cap = cap;
 }
@@ -111,9 +112,15 @@ void sbuf_addn(struct sbuf *b, const char *s, size_t n)
     b->s[b->len] = '\0';
 }
 
-void sbuf_add(struct sbuf *b, const char *s) { sbuf_addn(b, s, strlen(s)); }
+void sbuf_add(struct sbuf *b, const char *s)
+{
+    sbuf_addn(b, s, strlen(s));
+}
 
-void sbuf_addc(struct sbuf *b, char c) { sbuf_addn(b, &c, 1); }
+void sbuf_addc(struct sbuf *b, char c)
+{
+    sbuf_addn(b, &c, 1);
+}
 
 void sbuf_addf(struct sbuf *b, const char *fmt, ...)
 {
@@ -172,7 +179,8 @@ void sbuf_add_shell_word(struct sbuf *b, const char *s)
 {
     int plain = *s != '\0';
     for (const char *p = s; *p; p++)
-        if (!strchr("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_./=:+,%@", *p)) plain = 0;
+        if (!strchr("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_./=:+,%@", *p))
+            plain = 0;
     if (plain) {
         sbuf_add(b, s);
         return;
@@ -187,7 +195,10 @@ void sbuf_add_shell_word(struct sbuf *b, const char *s)
     sbuf_addc(b, '\'');
 }
 
-const char *sbuf_str(const struct sbuf *b) { return b->s ? b->s : ""; }
+const char *sbuf_str(const struct sbuf *b)
+{
+    return b->s ? b->s : "";
+}
 
 char *sbuf_take(struct sbuf *b)
 {
@@ -260,9 +271,15 @@ char *read_file_tail(const char *path, size_t max)
 
 static int write_file(const char *path, const char *data, size_t len, int durable);
 
-int write_file_atomic(const char *path, const char *data, size_t len) { return write_file(path, data, len, 1); }
+int write_file_atomic(const char *path, const char *data, size_t len)
+{
+    return write_file(path, data, len, 1);
+}
 
-int write_file_replace(const char *path, const char *data, size_t len) { return write_file(path, data, len, 0); }
+int write_file_replace(const char *path, const char *data, size_t len)
+{
+    return write_file(path, data, len, 0);
+}
 
 static int write_file(const char *path, const char *data, size_t len, int durable)
 {

@@ -38,8 +38,8 @@ void sbuf_add_escaped(struct sbuf *b, const char *s, size_t max);
 /* sbuf_add_shell_word: s quoted for a POSIX shell when it needs it (for logged command lines). */
 void sbuf_add_shell_word(struct sbuf *b, const char *s);
 const char *sbuf_str(const struct sbuf *b); /* "" when empty */
-char *sbuf_take(struct sbuf *b);           /* hands the string to the caller, leaves b empty */
-void sbuf_reset(struct sbuf *b);           /* length 0, keeps the memory */
+char *sbuf_take(struct sbuf *b);            /* hands the string to the caller, leaves b empty */
+void sbuf_reset(struct sbuf *b);            /* length 0, keeps the memory */
 void sbuf_free(struct sbuf *b);
 
 /* read_file: whole file into fresh memory, NUL-terminated; *len gets its size. -1 and errno on failure. */

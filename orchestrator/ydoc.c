@@ -30,8 +30,8 @@ int ydoc_load(const char *name, const char *text, size_t len, struct ydoc **out,
         if (p.error == YAML_READER_ERROR || (m.line == 0 && m.column == 0 && p.context_mark.line))
             m = p.context_mark;
         set_cause(cause, "%s:%lu:%lu: error: malformed YAML: %s%s%s", name, (unsigned long)m.line + 1,
-                  (unsigned long)m.column + 1, p.problem ? p.problem : "parse error",
-                  p.context ? " " : "", p.context ? p.context : "");
+                  (unsigned long)m.column + 1, p.problem ? p.problem : "parse error", p.context ? " " : "",
+                  p.context ? p.context : "");
         yaml_parser_delete(&p);
         free(d->name);
         free(d);
@@ -50,11 +50,20 @@ void ydoc_destroy(struct ydoc *d)
     free(d);
 }
 
-const char *ydoc_name(const struct ydoc *d) { return d->name; }
+const char *ydoc_name(const struct ydoc *d)
+{
+    return d->name;
+}
 
-yaml_node_t *ydoc_root(struct ydoc *d) { return yaml_document_get_root_node(&d->doc); }
+yaml_node_t *ydoc_root(struct ydoc *d)
+{
+    return yaml_document_get_root_node(&d->doc);
+}
 
-yaml_node_t *ydoc_node(struct ydoc *d, int id) { return yaml_document_get_node(&d->doc, id); }
+yaml_node_t *ydoc_node(struct ydoc *d, int id)
+{
+    return yaml_document_get_node(&d->doc, id);
+}
 
 const char *ynode_str(const yaml_node_t *n)
 {
@@ -78,11 +87,13 @@ int ynode_number(const yaml_node_t *n, double *v, int *is_int)
         return -1;
     /* [-+]? ( digits [. digits*]? | . digits ) ( [eE] [-+]? digits )? */
     int digits = 0, frac = 0, expo = 0;
-    while (*p >= '0' && *p <= '9') p++, digits++;
+    while (*p >= '0' && *p <= '9')
+        p++, digits++;
     if (*p == '.') {
         frac = 1;
         p++;
-        while (*p >= '0' && *p <= '9') p++, digits++;
+        while (*p >= '0' && *p <= '9')
+            p++, digits++;
     }
     if (!digits) return 0;
     if (*p == 'e' || *p == 'E') {
@@ -90,7 +101,8 @@ int ynode_number(const yaml_node_t *n, double *v, int *is_int)
         p++;
         if (*p == '+' || *p == '-') p++;
         if (!(*p >= '0' && *p <= '9')) return 0;
-        while (*p >= '0' && *p <= '9') p++;
+        while (*p >= '0' && *p <= '9')
+            p++;
     }
     if (*p) return 0;
     char *end;
@@ -105,18 +117,27 @@ const char *ynode_kind(const yaml_node_t *n)
 {
     if (!n) return "nothing";
     switch (n->type) {
-    case YAML_MAPPING_NODE: return "a mapping";
-    case YAML_SEQUENCE_NODE: return "a list";
+    case YAML_MAPPING_NODE:
+        return "a mapping";
+    case YAML_SEQUENCE_NODE:
+        return "a list";
     case YAML_SCALAR_NODE: {
         double v;
         if (ynode_number(n, &v, NULL) == 1) return "a number";
         if (ynode_plain(n) && !*ynode_str(n)) return "an empty value";
         return "a string";
     }
-    default: return "nothing";
+    default:
+        return "nothing";
     }
 }
 
-unsigned long ynode_line(const yaml_node_t *n) { return n ? (unsigned long)n->start_mark.line + 1 : 0; }
+unsigned long ynode_line(const yaml_node_t *n)
+{
+    return n ? (unsigned long)n->start_mark.line + 1 : 0;
+}
 
-unsigned long ynode_col(const yaml_node_t *n) { return n ? (unsigned long)n->start_mark.column + 1 : 0; }
+unsigned long ynode_col(const yaml_node_t *n)
+{
+    return n ? (unsigned long)n->start_mark.column + 1 : 0;
+}

@@ -94,41 +94,46 @@ static void test_expansions(void)
                     show_all,
                     "incline Nc=0 kn=100000 Q=1 theta=20 H=20\nincline Nc=0 kn=100000 Q=1 theta=25 H=20\n"
                     "incline Nc=0 kn=200000 Q=2 theta=20 H=20\nincline Nc=0 kn=200000 Q=2 theta=25 H=20\n");
-    check_expansion("range with a float step is canonicalised (0.1+0.2 = 0.3)",
-                    "campaign: r\nscene: incline\naxes:\n  Nc: {range: [0, 0.3, 0.1]}\n", show_nt,
-                    "incline Nc=0 theta=25\nincline Nc=0.1 theta=25\nincline Nc=0.2 theta=25\nincline Nc=0.3 theta=25\n");
-    check_expansion("range includes its stop; linspace", 
-                    "campaign: r\nscene: incline\naxes:\n  theta: {range: [20, 22, 0.5]}\n  Nc: {linspace: [0, 1, 3]}\n",
-                    show_nt,
-                    "incline Nc=0 theta=20\nincline Nc=0.5 theta=20\nincline Nc=1 theta=20\n"
-                    "incline Nc=0 theta=20.5\nincline Nc=0.5 theta=20.5\nincline Nc=1 theta=20.5\n"
-                    "incline Nc=0 theta=21\nincline Nc=0.5 theta=21\nincline Nc=1 theta=21\n"
-                    "incline Nc=0 theta=21.5\nincline Nc=0.5 theta=21.5\nincline Nc=1 theta=21.5\n"
-                    "incline Nc=0 theta=22\nincline Nc=0.5 theta=22\nincline Nc=1 theta=22\n");
-    check_expansion("logspace over values (exact decades)",
-                    "campaign: l\nscene: incline\naxes:\n  kn: {logspace: [1e5, 1e7, 5]}\n", show_all,
-                    "incline Nc=0 kn=100000 Q=8.7 theta=25 H=20\nincline Nc=0 kn=316227.766017 Q=8.7 theta=25 H=20\n"
-                    "incline Nc=0 kn=1000000 Q=8.7 theta=25 H=20\nincline Nc=0 kn=3162277.66017 Q=8.7 theta=25 H=20\n"
-                    "incline Nc=0 kn=10000000 Q=8.7 theta=25 H=20\n");
+    check_expansion(
+        "range with a float step is canonicalised (0.1+0.2 = 0.3)",
+        "campaign: r\nscene: incline\naxes:\n  Nc: {range: [0, 0.3, 0.1]}\n", show_nt,
+        "incline Nc=0 theta=25\nincline Nc=0.1 theta=25\nincline Nc=0.2 theta=25\nincline Nc=0.3 theta=25\n");
+    check_expansion(
+        "range includes its stop; linspace",
+        "campaign: r\nscene: incline\naxes:\n  theta: {range: [20, 22, 0.5]}\n  Nc: {linspace: [0, 1, 3]}\n",
+        show_nt,
+        "incline Nc=0 theta=20\nincline Nc=0.5 theta=20\nincline Nc=1 theta=20\n"
+        "incline Nc=0 theta=20.5\nincline Nc=0.5 theta=20.5\nincline Nc=1 theta=20.5\n"
+        "incline Nc=0 theta=21\nincline Nc=0.5 theta=21\nincline Nc=1 theta=21\n"
+        "incline Nc=0 theta=21.5\nincline Nc=0.5 theta=21.5\nincline Nc=1 theta=21.5\n"
+        "incline Nc=0 theta=22\nincline Nc=0.5 theta=22\nincline Nc=1 theta=22\n");
+    check_expansion(
+        "logspace over values (exact decades)",
+        "campaign: l\nscene: incline\naxes:\n  kn: {logspace: [1e5, 1e7, 5]}\n", show_all,
+        "incline Nc=0 kn=100000 Q=8.7 theta=25 H=20\nincline Nc=0 kn=316227.766017 Q=8.7 theta=25 H=20\n"
+        "incline Nc=0 kn=1000000 Q=8.7 theta=25 H=20\nincline Nc=0 kn=3162277.66017 Q=8.7 theta=25 H=20\n"
+        "incline Nc=0 kn=10000000 Q=8.7 theta=25 H=20\n");
     check_expansion("exclusions: a point and a value list",
                     "campaign: e\nscene: incline\naxes:\n  Nc: [0, 100]\n  theta: [20, 25, 30]\n"
                     "exclude:\n  - {Nc: 0, theta: 20}\n  - {theta: [30]}\n",
                     show_nt, "incline Nc=0 theta=25\nincline Nc=100 theta=20\nincline Nc=100 theta=25\n");
     check_expansion("exclusion matches canonically (2.0e1 == 20)",
-                    "campaign: e\nscene: incline\naxes:\n  theta: [20, 25]\nexclude:\n  - {theta: 2.0e1}\n", show_nt,
-                    "incline Nc=0 theta=25\n");
-    check_expansion("per-scene defaults, scenes outermost",
-                    "campaign: s\nscenes:\n  incline: {H: 10}\n  ramp: {H: 30}\nparams: {Nc: 50}\naxes:\n"
-                    "  theta: [20, 25]\n",
-                    show_all,
-                    "incline Nc=50 kn=200000 Q=8.7 theta=20 H=10\nincline Nc=50 kn=200000 Q=8.7 theta=25 H=10\n"
-                    "ramp Nc=50 kn=200000 Q=8.7 theta=20 H=30\nramp Nc=50 kn=200000 Q=8.7 theta=25 H=30\n");
-    check_expansion("exclude by scene", 
+                    "campaign: e\nscene: incline\naxes:\n  theta: [20, 25]\nexclude:\n  - {theta: 2.0e1}\n",
+                    show_nt, "incline Nc=0 theta=25\n");
+    check_expansion(
+        "per-scene defaults, scenes outermost",
+        "campaign: s\nscenes:\n  incline: {H: 10}\n  ramp: {H: 30}\nparams: {Nc: 50}\naxes:\n"
+        "  theta: [20, 25]\n",
+        show_all,
+        "incline Nc=50 kn=200000 Q=8.7 theta=20 H=10\nincline Nc=50 kn=200000 Q=8.7 theta=25 H=10\n"
+        "ramp Nc=50 kn=200000 Q=8.7 theta=20 H=30\nramp Nc=50 kn=200000 Q=8.7 theta=25 H=30\n");
+    check_expansion("exclude by scene",
                     "campaign: s\nscenes: [incline, ramp]\naxes:\n  theta: [20, 25]\nexclude:\n"
                     "  - {scene: ramp, theta: 20}\n",
                     show_nt, "incline Nc=0 theta=20\nincline Nc=0 theta=25\nramp Nc=0 theta=25\n");
     check_expansion("a single value is an axis of one; no axes is one job",
-                    "campaign: one\nscene: incline\naxes:\n  theta: 22.5\n", show_nt, "incline Nc=0 theta=22.5\n");
+                    "campaign: one\nscene: incline\naxes:\n  theta: 22.5\n", show_nt,
+                    "incline Nc=0 theta=22.5\n");
     check_expansion("no axes at all", "campaign: none\nscene: incline\nparams: {Nc: 10}\n", show_nt,
                     "incline Nc=10 theta=25\n");
 
@@ -136,8 +141,10 @@ static void test_expansions(void)
     struct collect a, b;
     char *ga = expand("campaign: rep\nscene: incline\naxes:\n  Nc: [0, 100]\nreplicas: 3\n", show_nt, &a);
     char *gb = expand("campaign: rep\nscene: incline\naxes:\n  Nc: [0, 100]\nreplicas: 3\n", show_nt, &b);
-    CHECK(ga && !strcmp(ga, "incline Nc=0 theta=25\nincline Nc=0 theta=25 r=1\nincline Nc=0 theta=25 r=2\n"
-                            "incline Nc=100 theta=25\nincline Nc=100 theta=25 r=1\nincline Nc=100 theta=25 r=2\n"),
+    CHECK(ga &&
+              !strcmp(ga,
+                      "incline Nc=0 theta=25\nincline Nc=0 theta=25 r=1\nincline Nc=0 theta=25 r=2\n"
+                      "incline Nc=100 theta=25\nincline Nc=100 theta=25 r=1\nincline Nc=100 theta=25 r=2\n"),
           "replicas listing:\n%s", ga ? ga : "(error)");
     int distinct = 1, same = 1;
     for (int i = 0; i < a.n; i++) {
@@ -174,13 +181,14 @@ static void test_identity(void)
     char *h2 = hash_of("campaign: b\nscene: incline\nparams: {theta: 25.0}\n");
     char *h3 = hash_of("campaign: c\nscene: incline\naxes:\n  theta: [2.5e1]\n  Nc: [0]\n");
     char *h4 = hash_of("campaign: d\nscene: incline\n"); /* theta left at its default, 25 */
-    char *h5 = hash_of("campaign: e\nscene: incline\nparams: {theta: 25.000000000001}\n"); /* beyond 12 digits */
+    char *h5 =
+        hash_of("campaign: e\nscene: incline\nparams: {theta: 25.000000000001}\n"); /* beyond 12 digits */
     char *h6 = hash_of("campaign: f\nscene: incline\nparams: {theta: 25.00001}\n");
     char *h7 = hash_of("campaign: g\nscene: incline\nmodel: hertz_dmt\n");
     char *h8 = hash_of("campaign: h\nscene: incline\nparams: {Nc: -0.0}\n");
     char *h9 = hash_of("campaign: i\nscene: ramp\n");
-    CHECK(!strcmp(h1, h2) && !strcmp(h1, h3) && !strcmp(h1, h4), "25, 25.0, 2.5e1 and the default are one job: %s %s %s %s",
-          h1, h2, h3, h4);
+    CHECK(!strcmp(h1, h2) && !strcmp(h1, h3) && !strcmp(h1, h4),
+          "25, 25.0, 2.5e1 and the default are one job: %s %s %s %s", h1, h2, h3, h4);
     CHECK(!strcmp(h1, h5), "a difference beyond 12 significant digits is the same job");
     CHECK(strcmp(h1, h6) != 0, "25.00001 is another job");
     CHECK(strcmp(h1, h7) != 0, "another model is another job");
@@ -216,15 +224,19 @@ static void test_errors(void)
                 "wrong type for steps: 2.5 is not an integer");
     check_error("wrong type (list where a value is expected)", HDR "params:\n  Nc: [1, 2]\n", "4:7",
                 "wrong type for Nc: got a list, expected a single value");
-    check_error("wrong type of a section", HDR "axes: [1, 2]\n", "3:7", "wrong type for axes: got a list, expected a mapping");
+    check_error("wrong type of a section", HDR "axes: [1, 2]\n", "3:7",
+                "wrong type for axes: got a list, expected a mapping");
     check_error("value out of the solver's range", HDR "axes:\n  theta: [30, 95]\n", "4:15",
                 "value 95 out of the solver's range for theta: expected 0 <= theta <= 90 (deg)");
-    check_error("exclusive minimum", HDR "params:\n  kn: 0\n", "4:7", "value 0 out of the solver's range for kn: expected 0 < kn");
+    check_error("exclusive minimum", HDR "params:\n  kn: 0\n", "4:7",
+                "value 0 out of the solver's range for kn: expected 0 < kn");
     check_error("choice out of range", HDR "model: hooke\n", "3:8",
-                "value 'hooke' out of the solver's range for model: expected one of hooke_jkr, hertz_dmt, hooke_dmt_hyst");
+                "value 'hooke' out of the solver's range for model: expected one of hooke_jkr, hertz_dmt, "
+                "hooke_dmt_hyst");
     check_error("not finite", HDR "axes:\n  Nc: [.nan]\n", "4:8", "is not finite");
     check_error("empty axis (list)", HDR "axes:\n  Nc: []\n", "4:7", "empty axis 'Nc'");
-    check_error("empty axis (linspace of 0 points)", HDR "axes:\n  Nc: {linspace: [0, 1, 0]}\n", "4:18", "empty axis 'Nc'");
+    check_error("empty axis (linspace of 0 points)", HDR "axes:\n  Nc: {linspace: [0, 1, 0]}\n", "4:18",
+                "empty axis 'Nc'");
     check_error("empty axis (backwards range)", HDR "axes:\n  theta: {range: [30, 20, 1]}\n", "4:18",
                 "empty axis 'theta'");
     check_error("empty axis (no value)", HDR "axes:\n  Nc:\n", "4:6", "empty axis 'Nc'");
@@ -232,31 +244,39 @@ static void test_errors(void)
                 "duplicate axis 'Nc' (first at line 4, column 3)");
     check_error("axis also fixed", HDR "params: {Nc: 5}\naxes:\n  Nc: [1]\n", "5:3",
                 "duplicate axis 'Nc': it is also fixed in params");
-    check_error("duplicate value in an axis", HDR "axes:\n  Nc: [1, 1.0]\n", "4:11", "duplicate value 1.0 in axis 'Nc'");
+    check_error("duplicate value in an axis", HDR "axes:\n  Nc: [1, 1.0]\n", "4:11",
+                "duplicate value 1.0 in axis 'Nc'");
     check_error("duplicate key", HDR "campaign: y\n", "3:1", "duplicate key 'campaign'");
     check_error("malformed YAML (unclosed list)", HDR "axes:\n  Nc: [0, 1\n", "5:1", "malformed YAML");
     check_error("malformed YAML (tab)", "campaign: x\n\tscene: incline\n", "2:1", "malformed YAML");
     check_error("unknown axis form", HDR "axes:\n  Nc: {linspan: [0, 1, 3]}\n", "4:8",
-                "unknown key 'linspan' in axis 'Nc': expected one of values, range, linspace, logspace (did you mean 'linspace'?)");
-    check_error("zip with mismatched lengths", HDR "axes:\n  kn: [1, 2]\n  Q: [1, 2, 3]\nzip: [[kn, Q]]\n", "6:12",
-                "zip group mixes lengths: axis 'Q' has 3 values but 'kn' has 2");
-    check_error("zip of an unknown axis", HDR "axes:\n  kn: [1, 2]\nzip: [[kn, Qq]]\n", "5:12", "unknown key 'Qq' in zip");
+                "unknown key 'linspan' in axis 'Nc': expected one of values, range, linspace, logspace (did "
+                "you mean 'linspace'?)");
+    check_error("zip with mismatched lengths", HDR "axes:\n  kn: [1, 2]\n  Q: [1, 2, 3]\nzip: [[kn, Q]]\n",
+                "6:12", "zip group mixes lengths: axis 'Q' has 3 values but 'kn' has 2");
+    check_error("zip of an unknown axis", HDR "axes:\n  kn: [1, 2]\nzip: [[kn, Qq]]\n", "5:12",
+                "unknown key 'Qq' in zip");
     check_error("unknown key in run", HDR "run: {max_attempt: 3}\n", "3:7",
-                "unknown key 'max_attempt' in run: expected one of max_attempts, time_limit, grace, threads (did you mean 'max_attempts'?)");
-    check_error("bad duration", HDR "run: {time_limit: soon}\n", "3:19", "wrong value for run.time_limit: 'soon'");
+                "unknown key 'max_attempt' in run: expected one of max_attempts, time_limit, grace, threads "
+                "(did you mean 'max_attempts'?)");
+    check_error("bad duration", HDR "run: {time_limit: soon}\n", "3:19",
+                "wrong value for run.time_limit: 'soon'");
     check_error("missing campaign name", "scene: incline\n", "1:1", "missing key 'campaign'");
     check_error("unknown scene", "campaign: x\nscene: inclin\n", "2:8", "unknown scene 'inclin'");
     check_error("threads are sweep's", HDR "axes:\n  threads: [1, 2]\n", "4:3", "threads are set by sweep");
-    check_error("a fixed parameter some scene lacks", "campaign: x\nscenes: [incline, collision]\nparams: {theta: 20}\n",
-                "3:10", "unknown key 'theta': not a parameter of scene collision");
+    check_error("a fixed parameter some scene lacks",
+                "campaign: x\nscenes: [incline, collision]\nparams: {theta: 20}\n", "3:10",
+                "unknown key 'theta': not a parameter of scene collision");
     check_error("unknown parameter in exclude", HDR "axes:\n  Nc: [0]\nexclude: [{Ncc: 0}]\n", "5:12",
                 "unknown key 'Ncc' in exclude");
     check_error("replicas out of range", HDR "replicas: 0\n", "3:11", "value 0 out of range for replicas");
     check_error("explicit seed with replicas", HDR "params: {seed: 7}\nreplicas: 3\n", "4:11",
                 "replicas: 3 conflicts with an explicit seed");
     check_error("empty campaign", "", NULL, "empty campaign");
-    check_error("too many jobs", HDR "axes:\n  Nc: {linspace: [0, 1, 1000]}\n  theta: {linspace: [1, 2, 1000]}\n"
-                "  H: {linspace: [1, 2, 1000]}\n", NULL, "the campaign expands to 1e+09 jobs (before exclusions)");
+    check_error("too many jobs",
+                HDR "axes:\n  Nc: {linspace: [0, 1, 1000]}\n  theta: {linspace: [1, 2, 1000]}\n"
+                    "  H: {linspace: [1, 2, 1000]}\n",
+                NULL, "the campaign expands to 1e+09 jobs (before exclusions)");
     /* a value with line breaks stays on its line (tests/orch/regress/campaign-newline-in-value.yaml) */
     {
         struct campaign *c = NULL;
@@ -270,11 +290,13 @@ static void test_errors(void)
             if (!strchr(l, '\n')) break;
         }
         CHECK(errors && lines >= 1 && bad == 0 && strstr(errors, "'inc\\nline'"),
-              "values with line breaks are escaped, every line names the file:\n%s", errors ? errors : "(none)");
+              "values with line breaks are escaped, every line names the file:\n%s",
+              errors ? errors : "(none)");
         free(errors);
         campaign_destroy(c);
     }
-    /* duplicate detection is not quadratic: 200000 values (tests/orch/regress/campaign-quadratic-axis.yaml) */
+    /* duplicate detection is not quadratic: 200000 values (tests/orch/regress/campaign-quadratic-axis.yaml)
+     */
     {
         struct campaign *c = NULL;
         char *errors = NULL;
@@ -292,7 +314,8 @@ static void test_errors(void)
     char *errors = NULL;
     const char *y = HDR "axes:\n  Nc: [abc]\n  theta: [95]\nbogus: 1\n";
     campaign_parse("t.yaml", y, strlen(y), describe, &T, &c, &errors);
-    CHECK(errors && strstr(errors, "t.yaml:6:1: error: unknown key 'bogus'") && strstr(errors, "t.yaml:4:8: error: wrong type") &&
+    CHECK(errors && strstr(errors, "t.yaml:6:1: error: unknown key 'bogus'") &&
+              strstr(errors, "t.yaml:4:8: error: wrong type") &&
               strstr(errors, "t.yaml:5:11: error: value 95"),
           "all errors at once:\n%s", errors ? errors : "(none)");
     CHECK(!c, "no campaign handle for an invalid file");

@@ -61,12 +61,15 @@ static void test_sha256(void)
 {
     char h[65];
     sha256_hex("", 0, h);
-    CHECK(!strcmp(h, "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855"), "sha256('') = %s", h);
+    CHECK(!strcmp(h, "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855"), "sha256('') = %s",
+          h);
     sha256_hex("abc", 3, h);
-    CHECK(!strcmp(h, "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"), "sha256(abc) = %s", h);
+    CHECK(!strcmp(h, "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"), "sha256(abc) = %s",
+          h);
     const char *m = "abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq";
     sha256_hex(m, strlen(m), h);
-    CHECK(!strcmp(h, "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1"), "sha256(448 bits) = %s", h);
+    CHECK(!strcmp(h, "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1"),
+          "sha256(448 bits) = %s", h);
     /* one million 'a', fed in uneven pieces (FIPS 180-2 appendix B.3) */
     struct sha256 c;
     unsigned char d[32], buf[997];
@@ -94,7 +97,8 @@ static void test_canon(void)
     CHECK(!strcmp(pval_format(PT_DOUBLE, &v, buf), "200000"), "2e5 prints as 200000");
     double x;
     CHECK(nc_eff("hooke_jkr", 100, 2e5, 8.7, &x), "Nc_eff defined for hooke_jkr");
-    CHECK_REL(x, pow(100, 1.5) * pow(2e5, -0.5) * pow(8.7, -0.25), 1e-12, "Nc_eff hooke_jkr = Nc^3/2 kn^-1/2 Q^-1/4");
+    CHECK_REL(x, pow(100, 1.5) * pow(2e5, -0.5) * pow(8.7, -0.25), 1e-12,
+              "Nc_eff hooke_jkr = Nc^3/2 kn^-1/2 Q^-1/4");
     CHECK(nc_eff("hertz_dmt", 100, 2e5, 8.7, &x), "Nc_eff defined for hertz_dmt");
     CHECK_REL(x, pow(100, 4.0 / 3) * pow(2e5, -1.0 / 3) * pow(8.7, -0.75), 1e-12,
               "Nc_eff hertz_dmt = Nc^4/3 kn^-1/3 Q^-3/4");
@@ -153,7 +157,8 @@ static struct campaign *load(const char *yaml)
 {
     struct campaign *c = NULL;
     char *errors = NULL;
-    if (campaign_parse("t.yaml", yaml, strlen(yaml), describe, &T, &c, &errors) != 0) printf("errors: %s", errors);
+    if (campaign_parse("t.yaml", yaml, strlen(yaml), describe, &T, &c, &errors) != 0)
+        printf("errors: %s", errors);
     free(errors);
     return c;
 }
@@ -165,12 +170,14 @@ static void test_schema(void)
     CHECK(db_open(path, DB_CREATE, &db, &cause) == 0, "create: %s", cause ? cause : "");
     CHECK(db && db_version(db) == DB_SCHEMA_VERSION, "schema version %d", db ? db_version(db) : -1);
     CHECK(db && q1(db, "PRAGMA application_id") == DB_APPLICATION_ID, "application id set");
-    CHECK(db && q1(db, "SELECT count(*) FROM sqlite_schema WHERE name IN ('jobs','attempts','runners','lease',"
-                       "'results','job_profiles','job_results','campaign_jobs')") == 8,
+    CHECK(db &&
+              q1(db, "SELECT count(*) FROM sqlite_schema WHERE name IN ('jobs','attempts','runners','lease',"
+                     "'results','job_profiles','job_results','campaign_jobs')") == 8,
           "tables and views exist");
     sqlite3_stmt *st = NULL;
     sqlite3_prepare_v2(db_sql(db), "PRAGMA journal_mode", -1, &st, NULL);
-    CHECK(sqlite3_step(st) == SQLITE_ROW && !strcmp((const char *)sqlite3_column_text(st, 0), "wal"), "WAL mode");
+    CHECK(sqlite3_step(st) == SQLITE_ROW && !strcmp((const char *)sqlite3_column_text(st, 0), "wal"),
+          "WAL mode");
     sqlite3_finalize(st);
     db_exec(db, "INSERT INTO jobs(hash, scene, params, run_dir, created_at, state_changed_at) "
                 "VALUES ('h1', 'incline', '{}', 'r', 0, 0)");
@@ -186,7 +193,8 @@ static void test_schema(void)
     db_close(db);
     db = NULL;
     /* the same file again: nothing to migrate, data kept */
-    CHECK(db_open(path, 0, &db, &cause) == 0 && q1(db, "SELECT count(*) FROM jobs") == 1, "reopen keeps data");
+    CHECK(db_open(path, 0, &db, &cause) == 0 && q1(db, "SELECT count(*) FROM jobs") == 1,
+          "reopen keeps data");
     db_close(db);
     db = NULL;
 
@@ -195,16 +203,18 @@ static void test_schema(void)
     sqlite3 *h = NULL;
     sqlite3_open(old, &h);
     sqlite3_exec(h, sweep_schema_001, NULL, NULL, NULL);
-    sqlite3_exec(h, "PRAGMA user_version = 1; PRAGMA application_id = 1398230065; INSERT INTO jobs(hash, scene, "
-                    "params, run_dir, created_at, state_changed_at) VALUES ('old', 'incline', '{}', 'r', 0, 0)",
+    sqlite3_exec(h,
+                 "PRAGMA user_version = 1; PRAGMA application_id = 1398230065; INSERT INTO jobs(hash, scene, "
+                 "params, run_dir, created_at, state_changed_at) VALUES ('old', 'incline', '{}', 'r', 0, 0)",
                  NULL, NULL, NULL);
     sqlite3_close(h);
-    CHECK(db_open(old, DB_READONLY, &db, &cause) != 0 && strstr(cause, "older"), "read-only open refuses v1: %s",
-          cause ? cause : "");
+    CHECK(db_open(old, DB_READONLY, &db, &cause) != 0 && strstr(cause, "older"),
+          "read-only open refuses v1: %s", cause ? cause : "");
     db = NULL;
     CHECK(db_open(old, 0, &db, &cause) == 0 && db_version(db) == 2, "v1 migrated to v2");
     CHECK(db && q1(db, "SELECT count(*) FROM jobs WHERE hash = 'old'") == 1, "migration keeps jobs");
-    CHECK(db && q1(db, "SELECT count(*) FROM sqlite_schema WHERE name = 'job_results'") == 1, "migration adds views");
+    CHECK(db && q1(db, "SELECT count(*) FROM sqlite_schema WHERE name = 'job_results'") == 1,
+          "migration adds views");
     db_close(db);
     db = NULL;
     /* newer and foreign files are refused, untouched */
@@ -213,7 +223,8 @@ static void test_schema(void)
     sqlite3_close(h);
     free(cause);
     cause = NULL;
-    CHECK(db_open(old, 0, &db, &cause) != 0 && strstr(cause, "newer"), "newer schema refused: %s", cause ? cause : "");
+    CHECK(db_open(old, 0, &db, &cause) != 0 && strstr(cause, "newer"), "newer schema refused: %s",
+          cause ? cause : "");
     db = NULL;
     char *foreign = xasprintf("%s/foreign.db", tmp);
     sqlite3_open(foreign, &h);
@@ -221,8 +232,8 @@ static void test_schema(void)
     sqlite3_close(h);
     free(cause);
     cause = NULL;
-    CHECK(db_open(foreign, 0, &db, &cause) != 0 && strstr(cause, "not a sweep database"), "foreign file refused: %s",
-          cause ? cause : "");
+    CHECK(db_open(foreign, 0, &db, &cause) != 0 && strstr(cause, "not a sweep database"),
+          "foreign file refused: %s", cause ? cause : "");
     free(cause);
     free(foreign);
     free(old);
@@ -243,8 +254,9 @@ static void test_jobs(void)
     CHECK(jobs_apply(db, a, &prov, &n) == 0 && n.n_jobs == 6 && n.n_new == 0 && n.by_state[JS_PENDING] == 6,
           "relaunch of A inserts nothing (new %zu)", n.n_new);
     CHECK(q1(db, "SELECT count(*) FROM campaign_revisions") == 1, "same text: one revision");
-    struct campaign *b = load("campaign: B\nscene: incline\nparams: {Nc: 100, kn: 2e5, Q: 8.7, H: 20}\naxes:\n"
-                              "  theta: [25, 30, 35, 40]\n");
+    struct campaign *b =
+        load("campaign: B\nscene: incline\nparams: {Nc: 100, kn: 2e5, Q: 8.7, H: 20}\naxes:\n"
+             "  theta: [25, 30, 35, 40]\n");
     CHECK(b && jobs_apply(db, b, &prov, &n) == 0 && n.n_jobs == 4 && n.n_new == 2,
           "B shares 2 of its 4 jobs with A (new %zu)", n.n_new);
     CHECK(q1(db, "SELECT count(*) FROM jobs") == 8, "8 distinct jobs");
@@ -253,15 +265,18 @@ static void test_jobs(void)
                                "  theta: [20, 25, 30, 35]\n  H: [10, 20]\n");
     CHECK(a2 && jobs_apply(db, a2, &prov, &n) == 0 && n.n_jobs == 8 && n.n_new == 1,
           "extending A by theta=35 adds 1 job (H=20 exists through B; new %zu)", n.n_new);
-    CHECK(q1(db, "SELECT count(*) FROM campaign_revisions WHERE campaign_id = 1") == 2, "extended text: new revision");
+    CHECK(q1(db, "SELECT count(*) FROM campaign_revisions WHERE campaign_id = 1") == 2,
+          "extended text: new revision");
     CHECK(q1(db, "SELECT count(*) FROM jobs WHERE theta = 30 AND H = 10 AND Nc = 100 AND kn = 200000 AND "
                  "model = 'hooke_jkr' AND steps = 10 AND tag = 'x' AND seed IS NOT NULL") == 1,
           "parameters are columns, including ones added for this solver (steps, tag)");
-    CHECK(q1(db, "SELECT count(*) FROM param_columns WHERE param IN ('steps', 'tag')") == 2, "new columns recorded");
+    CHECK(q1(db, "SELECT count(*) FROM param_columns WHERE param IN ('steps', 'tag')") == 2,
+          "new columns recorded");
     CHECK_REL(qd(db, "SELECT Nc_eff FROM jobs LIMIT 1"), pow(100, 1.5) * pow(2e5, -0.5) * pow(8.7, -0.25),
               1e-12, "Nc_eff stored");
     struct jobs_counts p;
-    CHECK(jobs_plan(db, b, 0, stdout, &p) == 0 && p.n_jobs == 4 && p.n_new == 0 && p.by_state[JS_PENDING] == 4,
+    CHECK(jobs_plan(db, b, 0, stdout, &p) == 0 && p.n_jobs == 4 && p.n_new == 0 &&
+              p.by_state[JS_PENDING] == 4,
           "plan of B: all known, pending");
     db_exec(db, "UPDATE jobs SET state = 'running' WHERE theta = 40");
     db_exec(db, "UPDATE jobs SET state = 'done' WHERE theta = 40");
@@ -275,10 +290,12 @@ static void test_jobs(void)
             "yield_z: .nan\nsteady: 1\narrested: 0\nextra_key: hello\n");
     long long jid = q1(db, "SELECT id FROM jobs WHERE theta = 40");
     db_begin(db);
-    CHECK(ingest_summary(db, jid, 0, rd, &cause) == 0, "ingest summary: %s %s", cause ? cause : "", db_errmsg(db));
+    CHECK(ingest_summary(db, jid, 0, rd, &cause) == 0, "ingest summary: %s %s", cause ? cause : "",
+          db_errmsg(db));
     db_commit(db);
     CHECK_REL(qd(db, "SELECT v_s FROM job_results WHERE campaign = 'B'"), 1.25, 0, "v_s through job_results");
-    CHECK(q1(db, "SELECT steady FROM results") == 1 && q1(db, "SELECT n_grains FROM results") == 4800, "flags and ints");
+    CHECK(q1(db, "SELECT steady FROM results") == 1 && q1(db, "SELECT n_grains FROM results") == 4800,
+          "flags and ints");
     CHECK(q1(db, "SELECT yield_z IS NULL FROM results") == 1 &&
               q1(db, "SELECT count(*) FROM result_scalars WHERE key = 'yield_z' AND value = '.nan'") == 1,
           ".nan is no fake number: NULL in results, text in result_scalars");
@@ -290,8 +307,8 @@ static void test_jobs(void)
           "re-ingestion replaces, never duplicates");
     db_commit(db);
     char *rd2 = xasprintf("%s/run-missing", tmp);
-    CHECK(ingest_summary(db, jid, 0, rd2, &cause) == 1 && strstr(cause, "no summary.yaml"), "missing summary: %s",
-          cause ? cause : "");
+    CHECK(ingest_summary(db, jid, 0, rd2, &cause) == 1 && strstr(cause, "no summary.yaml"),
+          "missing summary: %s", cause ? cause : "");
     free(rd2);
     free(rd);
     free(sf);
@@ -308,7 +325,8 @@ static uint64_t fnv(const void *p, size_t n)
 {
     const unsigned char *b = p;
     uint64_t h = 0xcbf29ce484222325ULL;
-    for (size_t i = 0; i < n; i++) h = (h ^ b[i]) * 0x100000001b3ULL;
+    for (size_t i = 0; i < n; i++)
+        h = (h ^ b[i]) * 0x100000001b3ULL;
     return h;
 }
 
@@ -363,15 +381,19 @@ static void test_profiles(void)
     char *rd = xasprintf("%s/prun", tmp), *h5 = xasprintf("%s/prun/result.h5", tmp);
     mkdir_p(rd);
     long n = 0;
-    CHECK(ingest_profiles(db, 7, rd, &n, &cause) == 1 && strstr(cause, "no result.h5"), "no file: nothing, said so");
+    CHECK(ingest_profiles(db, 7, rd, &n, &cause) == 1 && strstr(cause, "no result.h5"),
+          "no file: nothing, said so");
     write_result_h5(h5, 0, 1);
     db_begin(db);
-    CHECK(ingest_profiles(db, 7, rd, &n, &cause) == 0 && n == 8, "two quantities x 4 nodes ingested (%ld)", n);
+    CHECK(ingest_profiles(db, 7, rd, &n, &cause) == 0 && n == 8, "two quantities x 4 nodes ingested (%ld)",
+          n);
     db_commit(db);
-    CHECK_REL(qd(db, "SELECT value FROM job_profiles WHERE job_id = 7 AND quantity = 'v_x' AND i = 2"), 0.9, 0,
-              "v_x at node 2");
-    CHECK_REL(qd(db, "SELECT z FROM job_profiles WHERE job_id = 7 AND quantity = 'phi' AND i = 3"), 3.5, 0, "z of node 3");
-    CHECK(q1(db, "SELECT value IS NULL FROM job_profiles WHERE quantity = 'phi' AND i = 3") == 1, "NaN stored as NULL");
+    CHECK_REL(qd(db, "SELECT value FROM job_profiles WHERE job_id = 7 AND quantity = 'v_x' AND i = 2"), 0.9,
+              0, "v_x at node 2");
+    CHECK_REL(qd(db, "SELECT z FROM job_profiles WHERE job_id = 7 AND quantity = 'phi' AND i = 3"), 3.5, 0,
+              "z of node 3");
+    CHECK(q1(db, "SELECT value IS NULL FROM job_profiles WHERE quantity = 'phi' AND i = 3") == 1,
+          "NaN stored as NULL");
     db_begin(db);
     CHECK(ingest_profiles(db, 7, rd, &n, &cause) == 0 && q1(db, "SELECT count(*) FROM job_profiles") == 8,
           "re-ingestion replaces");
@@ -382,9 +404,11 @@ static void test_profiles(void)
     CHECK(ingest_profiles(db, 7, rd, &n, &cause) == 1 && strstr(cause, "fails its fnv1a64 checksum"),
           "a corrupt dataset is refused: %s", cause ? cause : "");
     write_result_h5(h5, 0, 0);
-    CHECK(ingest_profiles(db, 7, rd, &n, &cause) == 1 && strstr(cause, "incomplete"), "an incomplete file is refused");
+    CHECK(ingest_profiles(db, 7, rd, &n, &cause) == 1 && strstr(cause, "incomplete"),
+          "an incomplete file is refused");
     put(h5, "not hdf5");
-    CHECK(ingest_profiles(db, 7, rd, &n, &cause) == 1 && strstr(cause, "not a readable HDF5"), "a non-HDF5 file is refused");
+    CHECK(ingest_profiles(db, 7, rd, &n, &cause) == 1 && strstr(cause, "not a readable HDF5"),
+          "a non-HDF5 file is refused");
     db_close(db);
     free(rd);
     free(h5);
@@ -401,10 +425,11 @@ static void test_lease(void)
     proc_hostname(host);
     proc_boot_id(boot);
     /* a live holder on this host: our parent process (alive, with its true start time) */
-    char *sql = xasprintf("INSERT INTO runners(id, host, pid, pid_start, boot_id, started_at, heartbeat_at, slots, "
-                          "cores, sweep_version, command_line) VALUES (100, '%s', %d, %llu, '%s', 0, %f, 1, 1, 'x', "
-                          "'x'); INSERT INTO lease VALUES (1, 100, %f)",
-                          host, (int)getppid(), proc_start_time(getppid()), boot, now_wall(), now_wall() + 60);
+    char *sql =
+        xasprintf("INSERT INTO runners(id, host, pid, pid_start, boot_id, started_at, heartbeat_at, slots, "
+                  "cores, sweep_version, command_line) VALUES (100, '%s', %d, %llu, '%s', 0, %f, 1, 1, 'x', "
+                  "'x'); INSERT INTO lease VALUES (1, 100, %f)",
+                  host, (int)getppid(), proc_start_time(getppid()), boot, now_wall(), now_wall() + 60);
     db_exec(db, sql);
     free(sql);
     long long me;
