@@ -1292,9 +1292,19 @@ static void compute_comparison(struct analysis *a)
         }
         c = add_cmp(a, "plug_onset_Nc_eff", model, best_on ? best_on->onset : NAN, NAN,
                     best_on ? best_on->n_jobs : 0, 0.6, 0.15);
-        c->note = best_on ? xasprintf("theta %g: no plug up to %.4g, plug from %.4g (%s; ACCEPTANCE E5)",
-                                      best_on->theta, best_on->max_no, best_on->min_plug, best_on->status)
-                          : xstrdup("no steady incline job");
+        if (!best_on)
+            c->note = xstrdup("no incline job");
+        else if (best_on->n_jobs == 0)
+            c->note = xasprintf("theta %g: no steady, flowing job with a known Nc_eff", best_on->theta);
+        else if (best_on->n_plug == 0)
+            c->note = xasprintf("theta %g: none of %zu jobs has a plug (largest Nc_eff %.4g)", best_on->theta,
+                                best_on->n_jobs, best_on->max_no);
+        else if (best_on->n_plug == best_on->n_jobs)
+            c->note = xasprintf("theta %g: all %zu jobs have a plug (smallest Nc_eff %.4g)", best_on->theta,
+                                best_on->n_jobs, best_on->min_plug);
+        else
+            c->note = xasprintf("theta %g: no plug up to %.4g, plug from %.4g (%s; ACCEPTANCE E5)",
+                                best_on->theta, best_on->max_no, best_on->min_plug, best_on->status);
         const struct search *bs = NULL;
         for (size_t i = 0; i < a->nse; i++)
             if (best_on && !strcmp(a->se[i].model, model) && a->se[i].theta == best_on->theta) bs = &a->se[i];
