@@ -43,7 +43,8 @@ struct aggregate_counts {
  * sees the old analysis or the new one, never a mix, and a failure leaves the old one. Safe beside a
  * running `sweep run` (it waits for the write lock up to the busy timeout). opts NULL: defaults; counts may
  * be NULL. A job whose profiles cannot be read is analysed without them (job_analysis.profile_note says
- * why); that is not an error. Returns 0, or -1 with *cause set. */
+ * why); that is not an error. Call it outside any transaction of the handle. Returns 0, or -1 with *cause
+ * set. */
 int aggregate_run(struct db *db, const struct aggregate_opts *opts, struct aggregate_counts *counts,
                   char **cause);
 
