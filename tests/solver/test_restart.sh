@@ -214,8 +214,8 @@ signal_case() {
     check "$name: no summary.yaml for the stopped run" test ! -e "$TMP/$name.b/summary.yaml"
     resume_compare "$name" "$t"
 }
-signal_case incline-term TERM 6 "${INCLINE[@]}" --t-avg 100 --checkpoint-every 0.5
-signal_case ramp-int INT 5 "${RAMP[@]}" --model hooke_dmt_hyst --checkpoint-every 0.5
+signal_case incline-term TERM 6 "${INCLINE[@]}" --t-avg 100 --checkpoint-every 1
+signal_case ramp-int INT 5 "${RAMP[@]}" --model hooke_dmt_hyst --checkpoint-every 1
 
 # --- SIGTERM while dem is still setting up (building the scene, reading the checkpoint) ---------------------
 # schema/dem-cli.md: 75 = stopped by SIGTERM/SIGINT, resumable. A 10,805-grain scene takes ~0.1 s to build and
