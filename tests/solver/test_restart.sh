@@ -236,7 +236,8 @@ if [ "$RC" -eq 75 ]; then resume_compare setup-term 0.002; fi
 cp -r "$TMP/setup-term.a" "$TMP/setup-read.b"
 "$DEM" resume "$TMP/setup-read.b" --t-max 0.004 >"$TMP/setup-read.log" 2>&1 &
 pid=$!
-while kill -0 "$pid" 2>/dev/null && ! [ "/proc/$pid/fd/3" -ef "$TMP/setup-read.b/checkpoint.h5" ]; do :; done
+has_open() { local fd; for fd in 3 4 5 6 7; do [ "/proc/$1/fd/$fd" -ef "$2" ] && return 0; done; return 1; }
+while kill -0 "$pid" 2>/dev/null && ! has_open "$pid" "$TMP/setup-read.b/checkpoint.h5"; do :; done
 kill -TERM "$pid" 2>/dev/null
 { wait "$pid"; } 2>/dev/null; RC=$?
 check "setup-term: SIGTERM while dem resume reads the checkpoint -> exit 75 (got $RC)" test "$RC" -eq 75
