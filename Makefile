@@ -57,7 +57,7 @@ ifneq ($(ORCH_SRC),)
 BINS += $(BUILD)/sweep
 endif
 
-.PHONY: all test test-unit bench clean format
+.PHONY: all test test-unit bench fuzz clean format
 all: $(BINS) $(TEST_BIN) $(OTEST_BIN)
 
 $(BUILD)/solver/%.o: solver/%.c
@@ -89,10 +89,17 @@ test: all
 bench: all
 	@bash bench/run.sh $(BUILD)
 
+# Fuzzing (libFuzzer, clang): every target for FUZZ_SECONDS (default 600) each; fuzz/run.sh builds them.
+fuzz:
+	bash fuzz/run.sh
+
 format:
 	clang-format -i solver/*.[ch] orchestrator/*.[ch] tests/*/*.[ch]
 
 clean:
 	rm -rf $(BUILD)
+
+# The schema SQL is embedded with .incbin, which -MMD does not see.
+$(BUILD)/orch/schema_sql.o $(BUILD)/orch/aggregate.o: $(wildcard schema/*.sql)
 
 -include $(wildcard $(BUILD)/*/*.d)
