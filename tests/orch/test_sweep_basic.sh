@@ -75,7 +75,7 @@ printf 'campaign: bad\nscene: incline\naxes:\n  Nc: [0, 50]\n  theta: [30, 95]\n
 check "invalid campaign exits 2" [ $rc -eq 2 ]
 check "range error with line and column" grep -q "bad.yaml:5:15: error: value 95 out of the solver's range for theta" bad.err
 check "unknown key with line and column" grep -q "bad.yaml:6:3: error: unknown key 'thetaa' in axes" bad.err
-check "invalid campaign adds no revision or job" [ "$(q "SELECT count(*) FROM campaign_revisions")" = "$n_rev" ] && [ "$(q "SELECT count(*) FROM jobs")" = 11 ]
+check "invalid campaign adds no revision or job" [ "$(q "SELECT count(*) FROM campaign_revisions")|$(q "SELECT count(*) FROM jobs")" = "$n_rev|11" ]
 check "invalid campaign takes no lease and registers no runner" [ "$(q "SELECT count(*) FROM runners")" = "$(DB=before.db q "SELECT count(*) FROM runners")" ]
 rm -f fresh.db
 "$SWEEP" run bad.yaml --db fresh.db >/dev/null 2>&1

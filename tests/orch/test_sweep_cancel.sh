@@ -16,7 +16,7 @@ pid=$!
 wait_for bash -c "[ \"\$('$SWEEP' query \"SELECT count(*) FROM attempts WHERE state = 'running'\" 2>/dev/null)\" = 1 ]"
 h3=$(q "SELECT hash FROM jobs WHERE theta = 24")
 "$SWEEP" cancel "${h3:0:10}" >c1.out; rc=$?
-check "cancel a pending job by hash prefix" [ $rc -eq 0 ] && [ "$(q "SELECT state FROM jobs WHERE theta = 24")" = cancelled ]
+check "cancel a pending job by hash prefix" [ "$rc|$(q "SELECT state FROM jobs WHERE theta = 24")" = "0|cancelled" ]
 run_id=$(q "SELECT job_id FROM attempts WHERE state = 'running'")
 "$SWEEP" cancel "$run_id" >c2.out
 check "cancelling a running job defers to the live runner" grep -q "the runner (pid $pid on" c2.out
@@ -30,7 +30,7 @@ check "cancelled jobs keep their attempts" [ "$(q "SELECT count(*) FROM attempts
 "$SWEEP" retry --cancelled >r1.out
 check "retry --cancelled puts them back" grep -q "4 job(s) back to pending; run \`sweep resume\` to run them" r1.out
 "$SWEEP" resume -j 2 -q; rc=$?
-check "resume after retry: all done (exit $rc)" [ $rc -eq 0 ] && [ "$(q "SELECT count(*) FROM jobs WHERE state = 'done'")" = 4 ]
+check "resume after retry: all done (exit $rc)" [ "$rc|$(q "SELECT count(*) FROM jobs WHERE state = 'done'")" = "0|4" ]
 check "the job cancelled while running resumed from its checkpoint" \
     [ "$(q "SELECT resumed FROM attempts WHERE job_id = $run_id ORDER BY attempt_no DESC LIMIT 1")" = 1 ]
 
@@ -41,12 +41,12 @@ params: {H: 10, theta: 30, fake-sleep: 0.2, fake-steps: 2, fake-mode: crash-once
 run: {max_attempts: 1}
 Y
 "$SWEEP" run f.yaml -j 1 -q; rc=$?
-check "a job out of attempts fails (exit $rc)" [ $rc -eq 1 ] && [ "$(q "SELECT state FROM jobs WHERE theta = 30")" = failed ]
+check "a job out of attempts fails (exit $rc)" [ "$rc|$(q "SELECT state FROM jobs WHERE theta = 30")" = "1|failed" ]
 "$SWEEP" retry --failed >r2.out
 check "retry --failed" grep -q "1 job(s) back to pending" r2.out
 check "its failure count is reset" [ "$(q "SELECT failures FROM jobs WHERE theta = 30")" = 0 ]
 "$SWEEP" resume -q; rc=$?
-check "and it completes on resume (exit $rc)" [ $rc -eq 0 ] && [ "$(q "SELECT state || ' ' || attempts FROM jobs WHERE theta = 30")" = "done 2" ]
+check "and it completes on resume (exit $rc)" [ "$rc|$(q "SELECT state || ' ' || attempts FROM jobs WHERE theta = 30")" = "0|done 2" ]
 "$SWEEP" retry nosuchjob >r3.out
 check "retry of an unknown job says so" grep -q "no failed or cancelled job matches nosuchjob" r3.out
 

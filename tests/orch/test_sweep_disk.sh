@@ -28,9 +28,15 @@ pid=$!
 wait_for running
 dd if=/dev/zero of=fill bs=64k >/dev/null 2>&1   # until the disk is full
 wait $pid; rc=$?
-check "a full disk ends the run with a database error (exit $rc)" [ $rc -eq 3 ]
-check "it said the disk is full" grep -q "disk full" run.err
-check "it gave up only once nothing ran" grep -q "giving up: the database stayed unwritable" run.err
+# whichever write fails first decides: the database (exit 3, after SWEEP_DB_GIVEUP_S with nothing running) or
+# a new run directory (exit 1: launching stops at once); both end cleanly and say why
+check "a full disk ends the run cleanly (exit $rc: 3 database, 1 run directory)" [ $rc -eq 3 -o $rc -eq 1 ]
+check "it said the disk is full" grep -Eq "disk full|No space left on device" run.err
+stopped_ok=0
+if grep -q "giving up: the database stayed unwritable" run.err || grep -q "stopped launching: cannot create run directory" run.err; then
+    stopped_ok=1
+fi
+check "it said why it stopped" [ $stopped_ok = 1 ]
 rm -f fill
 "$SWEEP" resume -j 2 >resume.out 2>resume.err; rc=$?
 check "after freeing space, resume finishes (exit $rc)" [ $rc -eq 0 ]

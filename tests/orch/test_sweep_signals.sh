@@ -60,6 +60,6 @@ check "status sees that the runner is gone" grep -q "runner: none alive (pid $pi
 check "a dead owner is taken over without unlocking (exit $rc)" [ $rc -eq 0 ]
 check "the takeover is reported" grep -q "the previous runner (pid $pid on $(hostname)" takeover.err
 check "the dead runner is marked dead" [ "$(q "SELECT stop_reason FROM runners WHERE pid = $pid")" = dead ]
-check "the orphaned child was adopted, not rerun" [ "$(q "SELECT count(*) FROM attempts")" = 4 ] && [ "$(cat campaign.runs/*/fake-runs | wc -l)" = 4 ]
+check "the orphaned child was adopted, not rerun" [ "$(q "SELECT count(*) FROM attempts")|$(cat campaign.runs/*/fake-runs | wc -l)" = "4|4" ]
 check "all done" [ "$(q "SELECT count(*) FROM jobs WHERE state = 'done'")" = 4 ]
 finish
