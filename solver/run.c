@@ -210,14 +210,14 @@ static int run_flow(struct flow *f, const char *dir)
     const double w0 = wall_seconds(), wall_before = f->st.wall_s;
     const int64_t step0 = s->step;
     int rc;
-    int64_t saved_step = -1; /* step of the last checkpoint written by this invocation */
     for (;;) {
         double due = s->time + s->p.checkpoint_every, wall_due = wall_seconds() + s->p.checkpoint_wall;
         rc = flow_advance(f, due, wall_due);
         f->st.wall_s = wall_before + (wall_seconds() - w0);
         if (stop_signal) rc = EXIT_STOPPED;
-        if ((rc == 1 || rc == EXIT_STOPPED || rc == 0) && s->step != saved_step) {
-            saved_step = s->step;
+        /* (when t-max falls in the chunk that made a checkpoint due, the final checkpoint is written at
+         * the same step once more: it must, since the scene state, e.g. timed_out, changed since) */
+        if (rc == 1 || rc == EXIT_STOPPED || rc == 0) {
             double c0 = wall_seconds();
             if (checkpoint_write(f, ckpt, &cause)) {
                 fprintf(stderr, "dem: %s\n", cause);
