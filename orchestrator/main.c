@@ -22,6 +22,7 @@
 #include "runner.h"
 #include "sha256.h"
 #include "shim.h"
+#include "slurm.h"
 #include "spawner.h"
 #include "xalloc.h"
 
@@ -43,6 +44,7 @@ static const char usage_text[] =
     "  sweep cores                                               the cores this process may use, and why\n"
     "  sweep schema [VERSION]                                    print the embedded SQL schema\n"
     "  sweep --version | --help\n"
+    "SLURM (docs/slurm.md): run/resume --backend slurm [--partition P] [--account A] [--throttle N] [--time T]\n"
     "options: --db FILE (default: $SWEEP_DB or ./campaign.db), -j N (default: the cores this process may "
     "use),\n"
     "  --dem PATH (default: $COHESIM_DEM, else the dem next to this sweep binary), -q/--quiet, "
@@ -54,6 +56,8 @@ struct opts {
     const char *dem;
     const char *campaign_name;
     const char *out;
+    const char *backend, *partition, *account, *time_limit; /* --backend slurm and its options */
+    int throttle;
     int jobs;
     int verbose, quiet, no_progress;
     int all, failed, cancelled, header;
@@ -89,6 +93,21 @@ static int parse(int argc, char **argv, struct opts *o)
             o->campaign_name = val;
         else if (TAKE("--out"))
             o->out = val;
+        else if (TAKE("--backend"))
+            o->backend = val;
+        else if (TAKE("--partition"))
+            o->partition = val;
+        else if (TAKE("--account"))
+            o->account = val;
+        else if (TAKE("--time"))
+            o->time_limit = val;
+        else if (TAKE("--throttle")) {
+            o->throttle = atoi(val);
+            if (o->throttle < 1) {
+                fprintf(stderr, "sweep: --throttle %s: expected a whole number of tasks >= 1\n", val);
+                return -1;
+            }
+        }
         else if (TAKE("-j") || TAKE("--jobs")) {
             char *end;
             long n = strtol(val, &end, 10);
@@ -141,8 +160,9 @@ static const char *db_path_of(const struct opts *o)
     return e && *e ? e : "campaign.db";
 }
 
-/* --dem, $COHESIM_DEM, or dem in the directory of this binary; absolute and executable */
-static char *find_dem(const struct opts *o, char **cause)
+/* --dem, $COHESIM_DEM, the dem the database's campaigns last ran with (resume), or dem in the directory of
+ * this binary; absolute and executable */
+static char *find_dem(const struct opts *o, const char *recorded, char **cause)
 {
     char *cand = NULL;
     const char *from;
@@ -152,6 +172,9 @@ static char *find_dem(const struct opts *o, char **cause)
     } else if (getenv("COHESIM_DEM") && *getenv("COHESIM_DEM")) {
         cand = xstrdup(getenv("COHESIM_DEM"));
         from = "COHESIM_DEM";
+    } else if (recorded && access(recorded, X_OK) == 0) {
+        cand = xstrdup(recorded);
+        from = "the database (the dem its campaign last ran with)";
     } else {
         char *self = proc_self_exe();
         if (!self) {
@@ -221,7 +244,7 @@ static int cmd_plan(struct opts *o)
     struct campaign *c = NULL;
     struct db *db = NULL;
     int rc = EX_USAGE;
-    ds.dem = find_dem(o, &cause);
+    ds.dem = find_dem(o, NULL, &cause);
     if (!ds.dem) {
         fprintf(stderr, "sweep: %s\n", cause);
         goto done;
@@ -272,7 +295,7 @@ static int cmd_add(struct opts *o, int argc, char **argv)
     struct db *db = NULL;
     int rc = EX_USAGE;
     double t0 = now_mono();
-    ds.dem = find_dem(o, &cause);
+    ds.dem = find_dem(o, NULL, &cause);
     if (!ds.dem || !(version = dem_version_line(ds.dem, &cause))) {
         fprintf(stderr, "sweep: %s\n", cause);
         goto done;
@@ -317,6 +340,27 @@ done:
     return rc;
 }
 
+/* the dem path the database's (or one campaign's) latest revision recorded; NULL when none */
+static char *recorded_dem(const char *path, const char *campaign)
+{
+    struct db *db = NULL;
+    char *cause = NULL, *dem = NULL;
+    struct stat sb;
+    if (stat(path, &sb) != 0 || db_open(path, DB_READONLY, &db, &cause) != 0) {
+        free(cause);
+        return NULL;
+    }
+    sqlite3_stmt *st = db_stmt(db, "SELECT r.dem_path FROM campaign_revisions r JOIN campaigns c ON c.id = "
+                                   "r.campaign_id WHERE ?1 IS NULL OR c.name = ?1 ORDER BY r.last_run_at DESC LIMIT 1");
+    if (st) {
+        if (campaign) sqlite3_bind_text(st, 1, campaign, -1, SQLITE_TRANSIENT);
+        if (sqlite3_step(st) == SQLITE_ROW) dem = xstrdup((const char *)sqlite3_column_text(st, 0));
+        sqlite3_reset(st);
+    }
+    db_close(db);
+    return dem;
+}
+
 /* run and resume share everything after the campaign is applied */
 static int run_common(struct opts *o, int argc, char **argv, const char *campaign_file)
 {
@@ -330,7 +374,9 @@ static int run_common(struct opts *o, int argc, char **argv, const char *campaig
     struct spawner *sp = getenv("SWEEP_NO_SPAWNER") ? NULL : spawner_start(&cause);
     free(cause);
     cause = NULL;
-    ds.dem = find_dem(o, &cause);
+    char *recorded = campaign_file ? NULL : recorded_dem(db_path_of(o), o->campaign_name);
+    ds.dem = find_dem(o, recorded, &cause);
+    free(recorded);
     if (!ds.dem) {
         fprintf(stderr, "sweep: %s\n", cause);
         goto done;
@@ -418,7 +464,42 @@ static int run_common(struct opts *o, int argc, char **argv, const char *campaig
     struct runner_opts ro = {ds.dem,   self,        version,   slots,
                              ci.cores, campaign_id, runner_id, !o->no_progress && !o->quiet && isatty(2),
                              o->quiet, sp};
-    int st = runner_run(db, &ro);
+    /* SLURM: asked for, or the database's last run used it (resume); --backend local overrides */
+    struct slurm_opts so = {0};
+    int use_slurm = o->backend && !strcmp(o->backend, "slurm");
+    if (!o->backend || use_slurm) {
+        int had = slurm_settings_load(db, &so);
+        if (had < 0) {
+            fprintf(stderr, "sweep: %s\n", db_errmsg(db));
+            goto done;
+        }
+        use_slurm = use_slurm || had == 1;
+    }
+    int st;
+    if (use_slurm) {
+        if (o->partition) free((char *)so.partition), so.partition = xstrdup(o->partition);
+        if (o->account) free((char *)so.account), so.account = xstrdup(o->account);
+        if (o->time_limit) free((char *)so.time_limit), so.time_limit = xstrdup(o->time_limit);
+        if (o->throttle) so.throttle = o->throttle;
+        so.dem = ds.dem;
+        so.self_exe = self;
+        so.dem_version = version;
+        so.threads = o->jobs > 0 && ci.cores / o->jobs > 1 ? ci.cores / o->jobs : 1;
+        so.campaign_id = campaign_id;
+        so.runner_id = runner_id;
+        so.quiet = o->quiet;
+        if (slurm_available(&cause) != 0 || slurm_settings_save(db, &so) != 0) {
+            fprintf(stderr, "sweep: %s\n", cause ? cause : db_errmsg(db));
+            slurm_settings_free(&so);
+            rc = EX_USAGE;
+            goto done;
+        }
+        st = slurm_run(db, &so);
+        slurm_settings_free(&so);
+    } else {
+        slurm_settings_free(&so);
+        st = runner_run(db, &ro);
+    }
     rc = st == RUN_OK ? EX_OK : st == RUN_FAILED ? EX_FAILED : st == RUN_INTERRUPTED ? EX_INTERRUPTED : EX_DB;
     const char *reason = st == RUN_OK            ? "finished"
                          : st == RUN_FAILED      ? "finished with failures"
@@ -488,7 +569,7 @@ int main(int argc, char **argv)
             fprintf(stderr, "sweep: %s\n", cause);
             rc = EX_DB;
         } else {
-            rc = report_status(db, o.verbose, stdout) == 0 ? EX_OK : EX_DB;
+            rc = report_status(db, o.verbose, stdout) == 0 && slurm_status(db, stdout) == 0 ? EX_OK : EX_DB;
         }
         db_close(db);
     } else if (!strcmp(o.cmd, "cancel")) {
@@ -497,7 +578,8 @@ int main(int argc, char **argv)
             rc = usage("cancel needs --all or job ids / hash prefixes");
         else if (open_rw(&o, &db) != 0)
             rc = EX_DB;
-        else if (report_cancel(db, o.all, o.args, o.nargs, stdout, &cause) != 0) {
+        else if (report_cancel(db, o.all, o.args, o.nargs, stdout, &cause) != 0 ||
+                 slurm_cancel_jobs(db, stdout, &cause) != 0) {
             fprintf(stderr, "sweep: %s\n", cause);
             rc = EX_DB;
         } else

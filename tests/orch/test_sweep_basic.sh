@@ -96,4 +96,6 @@ check "dem next to the sweep binary is used" [ $? -eq 0 ]
 rm bin/dem
 env -u COHESIM_DEM bin/sweep plan c.yaml 2>nodem.err; rc=$?
 check "a missing dem is a clear error" bash -c "[ $rc -eq 2 ] && grep -q 'no executable dem at' nodem.err"
+env -u COHESIM_DEM bin/sweep resume -q 2>recorded.err; rc=$?
+check "resume without --dem uses the dem the campaign ran with (exit $rc)" [ $rc -eq 0 ]
 finish
