@@ -89,8 +89,8 @@ d=$(damaged complete0)
 "$CK" seti64 "$d/checkpoint.h5" /complete 0
 refused "complete = 0" "$d" complete
 d=$(damaged newer)
-"$CK" seti64 "$d/checkpoint.h5" /layout_version 2
-refused "layout_version 2" "$d" newer
+"$CK" seti64 "$d/checkpoint.h5" /layout_version 99
+refused "layout_version 99" "$d" newer
 d=$(damaged result)
 cp "$d/result.h5" "$d/checkpoint.h5"
 refused "result.h5 in place of the checkpoint" "$d" layout

@@ -78,7 +78,7 @@ bad_value() { # description, expected text..., --, dem args...
 }
 bad_value "--kn -1" "--kn" "-1" "(0, 1e+12]" -- collision --kn -1
 bad_value "--Q 0" "--Q" "(0, inf]" -- collision --Q 0
-bad_value "--theta 95 (incline)" "--theta" "95" "[0, 90]" -- incline --check --theta 95
+bad_value "--theta 95 (incline)" "--theta" "95" "[0, 89.99]" -- incline --check --theta 95
 bad_value "--polydispersity 2 (incline)" "--polydispersity" "[0, 0.5]" -- incline --check --polydispersity 2
 bad_value "--kn abc" "--kn" "abc" "not a number" -- collision --kn abc
 bad_value "unknown key --bogus" "--bogus" "unknown parameter" -- collision --bogus 1

@@ -101,19 +101,24 @@ for scene in collision incline ramp pile; do
         fi
         # the bounds, gathered for one --check per scene (incline theta stays below 90: the cross rule)
         lows+=("--$name" "$low")
-        if [ "$scene" = incline ] && [ "$name" = theta ]; then highs+=("--$name" 89.999999)
-        else highs+=("--$name" "$high"); fi
+        highs+=("--$name" "$high")
     done <"$TMP/table_$scene"
     run_dem "$scene" --check "${lows[@]}"
     check "$scene: every parameter at its lower bound at once is accepted ('$(err1)')" test "$RC" -eq 0
     run_dem "$scene" --check "${highs[@]}"
-    check "$scene: every parameter at its upper bound at once is accepted ('$(err1)')" test "$RC" -eq 0
+    # all at their maxima the box holds ~1e12 grains: the documented cross rule (PARAMS_MAX_GRAINS) refuses it
+    if [ "$scene" = collision ]; then
+        check "$scene: every parameter at its upper bound at once is accepted ('$(err1)')" test "$RC" -eq 0
+    else
+        check "$scene: every parameter at its upper bound at once: accepted, or refused by the grain limit ('$(err1)')" \
+            sh -c "[ $RC -eq 0 ] || { [ $RC -eq 2 ] && grep -q 'grains, more than the limit' '$TMP/err'; }"
+    fi
 done
 
 # --- named cases --------------------------------------------------------------------------------------------
 refused "incline --theta 90" "--theta" "90" -- incline --check --theta 90
-refused "incline --theta 135" "--theta" "[0, 90]" -- incline --check --theta 135
-refused "ramp --theta 90.5" "--theta" "[0, 90]" -- ramp --check --theta 90.5
+refused "incline --theta 135" "--theta" "[0, 89.99]" -- incline --check --theta 135
+refused "ramp --theta 90.5" "--theta" "[0, 89.99]" -- ramp --check --theta 90.5
 run_dem incline --check --theta 89.9
 check "incline --theta 89.9 accepted" test "$RC" -eq 0
 refused "--Q 0" "--Q" "(0, inf]" -- incline --check --Q 0
