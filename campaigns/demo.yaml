@@ -3,7 +3,8 @@
 #   sqlite3 demo.db "SELECT Nc, theta, Nc_eff, v_s, h_c, phi_bulk, steady, arrested FROM job_results ORDER BY Nc, theta"
 # Small-box inclines (5 x 5 d periodic box, a pile of 8 d on the rough base; about 220 grains) over the
 # pull-off force N_c and the inclination theta, with the paper's Hookean-JKR law and its stiffness
-# k_n = 2e5 m g/d and Q = 8.7. N_c^eff = N_c (N_c/k_n)^1/2 / Q^1/4 spans 0 to 0.46. Each run collapses at
+# k_n = 2e5 m g/d and Q = 8.7. N_c^eff = N_c (N_c/k_n)^1/2 / Q^1/4 spans 0 to 0.04 (a thin pile is far more
+# cohesive than N_c^eff says: near the surface C = N_c/(sigma_zz d^2) is large). Each run collapses at
 # 45 deg for 2 (d/g)^1/2, is lowered to theta, and runs with steady-state detection on windows of 10
 # (d/g)^1/2 until t = 150; such a small box fluctuates by several per cent from window to window, hence
 # steady-tol 0.1 (the default 0.02 is for the paper's 20 x 20 boxes). Thin cohesive piles stop (arrested: 1)
@@ -24,7 +25,7 @@ params:
   t-avg: 20
   t-max: 150
 axes:
-  Nc: [0, 10, 25, 50]
+  Nc: [0, 2, 5, 10]
   theta: [23, 25]
 run:
   max_attempts: 3
