@@ -17,7 +17,7 @@ cd disk || exit 1
 cat >c.yaml <<'Y'
 campaign: disk
 scene: incline
-params: {H: 10, fake-sleep: 1.2, fake-steps: 6}
+params: {H: 10, fake-sleep: 0.8, fake-steps: 4}
 axes:
   theta: [22, 23, 24, 25, 26, 27]
 run: {max_attempts: 5}

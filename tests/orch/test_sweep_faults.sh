@@ -68,7 +68,7 @@ check "no process is left behind in any run directory ($alive)" [ $alive -eq 0 ]
 cat >slow.yaml <<'Y'
 campaign: slow
 scene: incline
-params: {theta: 25, H: 10, fake-sleep: 1.6, fake-steps: 4}
+params: {theta: 25, H: 10, fake-sleep: 1.2, fake-steps: 4}
 run: {max_attempts: 10, time_limit: 0.8, grace: 5}
 Y
 "$SWEEP" run slow.yaml -j 1 >slow.out 2>&1; rc=$?

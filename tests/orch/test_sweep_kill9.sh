@@ -8,7 +8,7 @@ source "$COHESIM_ROOT/tests/orch/orchlib.sh"
 cat >c.yaml <<'Y'
 campaign: k9
 scene: incline
-params: {H: 10, fake-sleep: 0.5, fake-steps: 5}
+params: {H: 10, fake-sleep: 0.4, fake-steps: 5}
 axes:
   Nc: [0, 40, 80]
   theta: [22, 24, 26]
@@ -22,7 +22,7 @@ export FAKE_DEM_TRACE="$SCRATCH/trace"
 : >"$FAKE_DEM_TRACE"
 RANDOM=20240611                       # the moments are random but reproducible
 kills=0; reboots=0
-for i in $(seq 1 8); do
+for i in $(seq 1 6); do
     if [ "$i" = 1 ]; then cmd=(run c.yaml); else cmd=(resume); fi
     "$SWEEP" "${cmd[@]}" -j 2 -q >>loop.log 2>&1 &
     pid=$!

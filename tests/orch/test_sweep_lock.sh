@@ -39,7 +39,7 @@ check "and the run completes" [ "$(q "SELECT count(*) FROM jobs WHERE state = 'd
 
 # a long lock: sweep gives up with a clear message and writes nothing
 sed 's/theta: \[22, 23, 24, 25\]/theta: [30]/' c.yaml >c3.yaml
-hold_lock 2
+hold_lock 1.2
 SWEEP_BUSY_TIMEOUT_MS=300 "$SWEEP" run c3.yaml -j 2 >long.out 2>long.err; rc=$?
 wait $LOCKER
 check "a lock past the busy timeout: exit 3" [ $rc -eq 3 ]

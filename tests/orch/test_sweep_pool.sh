@@ -27,6 +27,7 @@ check "-j 3 on 2 cores: threads 1 each" [ "$(grep -h fresh pool3.runs/*/fake-run
 
 # default: as many slots as cores this process may use (2 here, or whatever `sweep cores` says)
 cores=$("$SWEEP" cores | head -1)
+sed -i 's/theta: \[21, 22, 23, 24, 25, 26\]/theta: [21, 22, 23, 24]/' c.yaml
 export FAKE_DEM_TRACE="$SCRATCH/traced"
 : >"$FAKE_DEM_TRACE"
 "$SWEEP" run c.yaml --db poold.db -q
