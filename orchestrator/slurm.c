@@ -944,6 +944,7 @@ static int submit(struct srun *s, long long aid, const char *manifest_text, int 
         argv[k++] = (char *)s->o->self_exe;
         argv[k] = NULL;
         if (tool(argv, &out, &cause) == 0) jid = atoll(out);
+        if (jid > 0 && getenv("SWEEP_SLURM_CRASH_AFTER_SBATCH")) _exit(98); /* tests: die before recording */
         if (jid <= 0) { /* did it go through anyway (a timeout, a garbled reply)? */
             int failed;
             jid = find_by_name(name, &failed);
