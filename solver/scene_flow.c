@@ -72,8 +72,10 @@ static int cg_grid_now(struct flow *f, char **cause)
     for (int i = 0; i < f->s->nm; i++) zmax = fmax(zmax, f->s->z[i]), zmin = fmin(zmin, f->s->z[i]);
     const double c = f->s->p.cg_width;
     f->st.cg_dz = fmin(0.1, 0.25 * c);
-    /* from below the lowest grain's kernel support (no mass lost at the bottom, ACCEPTANCE C1) */
-    f->st.cg_z0 = fmin(0.0, zmin - 3.0 * c - 2.0 * f->st.cg_dz);
+    /* from below the floor by one kernel support: grains never go below z = 0 (the base rests on it), so no
+     * mass is ever lost at the bottom, whatever the kernel width (ACCEPTANCE C1) */
+    (void)zmin;
+    f->st.cg_z0 = -3.0 * c - 2.0 * f->st.cg_dz;
     f->st.cg_nz = (int64_t)ceil((zmax + 2.0 + 12.0 * c - f->st.cg_z0) / f->st.cg_dz) + 1;
     return flow_cg_setup(f, cause);
 }

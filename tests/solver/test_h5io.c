@@ -633,7 +633,10 @@ static void test_kill(void)
     uint64_t s = 0x9e3779b97f4a7c15ULL; /* fixed seed: the same sequence of kill moments each run */
     int kills = 0, intact = 0, advanced = 0, mid_write = 0;
     double t0 = wall_seconds();
-    for (int k = 0; k < 60; k++) {
+    /* at least 60 kills; more (up to 300) until both outcomes were seen often enough, so that the coverage
+     * does not depend on the machine's speed or load */
+    int k = 0;
+    for (; k < 60 || ((mid_write < 10 || advanced < 5) && k < 300); k++) {
         s ^= s << 13, s ^= s >> 7, s ^= s << 17;
         double u = (double)(s >> 11) * 0x1.0p-53;
         useconds_t delay = (useconds_t)(1e6 * tw * (0.05 + 1.15 * u));
@@ -660,9 +663,9 @@ static void test_kill(void)
            "a write; final file "
            "intact after %d, with new content after %d\n",
            1e3 * tw, kills, dt, mid_write, intact, advanced);
-    CHECK(kills == 60, "%d of 60 writers killed by SIGKILL", kills);
-    CHECK(intact == 60, "the final file opened, verified and was one whole generation after %d of 60 kills",
-          intact);
+    CHECK(kills == k, "%d of %d writers killed by SIGKILL", kills, k);
+    CHECK(intact == k, "the final file opened, verified and was one whole generation after %d of %d kills",
+          intact, k);
     CHECK(mid_write >= 10 && advanced >= 5,
           "kills landed inside writes (%d) and writers committed between (%d)", mid_write, advanced);
     int stale = count_temps("killed.h5");
