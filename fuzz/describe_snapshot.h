@@ -1,5 +1,5 @@
 /* describe_snapshot.h: `dem SCENE --describe` for every scene, fixed for fuzz_campaign.c.
- * Written by `bash fuzz/run.sh snapshot DEM` from: dem 0.1.0 (git db2f1a4-dirty; cc (Debian 12.2.0-14+deb12u1) 12.2.0; -O3 -march=native ). */
+ * Written by `bash fuzz/run.sh snapshot DEM` from: dem 0.1.0 (git e6c0cc1-dirty; cc (Debian 12.2.0-14+deb12u1) 12.2.0; -O3 -march=native ). */
 #ifndef FUZZ_DESCRIBE_SNAPSHOT_H
 #define FUZZ_DESCRIBE_SNAPSHOT_H
 #define DESCRIBE_COLLISION \
@@ -192,8 +192,8 @@
     "    unit: \"deg\"\n" \
     "    default: 29\n" \
     "    min: 0\n" \
-    "    max: 90\n" \
-    "    help: \"inclination of the base\"\n" \
+    "    max: 89.989999999999995\n" \
+    "    help: \"inclination of the base (below 90)\"\n" \
     "  - name: polydispersity\n" \
     "    type: double\n" \
     "    unit: \"-\"\n" \
@@ -205,24 +205,21 @@
     "    type: double\n" \
     "    unit: \"d\"\n" \
     "    default: 20\n" \
-    "    min: 0\n" \
-    "    min_exclusive: true\n" \
+    "    min: 4.5\n" \
     "    max: 10000\n" \
     "    help: \"periodic box length along x (downslope)\"\n" \
     "  - name: Ly\n" \
     "    type: double\n" \
     "    unit: \"d\"\n" \
     "    default: 20\n" \
-    "    min: 0\n" \
-    "    min_exclusive: true\n" \
+    "    min: 4.5\n" \
     "    max: 10000\n" \
     "    help: \"periodic box width along y\"\n" \
     "  - name: H\n" \
     "    type: double\n" \
     "    unit: \"d\"\n" \
     "    default: 20\n" \
-    "    min: 0\n" \
-    "    min_exclusive: true\n" \
+    "    min: 0.5\n" \
     "    max: 10000\n" \
     "    help: \"pile height (grain volume / (phi_0 Lx Ly))\"\n" \
     "  - name: base-thickness\n" \
@@ -313,7 +310,7 @@
     "    unit: \"deg\"\n" \
     "    default: 45\n" \
     "    min: 0\n" \
-    "    max: 89\n" \
+    "    max: 89.989999999999995\n" \
     "    help: \"angle of the initial collapse stage\"\n" \
     "  - name: t-collapse\n" \
     "    type: double\n" \
@@ -408,8 +405,8 @@
     "    unit: \"deg\"\n" \
     "    default: 15\n" \
     "    min: 0\n" \
-    "    max: 90\n" \
-    "    help: \"inclination of the base\"\n" \
+    "    max: 89.989999999999995\n" \
+    "    help: \"inclination of the base (below 90)\"\n" \
     "  - name: polydispersity\n" \
     "    type: double\n" \
     "    unit: \"-\"\n" \
@@ -421,24 +418,21 @@
     "    type: double\n" \
     "    unit: \"d\"\n" \
     "    default: 20\n" \
-    "    min: 0\n" \
-    "    min_exclusive: true\n" \
+    "    min: 4.5\n" \
     "    max: 10000\n" \
     "    help: \"periodic box length along x (downslope)\"\n" \
     "  - name: Ly\n" \
     "    type: double\n" \
     "    unit: \"d\"\n" \
     "    default: 20\n" \
-    "    min: 0\n" \
-    "    min_exclusive: true\n" \
+    "    min: 4.5\n" \
     "    max: 10000\n" \
     "    help: \"periodic box width along y\"\n" \
     "  - name: H\n" \
     "    type: double\n" \
     "    unit: \"d\"\n" \
     "    default: 20\n" \
-    "    min: 0\n" \
-    "    min_exclusive: true\n" \
+    "    min: 0.5\n" \
     "    max: 10000\n" \
     "    help: \"pile height (grain volume / (phi_0 Lx Ly))\"\n" \
     "  - name: base-thickness\n" \
@@ -632,24 +626,21 @@
     "    type: double\n" \
     "    unit: \"d\"\n" \
     "    default: 20\n" \
-    "    min: 0\n" \
-    "    min_exclusive: true\n" \
+    "    min: 4.5\n" \
     "    max: 10000\n" \
     "    help: \"periodic box length along x (downslope)\"\n" \
     "  - name: Ly\n" \
     "    type: double\n" \
     "    unit: \"d\"\n" \
     "    default: 20\n" \
-    "    min: 0\n" \
-    "    min_exclusive: true\n" \
+    "    min: 4.5\n" \
     "    max: 10000\n" \
     "    help: \"periodic box width along y\"\n" \
     "  - name: H\n" \
     "    type: double\n" \
     "    unit: \"d\"\n" \
     "    default: 20\n" \
-    "    min: 0\n" \
-    "    min_exclusive: true\n" \
+    "    min: 0.5\n" \
     "    max: 10000\n" \
     "    help: \"pile height (grain volume / (phi_0 Lx Ly))\"\n" \
     "  - name: base-thickness\n" \

@@ -7,8 +7,9 @@
  *   2. as (name, value) pairs to params_set on a defaulted struct (as `dem resume DIR --t-max T` does).
  * Besides the sanitizers (ASan, UBSan) the target checks the parser's own contract and aborts on a breach:
  *   - the status is 0 or EXIT_BADINPUT; on EXIT_BADINPUT there is a non-empty message, on 0 none;
- *   - an accepted set validates (params_validate), except the one cross rule checked later (incline
- *     theta < 90) after a lone params_set;
+ *   - an accepted set validates (params_validate); after lone params_set calls params_validate may still
+ *     refuse (the cross-parameter rules of the flow scenes: box, pile, grain count) but only with status 2
+ *     and a message;
  *   - the values of an accepted set read back exactly: every `name: text` of params_visit, fed to params_set
  *     on fresh defaults, is accepted and gives the same value (the `params` file of a run round-trips);
  *   - params_write, params_help and params_describe run on it (output to /dev/null).
@@ -148,14 +149,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             check_status(rc, cause, "params_set");
             free(cause);
             if (rc == 0) {
+                /* a lone value passes its own range; a cross-parameter rule may still refuse the set */
                 cause = NULL;
                 rc = params_validate(&s, &cause);
-                /* a lone value passes its own range; only the cross rule can fail afterwards */
-                if (rc != 0 && !(scene == SCENE_INCLINE && s.theta >= 90)) {
-                    fprintf(stderr, "params_set accepted --%s %s, params_validate then says: %s\n", name,
-                            argv[k + 1], cause);
-                    abort();
-                }
+                check_status(rc, cause, "params_validate after params_set");
                 free(cause);
             }
         }

@@ -5,6 +5,8 @@
 #   bash fuzz/run.sh build              build only
 #   bash fuzz/run.sh replay FILE...     build, then run every target once on each FILE (reproduce a finding)
 #   bash fuzz/run.sh snapshot [DEM]     rewrite fuzz/describe_snapshot.h from `DEM SCENE --describe`
+#   bash fuzz/run.sh coverage [TARGET...]  line coverage of the project sources by the corpora so far
+#                                       (a -fprofile-instr-generate build run once over them; llvm-cov report)
 #
 # Environment:
 #   FUZZ_SECONDS  seconds per target (default 600)
@@ -29,6 +31,7 @@ ROOT=$(cd "$(dirname "$0")/.." && pwd)
 cd "$ROOT" || exit 2
 SECONDS_EACH=${FUZZ_SECONDS:-600}
 OUTDIR=${FUZZ_BUILD:-build-fuzz}/fuzz
+case $OUTDIR in /*) ;; *) OUTDIR="$ROOT/$OUTDIR" ;; esac
 WORK=${FUZZ_WORK:-${TMPDIR:-/tmp}/cohesim-fuzz-${USER:-$(id -un)}}
 CLANG=${CLANG:-clang}
 ALL_TARGETS="params campaign summary"
@@ -96,6 +99,27 @@ build_one() { # target -> $OUTDIR/fuzz_TARGET, rebuilt when a source is newer
     # shellcheck disable=SC2086
     "$CLANG" $CFLAGS $srcs -o "$bin" $YAML_LIBS -lm
 }
+if [ "${1:-}" = coverage ]; then
+    shift
+    LLVM_COV=${LLVM_COV:-llvm-cov} LLVM_PROFDATA=${LLVM_PROFDATA:-llvm-profdata}
+    mkdir -p "$OUTDIR/cov"
+    for t in ${*:-$ALL_TARGETS}; do
+        srcs=$(sources_of "$t") || { echo "fuzz/run.sh: unknown target '$t'" >&2; exit 2; }
+        bin="$OUTDIR/cov/fuzz_$t"
+        # shellcheck disable=SC2086
+        "$CLANG" ${CFLAGS/fuzzer,address,undefined/fuzzer} -fprofile-instr-generate -fcoverage-mapping $srcs -o "$bin" $YAML_LIBS -lm ||
+            exit 2
+        rm -f "$WORK/cov-$t".prof*
+        mkdir -p "$WORK/corpus/$t"
+        (cd "$WORK" && LLVM_PROFILE_FILE="$WORK/cov-$t.profraw" "$bin" -runs=0 "$WORK/corpus/$t" "$ROOT/fuzz/corpus/$t" \
+            >"$WORK/cov-$t.log" 2>&1)
+        "$LLVM_PROFDATA" merge -sparse "$WORK/cov-$t.profraw" -o "$WORK/cov-$t.profdata" || exit 2
+        echo "== $t: $(ls "$WORK/corpus/$t" "$ROOT/fuzz/corpus/$t" | wc -l) inputs"
+        # shellcheck disable=SC2046
+        "$LLVM_COV" report "$bin" -instr-profile="$WORK/cov-$t.profdata" $(echo "$srcs" | tr ' ' '\n' | grep -v '^fuzz/')
+    done
+    exit 0
+fi
 if [ "${1:-}" = build ] || [ "${1:-}" = replay ]; then TARGETS=$ALL_TARGETS; else TARGETS=${*:-$ALL_TARGETS}; fi
 for t in $TARGETS; do build_one "$t" || exit 2; done
 [ "${1:-}" = build ] && exit 0

@@ -6,13 +6,16 @@
  *   after '='), a fraction for ints ("1.5"), just below the minimum, just above the maximum, and for choices
  *   an unknown word, a wrong case and an index;
  * each is expected to be refused or accepted as the described range says (inclusive bounds, `min_exclusive`,
- * `.inf`), with the one cross-parameter rule of the solver (incline: theta < 90). A refusal must be
- * EXIT_BADINPUT with a message naming --NAME; a range refusal must also print the allowed range as
- * `[lo, hi]` / `(lo, hi]` (%g, the form of params.c's messages) -- schema/dem-cli.md: "stderr names the
- * parameter, its value and the allowed range". Refusals of malformed values (not a number, not an integer)
- * are checked for the range too, in one check for all scenes: they do not print it today (reported in
- * /work/notes/engine-bugs.md, "wrong-type messages omit the range").
- * The values at the bounds (and just inside an exclusive minimum) are accepted and stored exactly.
+ * `.inf`). A refusal must be EXIT_BADINPUT with a message naming --NAME; a range refusal must also print the
+ * allowed range as `[lo, hi]` / `(lo, hi]` (%g, the form of params.c's messages) -- schema/dem-cli.md:
+ * "stderr names the parameter, its value and the allowed range". Refusals of malformed values (not a number,
+ * not an integer) are checked for the range too, in one check for all scenes (they lacked it until 36b4d3c).
+ * The values at the bounds (and just inside an exclusive minimum) are accepted and stored exactly, except
+ * that for Lx, Ly and H of the flow scenes a cross-parameter rule (params_validate: the periodic box holds 3
+ * cells of d_max + skin, the pile at least one grain, at most PARAMS_MAX_GRAINS grains) may forbid a bound
+ * with the other parameters at their defaults: there a refusal by that rule (status 2, --NAME named, not
+ * "out of range") is accepted as the outcome. The rules themselves are probed in named_cases() with values
+ * chosen from the rule (3 cells of 1 + p + skin), not from the table, so they survive range changes.
  * Both spellings "--name value" and "--name=value" are used (alternating by case).
  * Deterministic, in process, well under a second. */
 #include <math.h>
@@ -142,8 +145,7 @@ static void expect_range_refusal(int scene, const struct dp *d, const char *text
     char key[80], r[96];
     snprintf(key, sizeof key, "--%s", d->name);
     range_text(d, r, sizeof r);
-    int cross = scene == SCENE_INCLINE && !strcmp(d->name, "theta") && o.cause && strstr(o.cause, "below 90");
-    CHECK(o.rc == EXIT_BADINPUT && o.cause && strstr(o.cause, key) && (strstr(o.cause, r) || cross),
+    CHECK(o.rc == EXIT_BADINPUT && o.cause && strstr(o.cause, key) && strstr(o.cause, r),
           "%s --%s %s (%s): rc %d, message '%s' (want status 2 naming %s and %s)", params_scene_name(scene),
           d->name, text, why, o.rc, o.cause ? o.cause : "", key, r);
     free(o.cause);
@@ -169,12 +171,27 @@ static void expect_type_refusal(int scene, const struct dp *d, const char *text,
     free(o.cause);
 }
 
+/* Lx, Ly, H of the flow scenes: their range allows values the cross-parameter rules refuse */
+static int geometric(int scene, const struct dp *d)
+{
+    return scene != SCENE_COLLISION && (!strcmp(d->name, "Lx") || !strcmp(d->name, "Ly") || !strcmp(d->name, "H"));
+}
+
+/* A value the range allows: accepted and stored exactly; for the geometric parameters a refusal by a
+ * cross rule (status 2, --name named, not "out of range") is the other allowed outcome. */
 static void expect_accept(int scene, const struct dp *d, const char *text, double want, const char *why)
 {
     struct outcome o = try_value(scene, d->name, text);
-    CHECK(o.rc == 0 && (o.value == want || (isinf(want) && o.value == want)),
+    char key[80];
+    snprintf(key, sizeof key, "--%s", d->name);
+    int cross = geometric(scene, d) && o.rc == EXIT_BADINPUT && o.cause && strstr(o.cause, key) &&
+                !strstr(o.cause, "out of range");
+    CHECK((o.rc == 0 && o.value == want) || cross,
           "%s --%s %s (%s) refused or changed: rc %d, value %.17g, message '%s'", params_scene_name(scene),
           d->name, text, why, o.rc, o.value, o.cause ? o.cause : "");
+    if (cross)
+        printf("ok   %s --%s %s (%s): refused by a cross rule: '%s'\n", params_scene_name(scene), d->name, text,
+               why, o.cause);
     free(o.cause);
 }
 
@@ -201,10 +218,9 @@ static void walk_numeric(int scene, const struct dp *d, int *norange, char *list
     };
     for (size_t k = 0; k < sizeof fixed / sizeof fixed[0]; k++) {
         double v = fixed[k].v;
-        int cross = scene == SCENE_INCLINE && !strcmp(d->name, "theta") && v >= 90;
         if (is_int && isnan(v)) /* not an integer: a malformed value for an int */
             expect_type_refusal(scene, d, fixed[k].text, norange, list, nlist);
-        else if (in_range(d, v) && !cross)
+        else if (in_range(d, v))
             expect_accept(scene, d, fixed[k].text, v, fixed[k].why);
         else
             expect_range_refusal(scene, d, fixed[k].text, fixed[k].why);
@@ -233,10 +249,8 @@ static void walk_numeric(int scene, const struct dp *d, int *norange, char *list
         expect_range_refusal(scene, d, t, "just below the minimum");
     }
     if (d->has_max) {
-        int cross = scene == SCENE_INCLINE && !strcmp(d->name, "theta");
         num(t, sizeof t, d->max);
-        if (cross) expect_range_refusal(scene, d, t, "theta = 90 on an incline (cross rule theta < 90)");
-        else expect_accept(scene, d, t, d->max, "the maximum");
+        expect_accept(scene, d, t, d->max, "the maximum (the others at their defaults)");
         if (!d->inf_max) {
             double step_hi = is_int ? 1 : fmax(fabs(d->max), 1.0) * 1e-9;
             num(t, sizeof t, d->max + step_hi);
@@ -276,9 +290,49 @@ static void named_cases(void)
     CHECK(o.rc == EXIT_BADINPUT && o.cause && strstr(o.cause, "--theta") && strstr(o.cause, "90"),
           "incline theta = 90: rc %d '%s'", o.rc, o.cause ? o.cause : "");
     free(o.cause);
-    o = try_value(SCENE_INCLINE, "theta", "89.999");
-    CHECK(o.rc == 0, "incline theta = 89.999 accepted: rc %d", o.rc);
+    o = try_value(SCENE_RAMP, "theta", "90");
+    CHECK(o.rc == EXIT_BADINPUT && o.cause && strstr(o.cause, "--theta"), "ramp theta = 90: rc %d '%s'", o.rc,
+          o.cause ? o.cause : "");
     free(o.cause);
+    o = try_value(SCENE_INCLINE, "theta", "89.9");
+    CHECK(o.rc == 0, "incline theta = 89.9 accepted: rc %d", o.rc);
+    free(o.cause);
+    /* the flow geometry rules, each on its own (others at defaults: p = 0.2, skin = 0.1, so 3 cells of
+     * 1 + p + skin = 3.9 d); a refusal may come from the range or the rule, it must name a parameter given */
+    static const struct {
+        const char *scene, *args[6];
+        int want;
+    } geo[] = {
+        {"incline", {"--Lx", "5"}, 0},
+        {"incline", {"--Lx", "3.85"}, EXIT_BADINPUT},
+        {"ramp", {"--Ly", "3.85"}, EXIT_BADINPUT},
+        {"pile", {"--Lx", "10", "--Ly", "5"}, 0},
+        {"pile", {"--polydispersity", "0.5", "--Lx", "4.7"}, EXIT_BADINPUT}, /* 3 (1.5 + 0.1) = 4.8 */
+        {"pile", {"--polydispersity", "0.5", "--Lx", "4.9"}, 0},
+        {"incline", {"--skin", "2", "--Lx", "9.5"}, EXIT_BADINPUT},          /* 3 (1.2 + 2) = 9.6 */
+        {"incline", {"--skin", "2", "--Lx", "9.7", "--Ly", "9.7"}, 0},
+        {"incline", {"--H", "0.01", "--Lx", "5", "--Ly", "5"}, EXIT_BADINPUT}, /* 0.3 grains */
+        {"incline", {"--H", "0.6", "--Lx", "5", "--Ly", "5"}, 0},             /* 17 grains */
+        {"incline", {"--Lx", "1e4", "--Ly", "1e4", "--H", "20"}, EXIT_BADINPUT}, /* 2.2e9 grains */
+        {"pile", {"--Lx", "1e4", "--Ly", "1e4", "--H", "0.6"}, EXIT_BADINPUT},   /* 3e8 base grains */
+        {"incline", {"--Lx", "1e4"}, 0},                                       /* 5e6 grains */
+    };
+    for (size_t k = 0; k < sizeof geo / sizeof geo[0]; k++) {
+        struct params p;
+        char mode = 0, *out = NULL, *cause = NULL, *argv[6];
+        int argc = 0;
+        while (argc < 6 && geo[k].args[argc]) {
+            argv[argc] = (char *)geo[k].args[argc];
+            argc++;
+        }
+        int rc = params_parse(&p, params_scene_from_name(geo[k].scene), argc, argv, &mode, &out, &cause);
+        int named = 0; /* the message names one of the parameters given */
+        for (int a = 0; a < argc && cause; a += 2) named |= strstr(cause, argv[a]) != NULL;
+        CHECK(rc == geo[k].want && (rc == 0 || named),
+              "%s %s %s %s %s: rc %d (want %d), '%s'", geo[k].scene, argv[0], argv[1], argc > 2 ? argv[2] : "",
+              argc > 3 ? argv[3] : "", rc, geo[k].want, cause ? cause : "");
+        free(cause);
+    }
     const char *refused[][3] = {
         {"incline", "theta", "90.5"}, {"incline", "theta", "180"}, {"ramp", "theta", "91"},
         {"incline", "Q", "0"},        {"incline", "Q", "-8.7"},    {"collision", "Q", "-inf"},

@@ -31,7 +31,7 @@ trap 'rm -rf "$TMP"' EXIT
 DEM="$BUILD/dem"
 if "$DEM" --version | grep -Eq 'march=native|fsanitize'; then
     t0=$SECONDS
-    if ! (cd "$COHESIM_ROOT" && env -u SANITIZE -u CFLAGS make -s BUILD="$BUILD/valgrind" OPT='-O1 -g' SANITIZE= \
+    if ! (cd "$COHESIM_ROOT" && env -u SANITIZE -u CFLAGS -u MAKEFLAGS -u MFLAGS -u MAKELEVEL make -s BUILD="$BUILD/valgrind" OPT='-O1 -g' SANITIZE= \
         WERROR= "$BUILD/valgrind/dem") >"$TMP/make.log" 2>&1; then
         fail "build a portable dem for valgrind (make BUILD=$BUILD/valgrind OPT='-O1 -g'): $(tail -3 "$TMP/make.log")"
         done_
