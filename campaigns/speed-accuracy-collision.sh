@@ -16,7 +16,8 @@
 # non-zero is counted as "bad" and reported with its message.
 #
 # Usage: campaigns/speed-accuracy-collision.sh [--dem PATH] [--work DIR] [--seeds N] [--png FILE]
-#            [--dtf "10 20 ..."] [--Q "0.94 ..."]
+#            [--dtf "10 20 ..."] [--Q "0.94 ..."] [--plot-only]
+# (--plot-only: redraw the table and the plot from an existing WORK/collision.dat, run nothing.)
 # Writes WORK/collision.dat (one line per (Q, n)), WORK/table.md (markdown table, also printed) and the
 # PNG plot (gnuplot) of |mean error| against n. Sequential: one dem process at a time (nice).
 # Cost: about 2,700 short dem runs, 3-5 minutes on one core.
@@ -28,6 +29,7 @@ SEEDS=10
 PNG=$ROOT/docs/speed-accuracy-collision.png
 DTF="10 20 50 100 200"
 QS="0.94 2.5 8.7"
+PLOT_ONLY=0
 while [ $# -gt 0 ]; do
     case $1 in
     --dem) DEM=$2; shift 2 ;;
@@ -36,6 +38,7 @@ while [ $# -gt 0 ]; do
     --png) PNG=$2; shift 2 ;;
     --dtf) DTF=$2; shift 2 ;;
     --Q) QS=$2; shift 2 ;;
+    --plot-only) PLOT_ONLY=1; shift ;;
     *) echo "speed-accuracy-collision.sh: unknown argument '$1'" >&2; exit 2 ;;
     esac
 done
@@ -95,6 +98,8 @@ threshold() {
 }
 
 DAT=$WORK/collision.dat
+[ $PLOT_ONLY = 1 ] && { [ -f "$DAT" ] || { echo "speed-accuracy-collision.sh: no $DAT" >&2; exit 2; }; }
+[ $PLOT_ONLY = 1 ] || {
 echo "# Q n e_ref e_mean_err e_worst_err G_ref G_mean_err G_worst_err steps_per_collision contact_steps bad" >"$DAT"
 for Q in $QS; do
     eref=$(calc "exp(-3.14159265358979 / sqrt(8 * $Q * $Q - 1))")
@@ -123,6 +128,7 @@ for Q in $QS; do
         echo "$line" >&2
     done
 done
+}
 
 TABLE=$WORK/table.md
 {
@@ -139,17 +145,19 @@ set terminal pngcairo size 1100,480 font ",10"
 set output "$PNG"
 set multiplot layout 1,2 title "binary collision, k_n = 2e5, head-on, $SEEDS contact phases (dem collision)"
 set logscale xy
+set xrange [8:250]
 set xlabel "dt-factor n (dt = t_c/n)"
 set grid
-set key bottom left
+set key bottom left font ",9"
 set format y "10^{%L}"
 set title "restitution e (N_c = 0): |error| vs exp(-pi/sqrt(8Q^2-1))"
 set ylabel "relative error"
-plot for [q in "$QS"] "< awk '\$1 == \"".q."\"' $DAT" u 2:(abs(\$4)) w lp pt 7 t "mean, Q = ".q, \
-     for [q in "$QS"] "< awk '\$1 == \"".q."\"' $DAT" u 2:(abs(\$5)) w lp dt 2 pt 6 t "worst phase, Q = ".q
-set title "sticking threshold G = E_c/(N_c delta_eq) (N_c = 100): error vs ACCEPTANCE A8"
-plot for [q in "$QS"] "< awk '\$1 == \"".q."\"' $DAT" u 2:(abs(\$7)) w lp pt 7 t "mean, Q = ".q, \
-     for [q in "$QS"] "< awk '\$1 == \"".q."\"' $DAT" u 2:(abs(\$8)) w lp dt 2 pt 6 t "worst phase, Q = ".q
+nq = words("$QS")
+plot for [i=1:nq] "< awk '\$1 == \"".word("$QS", i)."\"' $DAT" u 2:(abs(\$4)) w lp lc i pt 7 t "mean, Q = ".word("$QS", i), \
+     for [i=1:nq] "< awk '\$1 == \"".word("$QS", i)."\"' $DAT" u 2:(abs(\$5)) w lp lc i dt 2 pt 6 t "worst phase, Q = ".word("$QS", i)
+set title "sticking threshold G = E_c/(N_c δ_{eq}) (N_c = 100): |error| vs ACCEPTANCE A8"
+plot for [i=1:nq] "< awk '\$1 == \"".word("$QS", i)."\"' $DAT" u 2:(abs(\$7)) w lp lc i pt 7 t "mean, Q = ".word("$QS", i), \
+     for [i=1:nq] "< awk '\$1 == \"".word("$QS", i)."\"' $DAT" u 2:(abs(\$8)) w lp lc i dt 2 pt 6 t "worst phase, Q = ".word("$QS", i)
 unset multiplot
 EOF
     echo "plot: $PNG" >&2
