@@ -273,6 +273,18 @@ int params_validate(const struct params *p, char **cause)
         int rc = check_range(d, v, text, cause);
         if (rc) return rc;
     }
+    /* A resting cohesive contact must fit within the overlap limit, or no time step can help. */
+    {
+        double deq = p->model == MODEL_HERTZ_DMT ? pow(p->Nc / p->kn, 2.0 / 3.0)
+                                                 : (p->model == MODEL_HOOKE_JKR ? 4.0 * p->Nc / p->kn : 0.0);
+        double dmin = p->scene == SCENE_COLLISION ? fmin(p->d1, p->d2) : 1.0 - p->polydispersity;
+        if (deq > p->overlap_limit * dmin) {
+            *cause = xasprintf("--Nc = %g, --kn = %g: the equilibrium overlap %.3g d of a resting contact exceeds "
+                               "--overlap-limit = %g of the smallest diameter %g (raise --kn or lower --Nc)",
+                               p->Nc, p->kn, deq, p->overlap_limit, dmin);
+            return EXIT_BADINPUT;
+        }
+    }
     /* Cross-parameter rules of the flow scenes (geometry of flow.h): the cell list needs 3 cells of
      * 2 R_max + skin across the periodic box, the pile at least one grain, and the run a sane size. */
     if (p->scene != SCENE_COLLISION) {

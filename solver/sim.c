@@ -255,8 +255,8 @@ void sim_record_pairs(struct sim *s, int on) { s->record = on; }
 static int trouble(struct sim *s, const char *what, double value)
 {
     free(s->error);
-    s->error = xasprintf("numerical trouble at step %lld (t = %.6g): %s (%.4g); try a smaller --dt-factor "
-                         "step or check the parameters",
+    s->error = xasprintf("numerical trouble at step %lld (t = %.6g): %s (%.4g); try a larger --dt-factor "
+                         "(a smaller step) or check the parameters",
                          (long long)s->step, s->time, what, value);
     return EXIT_UNSTABLE;
 }
@@ -392,11 +392,16 @@ int sim_run(struct sim *s, int64_t nsteps)
             if (check) {
                 double ke = sim_kinetic_energy(s);
                 if (!isfinite(ke)) return trouble(s, "kinetic energy is not finite", ke);
-                /* energy blow-up: a tenfold jump within 128 steps from a state that already moves (KE per
-                 * grain above 1 m g d) is not physics at these time steps */
-                if (ke > 10.0 * s->ke_check && ke > 1.0 * s->nm)
-                    return trouble(s, "energy blow-up: kinetic energy jumped more than tenfold in 128 steps", ke);
+                /* energy blow-up: the mechanical energy E = KE + U (U: the contact potential, adhesive wells
+                 * negative) can only fall, apart from the work of gravity (M g v dt per step, tiny over 128
+                 * steps); E rising by more than nine times the last KE + |U| while the grains already move
+                 * (KE per grain above 1 m g d) is not physics at these time steps */
+                const double u = sim_contact_energy(s);
+                if ((ke + u) - (s->ke_check + s->u_check) > 9.0 * (s->ke_check + fabs(s->u_check)) &&
+                    ke > 1.0 * s->nm)
+                    return trouble(s, "energy blow-up: the mechanical energy grew more than tenfold in 128 steps", ke);
                 s->ke_check = ke;
+                s->u_check = u;
             }
             if (!last) {
                 swap_forces(s);

@@ -52,6 +52,7 @@ struct sim {
     int64_t ncontacts;      /* pairs with delta > 0 */
     double ke_last;         /* kinetic energy (translational + rotational) after the step */
     double ke_check;        /* KE at the last blow-up check */
+    double u_check;         /* contact potential energy at the last blow-up check */
 
     /* optional record of the pair forces of one step (sim_record_pairs before sim_step) */
     int record;

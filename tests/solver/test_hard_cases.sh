@@ -115,7 +115,7 @@ expect() {
 expect poly0.6 2 "polydispersity.*0\.5" incline --Lx 5 --Ly 5 --H 5 --polydispersity 0.6
 expect dt-beyond-bound 2 "stability" incline --Lx 5 --Ly 5 --H 5 --kn 2e7 --dt 1e-3
 expect collision-v100 3 "overlap" collision --v 100
-expect collision-deq-beyond-limit 3 "overlap" collision --v 0.5 --Nc 1000 --kn 2e4
-expect incline-deq-beyond-limit 3 "overlap" incline --Lx 5 --Ly 5 --H 5 --t-collapse 1 --window 1 \
+expect collision-deq-beyond-limit 2 "equilibrium overlap" collision --v 0.5 --Nc 1000 --kn 2e4
+expect incline-deq-beyond-limit 2 "equilibrium overlap" incline --Lx 5 --Ly 5 --H 5 --t-collapse 1 --window 1 \
     --Nc 1000 --kn 2e4 --t-max 3
 finish
