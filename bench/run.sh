@@ -52,5 +52,5 @@ for n in ${BENCH_N:-2500 10000 40000}; do
 done
 if [ -x "$BUILD/sweep" ] && [ -f "$here/sweep-overhead.sh" ]; then
     echo "# orchestrator overhead"
-    bash "$here/sweep-overhead.sh" "$BUILD" || echo "# (an overhead target was missed: see the RESULT lines above)"
+    bash "$here/sweep-overhead.sh" "$BUILD" || true  # its RESULT lines carry the targets
 fi
