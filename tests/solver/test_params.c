@@ -171,9 +171,12 @@ static void expect_type_refusal(int scene, const struct dp *d, const char *text,
     free(o.cause);
 }
 
-/* Lx, Ly, H of the flow scenes: their range allows values the cross-parameter rules refuse */
+/* Parameters whose range allows values a cross-parameter rule refuses: Lx, Ly, H of the flow scenes (box
+ * and pile size), and N_c, k_n, overlap-limit (the equilibrium overlap 4 N_c/k_n of a resting contact must
+ * fit within the overlap limit) */
 static int geometric(int scene, const struct dp *d)
 {
+    if (!strcmp(d->name, "Nc") || !strcmp(d->name, "kn") || !strcmp(d->name, "overlap-limit")) return 1;
     return scene != SCENE_COLLISION && (!strcmp(d->name, "Lx") || !strcmp(d->name, "Ly") || !strcmp(d->name, "H"));
 }
 
