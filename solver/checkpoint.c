@@ -256,7 +256,7 @@ struct flow *checkpoint_read(const char *path, char **cause)
                 goto fail;
             }
         nb->builds = builds;
-        neigh_derive(nb, (int)nm);
+        neigh_derive(nb);
         for (int k = 0; k < 9; k++) nb->ox[k] = (k / 3 - 1) * s->Lx, nb->oy[k] = (k % 3 - 1) * s->Ly;
     }
     {

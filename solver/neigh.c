@@ -221,7 +221,7 @@ int neigh_build(struct neigh *nb, const struct neigh_input *in, char **cause)
     }
     nb->start[nm] = ne;
     nb->nentries = ne;
-    neigh_derive(nb, nm);
+    neigh_derive(nb);
     memcpy(nb->x0, in->x, (size_t)n * sizeof(double));
     memcpy(nb->y0, in->y, (size_t)n * sizeof(double));
     memcpy(nb->z0, in->z, (size_t)n * sizeof(double));
@@ -308,12 +308,11 @@ void neigh_permute(struct neigh *nb, int nm, const int *new_of_old)
     nb->start = start;
     nb->cap = total ? total : 1;
     nb->nentries = total;
-    neigh_derive(nb, nm);
+    neigh_derive(nb);
 }
 
-void neigh_derive(struct neigh *nb, int nm)
+void neigh_derive(struct neigh *nb)
 {
-    (void)nm;
     if (nb->derived_cap < nb->nentries || !nb->live) {
         nb->derived_cap = nb->nentries > nb->derived_cap * 2 ? nb->nentries : nb->derived_cap * 2 + 1;
         free(nb->live);

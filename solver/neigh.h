@@ -57,7 +57,7 @@ void neigh_free(struct neigh *nb);
  * with *cause when the periodic box is too small for the cell stencil (fewer than 3 cells across). */
 int neigh_build(struct neigh *nb, const struct neigh_input *in, char **cause);
 /* Recompute live[] from hist[] (after a build, a permutation, a checkpoint load). */
-void neigh_derive(struct neigh *nb, int nm);
+void neigh_derive(struct neigh *nb);
 /* Renumber the mobile grains: new_of_old[i] is the new index of old grain i (frozen grains map to
  * themselves). Rewrites the current list into the new numbering, keeping only the pairs with a live
  * tangential spring (the others carry no state), so that the next neigh_build carries every history. */
