@@ -32,7 +32,6 @@ static int64_t samples_of(const struct flow *f, double t)
     return k < 1 ? 1 : k;
 }
 
-double flow_nc_eff(const struct params *p);
 double flow_nc_eff(const struct params *p)
 {
     if (p->Nc <= 0) return 0;

@@ -77,6 +77,9 @@ struct flow {
     volatile sig_atomic_t *stop; /* when non-NULL and set (by a signal handler): stop at the next chunk */
 };
 
+/* Effective adhesion of the run's material (paper Eq. 2; REFERENCE 5): Hookean-JKR (and hysteretic DMT)
+ * N_c (N_c/(k_n d))^1/2 / Q^1/4, Hertz-DMT N_c (N_c/(k_n d^3/2))^1/3 / Q^3/4; 0 without adhesion. */
+double flow_nc_eff(const struct params *p);
 /* Build a new flow scene for p (geometry of flow.h). NULL with *cause and *rc on failure. */
 struct flow *flow_create(const struct params *p, int *rc, char **cause);
 void flow_destroy(struct flow *f);
