@@ -21,7 +21,7 @@ done_() { echo "$T_PASS passed, $T_FAIL failed, $T_SKIP skipped"; [ "$T_FAIL" -e
 CASES=5
 
 if ! command -v valgrind >/dev/null 2>&1; then
-    for i in $(seq $CASES); do skip "valgrind not installed (apt-get install valgrind): memcheck case $i not run"; done
+    for ((i = 1; i <= CASES; i++)); do skip "valgrind not installed (apt-get install valgrind): memcheck case $i not run"; done
     done_
     exit
 fi
