@@ -1,9 +1,11 @@
 /* jobs.c: see jobs.h. */
 #include "jobs.h"
 
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "sha256.h"
 #include "xalloc.h"
@@ -43,6 +45,45 @@ char *jobs_run_dir(const char *db_path, const char *hash)
     size_t n = strlen(base);
     if (n > 3 && !strcmp(base + n - 3, ".db")) n -= 3;
     return xasprintf("%.*s.runs/%.16s", (int)n, base, hash);
+}
+
+char *jobs_run_dir_abs(struct db *db, const char *rel)
+{
+    if (rel[0] == '/') return xstrdup(rel);
+    char *joined = path_join(db_dir(db), rel);
+    if (joined[0] == '/') return joined;
+    char cwd[PATH_MAX];
+    if (!getcwd(cwd, sizeof cwd)) return joined;
+    char *a = path_join(cwd, joined);
+    free(joined);
+    return a;
+}
+
+int jobs_end_running(struct db *db, long long job_id, const char *to, int count_failure, const char *message,
+                     double not_before)
+{
+    sqlite3_stmt *st = db_stmt(db, "UPDATE jobs SET state = ?1, failures = failures + ?2, message = ?3, "
+                                   "state_changed_at = ?4, not_before = ?5, "
+                                   "ended_at = CASE WHEN ?1 IN ('done', 'failed') THEN ?4 ELSE ended_at END "
+                                   "WHERE id = ?6 AND state = 'running'");
+    if (!st) return -1;
+    sqlite3_bind_text(st, 1, to, -1, SQLITE_STATIC);
+    sqlite3_bind_int(st, 2, count_failure);
+    if (message) sqlite3_bind_text(st, 3, message, -1, SQLITE_TRANSIENT);
+    sqlite3_bind_double(st, 4, now_wall());
+    if (not_before > 0) sqlite3_bind_double(st, 5, not_before);
+    sqlite3_bind_int64(st, 6, job_id);
+    return db_step_done(db, st);
+}
+
+const char *jobs_resumable_end(int count, int failures, int max_attempts, const char *reason, char **message)
+{
+    if (count && failures + 1 >= max_attempts) {
+        *message = xasprintf("gave up after %d failed attempt(s): %s", failures + 1, reason);
+        return "failed";
+    }
+    *message = xasprintf("will resume from its checkpoint: %s", reason);
+    return "pending";
 }
 
 /* column of jobs for each parameter of a scene (NULL for `threads`), creating missing ones */

@@ -42,4 +42,18 @@ int jobs_plan(struct db *db, struct campaign *c, int verbose, FILE *out, struct 
 int nc_eff(const char *model, double Nc, double kn, double Q, double *v);
 /* jobs_run_dir: "<db stem>.runs/<first 16 hex digits of the hash>" relative to the database directory. */
 char *jobs_run_dir(const char *db_path, const char *hash);
+/* jobs_run_dir_abs: the absolute form of a run directory as stored in jobs.run_dir (relative to the database
+ * directory; an absolute one is kept). Falls back to the database-relative join when the working directory
+ * cannot be read. Fresh string, owned by the caller. */
+char *jobs_run_dir_abs(struct db *db, const char *rel);
+/* jobs_end_running: job job_id goes running -> to, adding count_failure to its failures, with message
+ * (NULL: none) and not_before (<= 0: none); state_changed_at is now, and ended_at too when `to` is done or
+ * failed. A job no longer running (cancelled meanwhile) is left as it is. Call inside the caller's
+ * transaction. 0, or -1 with the message on the handle. */
+int jobs_end_running(struct db *db, long long job_id, const char *to, int count_failure, const char *message,
+                     double not_before);
+/* jobs_resumable_end: after a resumable attempt end described by reason, whether the job gives up: returns
+ * "failed" when the end counts (count) and failures + 1 reaches max_attempts, else "pending"; *message gets
+ * the job message for it (fresh string, owned by the caller). */
+const char *jobs_resumable_end(int count, int failures, int max_attempts, const char *reason, char **message);
 #endif

@@ -288,18 +288,6 @@ static char *argv_text(char **argv)
     return sbuf_take(&b);
 }
 
-static char *abs_run_dir(struct runner *r, const char *rel)
-{
-    if (rel[0] == '/') return xstrdup(rel);
-    char *joined = path_join(db_dir(r->db), rel);
-    if (joined[0] == '/') return joined;
-    char cwd[4096];
-    if (!getcwd(cwd, sizeof cwd)) return joined;
-    char *a = path_join(cwd, joined);
-    free(joined);
-    return a;
-}
-
 static int file_exists(const char *dir, const char *name)
 {
     char *p = path_join(dir, name);
@@ -364,7 +352,7 @@ static int reconcile(struct runner *r)
         l->pid = sqlite3_column_int(st, 3);
         l->pgid = sqlite3_column_int(st, 4);
         l->started_wall = sqlite3_column_double(st, 5);
-        l->run_dir = abs_run_dir(r, (const char *)sqlite3_column_text(st, 6));
+        l->run_dir = jobs_run_dir_abs(r->db, (const char *)sqlite3_column_text(st, 6));
         l->time_limit = sqlite3_column_double(st, 7);
         l->grace = sqlite3_column_double(st, 8);
         l->threads = sqlite3_column_type(st, 9) == SQLITE_NULL ? 1 : sqlite3_column_int(st, 9);
@@ -468,25 +456,6 @@ static int update_attempt(struct runner *r, struct live *l, const char *state, i
     return db_step_done(r->db, st);
 }
 
-/* job: running -> to (only if still running: a cancelled job stays cancelled) */
-static int update_job(struct runner *r, struct live *l, const char *to, int count_failure,
-                      const char *message, double not_before)
-{
-    sqlite3_stmt *st =
-        db_stmt(r->db, "UPDATE jobs SET state = ?1, failures = failures + ?2, message = ?3, "
-                       "state_changed_at = ?4, not_before = ?5, "
-                       "ended_at = CASE WHEN ?1 IN ('done', 'failed') THEN ?4 ELSE ended_at END "
-                       "WHERE id = ?6 AND state = 'running'");
-    if (!st) return -1;
-    sqlite3_bind_text(st, 1, to, -1, SQLITE_STATIC);
-    sqlite3_bind_int(st, 2, count_failure);
-    if (message) sqlite3_bind_text(st, 3, message, -1, SQLITE_TRANSIENT);
-    sqlite3_bind_double(st, 4, now_wall());
-    if (not_before > 0) sqlite3_bind_double(st, 5, not_before);
-    sqlite3_bind_int64(st, 6, l->job_id);
-    return db_step_done(r->db, st);
-}
-
 static int job_failures(struct runner *r, long long job_id, int *failures, int *max_attempts)
 {
     sqlite3_stmt *st = db_stmt(r->db, "SELECT failures, max_attempts FROM jobs WHERE id = ?");
@@ -545,7 +514,7 @@ static int record_end(struct runner *r, struct live *l)
         have_code = 0;
         l->log = xasprintf("%s: could not start: %s", l->label, reason);
         if (update_attempt(r, l, astate, 0, 0, 0, reason, NULL, tail) != 0) goto done;
-        if (update_job(r, l, jstate, 0, message, not_before) != 0) goto done;
+        if (jobs_end_running(r->db, l->job_id, jstate, 0, message, not_before) != 0) goto done;
         rc = 0;
         goto done;
     }
@@ -559,7 +528,7 @@ static int record_end(struct runner *r, struct live *l)
             if (ig == 0) {
                 if (update_attempt(r, l, "done", 0, 0, 0, "finished (summary.yaml) while unsupervised", NULL,
                                    tail) ||
-                    update_job(r, l, "done", 0, NULL, 0))
+                    jobs_end_running(r->db, l->job_id, "done", 0, NULL, 0))
                     goto done;
                 r->n_done_run++;
                 l->log = xasprintf("%s: done (found finished)", l->label);
@@ -569,7 +538,7 @@ static int record_end(struct runner *r, struct live *l)
         }
         if (update_attempt(r, l, "lost", 0, 0, 0, "its processes vanished without an exit record", NULL,
                            tail) ||
-            update_job(r, l, "pending", 0, "resuming: the previous attempt was lost", 0))
+            jobs_end_running(r->db, l->job_id, "pending", 0, "resuming: the previous attempt was lost", 0))
             goto done;
         l->log = xasprintf("%s: attempt %d lost; will resume from its checkpoint", l->label, l->attempt_no);
         rc = 0;
@@ -599,7 +568,7 @@ static int record_end(struct runner *r, struct live *l)
         if (ig == 0) {
             free(cause);
             if (update_attempt(r, l, "done", 1, 0, 0, "finished", have_ex ? &ex : NULL, tail) ||
-                update_job(r, l, "done", 0, NULL, 0))
+                jobs_end_running(r->db, l->job_id, "done", 0, NULL, 0))
                 goto done;
             r->n_done_run++;
             l->log =
@@ -615,7 +584,7 @@ static int record_end(struct runner *r, struct live *l)
         reason = xasprintf("%s (exit %d)%s%s", code == 2 ? "bad input" : "numerical instability", code,
                            *last ? ": " : "", last);
         if (update_attempt(r, l, "failed", 1, code, 0, reason, have_ex ? &ex : NULL, tail) ||
-            update_job(r, l, "failed", 0, reason, 0))
+            jobs_end_running(r->db, l->job_id, "failed", 0, reason, 0))
             goto done;
         r->n_failed_run++;
         l->log = xasprintf("%s: failed: %s", l->label, reason);
@@ -656,18 +625,15 @@ static int record_end(struct runner *r, struct live *l)
     }
     /* a resumable end: back to pending unless the failures are used up */
     if (job_failures(r, l->job_id, &failures, &max_att) != 0) goto done;
-    if (count && failures + 1 >= max_att) {
-        jstate = "failed";
-        message = xasprintf("gave up after %d failed attempt(s): %s", failures + 1, reason);
+    jstate = jobs_resumable_end(count, failures, max_att, reason, &message);
+    if (!strcmp(jstate, "failed")) {
         r->n_failed_run++;
         l->log = xasprintf("%s: failed: %s", l->label, message);
     } else {
-        jstate = "pending";
-        message = xasprintf("will resume from its checkpoint: %s", reason);
         l->log = xasprintf("%s: %s; will resume (attempt %d)", l->label, reason, l->attempt_no);
     }
     if (update_attempt(r, l, astate, have_code, code, sig, reason, have_ex ? &ex : NULL, tail) ||
-        update_job(r, l, jstate, count, message, 0))
+        jobs_end_running(r->db, l->job_id, jstate, count, message, 0))
         goto done;
     rc = 0;
 done:
@@ -718,7 +684,7 @@ static int claim_jobs(struct runner *r, int want, int threads_free, int idle, st
         const char *params = (const char *)sqlite3_column_text(st, 3);
         int has_seed_col = sqlite3_column_type(st, 4) != SQLITE_NULL;
         long long seed = sqlite3_column_int64(st, 4);
-        c->run_dir = abs_run_dir(r, (const char *)sqlite3_column_text(st, 5));
+        c->run_dir = jobs_run_dir_abs(r->db, (const char *)sqlite3_column_text(st, 5));
         c->attempt_no = sqlite3_column_int(st, 6) + 1;
         c->threads = sqlite3_column_type(st, 7) == SQLITE_NULL ? auto_threads : sqlite3_column_int(st, 7);
         c->time_limit = sqlite3_column_double(st, 8);
@@ -824,7 +790,7 @@ static int claim_jobs(struct runner *r, int want, int threads_free, int idle, st
             if (ig == 0) {
                 if (update_attempt(r, &tmp, "done", 0, 0, 0, "found finished in its run directory; ingested",
                                    NULL, NULL) ||
-                    update_job(r, &tmp, "done", 0, NULL, 0)) {
+                    jobs_end_running(r->db, tmp.job_id, "done", 0, NULL, 0)) {
                     free(cause);
                     claim_free(c);
                     goto fail;
@@ -833,7 +799,7 @@ static int claim_jobs(struct runner *r, int want, int threads_free, int idle, st
                 r->n_done_run++;
             } else { /* unreadable summary: run it again, from its checkpoint if any */
                 if (update_attempt(r, &tmp, "lost", 0, 0, 0, cause, NULL, NULL) ||
-                    update_job(r, &tmp, "pending", 0, cause, 0)) {
+                    jobs_end_running(r->db, tmp.job_id, "pending", 0, cause, 0)) {
                     free(cause);
                     claim_free(c);
                     goto fail;

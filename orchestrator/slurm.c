@@ -287,18 +287,6 @@ void slurm_settings_free(struct slurm_opts *o)
 
 /* ---- paths and records ---- */
 
-static char *abs_path(struct db *db, const char *rel)
-{
-    if (rel[0] == '/') return xstrdup(rel);
-    char *joined = path_join(db_dir(db), rel);
-    if (joined[0] == '/') return joined;
-    char cwd[PATH_MAX];
-    if (!getcwd(cwd, sizeof cwd)) return joined;
-    char *a = path_join(cwd, joined);
-    free(joined);
-    return a;
-}
-
 /* the task's own end record (.slurm): 0 with *status when present */
 static int read_task_record(const char *run_dir, long long attempt_id, int *status)
 {
@@ -357,7 +345,7 @@ static int load_live(struct srun *s)
         t->attempt_id = sqlite3_column_int64(st, 0);
         t->job_id = sqlite3_column_int64(st, 1);
         t->attempt_no = sqlite3_column_int(st, 2);
-        t->run_dir = abs_path(s->db, (const char *)sqlite3_column_text(st, 3));
+        t->run_dir = jobs_run_dir_abs(s->db, (const char *)sqlite3_column_text(st, 3));
         t->hash = xstrdup((const char *)sqlite3_column_text(st, 4));
         t->array_id = sqlite3_column_int64(st, 5); /* 0: not a SLURM attempt */
         t->task_index = sqlite3_column_int(st, 6);
@@ -402,25 +390,6 @@ static int set_attempt(struct srun *s, struct task *t, const char *state, const 
     }
     if (tail && *tail) sqlite3_bind_text(st, 10, tail, -1, SQLITE_TRANSIENT);
     sqlite3_bind_int64(st, 11, t->attempt_id);
-    return db_step_done(s->db, st);
-}
-
-/* job: running -> to (a job cancelled meanwhile stays cancelled) */
-static int set_job(struct srun *s, struct task *t, const char *to, int count, const char *message,
-                   double not_before)
-{
-    sqlite3_stmt *st =
-        db_stmt(s->db, "UPDATE jobs SET state = ?1, failures = failures + ?2, message = ?3, "
-                       "state_changed_at = ?4, not_before = ?5, "
-                       "ended_at = CASE WHEN ?1 IN ('done', 'failed') THEN ?4 ELSE ended_at END "
-                       "WHERE id = ?6 AND state = 'running'");
-    if (!st) return -1;
-    sqlite3_bind_text(st, 1, to, -1, SQLITE_STATIC);
-    sqlite3_bind_int(st, 2, count);
-    if (message) sqlite3_bind_text(st, 3, message, -1, SQLITE_TRANSIENT);
-    sqlite3_bind_double(st, 4, now_wall());
-    if (not_before > 0) sqlite3_bind_double(st, 5, not_before);
-    sqlite3_bind_int64(st, 6, t->job_id);
     return db_step_done(s->db, st);
 }
 
@@ -487,7 +456,8 @@ static int record_end(struct srun *s, struct task *t, int have_ex, const struct 
                           task_status == SHIM_EXIT_BUSY ? "run directory held by another process" : last);
             if (set_attempt(s, t, "launch_failed", NULL, reason, tail) != 0) goto done;
             message = xasprintf("not started: %s", reason);
-            if (set_job(s, t, cancelled ? "cancelled" : "pending", 0, message, now_wall() + 10) != 0)
+            if (jobs_end_running(s->db, t->job_id, cancelled ? "cancelled" : "pending", 0, message,
+                                 now_wall() + 10) != 0)
                 goto done;
             say(s, "%s: could not start on the cluster: %s", label, reason);
             rc = 0;
@@ -498,7 +468,7 @@ static int record_end(struct srun *s, struct task *t, int have_ex, const struct 
             if (ig < 0) goto done;
             if (ig == 0) {
                 if (set_attempt(s, t, "done", NULL, "finished (summary.yaml) without an exit record", tail) ||
-                    set_job(s, t, "done", 0, NULL, 0))
+                    jobs_end_running(s->db, t->job_id, "done", 0, NULL, 0))
                     goto done;
                 s->n_done++;
                 rc = 0;
@@ -507,7 +477,7 @@ static int record_end(struct srun *s, struct task *t, int have_ex, const struct 
         }
         reason = xstrdup(cancelled ? "cancelled before it ran" : "the task ended without an exit record");
         if (set_attempt(s, t, cancelled ? "cancelled" : "lost", NULL, reason, tail) ||
-            set_job(s, t, "pending", 0, "resuming: the previous attempt was lost", 0))
+            jobs_end_running(s->db, t->job_id, "pending", 0, "resuming: the previous attempt was lost", 0))
             goto done;
         if (!cancelled) say(s, "%s: attempt %d lost on the cluster; will resume", label, t->attempt_no);
         rc = 0;
@@ -518,7 +488,7 @@ static int record_end(struct srun *s, struct task *t, int have_ex, const struct 
         if (ig < 0) goto done;
         if (ig == 0) {
             if (set_attempt(s, t, cancelled ? "cancelled" : "done", ex, "finished", tail) ||
-                set_job(s, t, "done", 0, NULL, 0))
+                jobs_end_running(s->db, t->job_id, "done", 0, NULL, 0))
                 goto done;
             s->n_done++;
             if (!s->o->quiet)
@@ -538,7 +508,9 @@ static int record_end(struct srun *s, struct task *t, int have_ex, const struct 
     } else if (ex->exited && (ex->code == 2 || ex->code == 3)) {
         reason = xasprintf("%s (exit %d)%s%s", ex->code == 2 ? "bad input" : "numerical instability",
                            ex->code, *last ? ": " : "", last);
-        if (set_attempt(s, t, "failed", ex, reason, tail) || set_job(s, t, "failed", 0, reason, 0)) goto done;
+        if (set_attempt(s, t, "failed", ex, reason, tail) ||
+            jobs_end_running(s->db, t->job_id, "failed", 0, reason, 0))
+            goto done;
         s->n_failed++;
         say(s, "%s: failed: %s", label, reason);
         rc = 0;
@@ -568,17 +540,16 @@ static int record_end(struct srun *s, struct task *t, int have_ex, const struct 
             astate = "crashed";
         }
     }
-    const char *jstate = "pending";
-    if (count && failures + 1 >= max_att) {
-        jstate = "failed";
-        message = xasprintf("gave up after %d failed attempt(s): %s", failures + 1, reason);
+    const char *jstate = jobs_resumable_end(count, failures, max_att, reason, &message);
+    if (!strcmp(jstate, "failed")) {
         s->n_failed++;
         say(s, "%s: failed: %s", label, message);
     } else {
-        message = xasprintf("will resume from its checkpoint: %s", reason);
         say(s, "%s: %s; will resume (attempt %d)", label, reason, t->attempt_no);
     }
-    if (set_attempt(s, t, astate, ex, reason, tail) || set_job(s, t, jstate, count, message, 0)) goto done;
+    if (set_attempt(s, t, astate, ex, reason, tail) ||
+        jobs_end_running(s->db, t->job_id, jstate, count, message, 0))
+        goto done;
     rc = 0;
 done:
     free(tail);
@@ -743,7 +714,7 @@ static int claim_array(struct srun *s, int max, long long *array_row, char **man
         r->params = xstrdup((const char *)sqlite3_column_text(st, 3));
         r->has_seed = sqlite3_column_type(st, 4) != SQLITE_NULL;
         r->seed = sqlite3_column_int64(st, 4);
-        r->run_dir = abs_path(db, (const char *)sqlite3_column_text(st, 5));
+        r->run_dir = jobs_run_dir_abs(db, (const char *)sqlite3_column_text(st, 5));
         r->attempts = sqlite3_column_int(st, 6);
         r->threads = sqlite3_column_type(st, 7) == SQLITE_NULL ? s->o->threads : sqlite3_column_int(st, 7);
     }
@@ -858,7 +829,7 @@ static char *manifest_from_db(struct srun *s, long long aid)
     sqlite3_bind_int(st, 2, s->o->threads);
     struct sbuf m = {0};
     while (sqlite3_step(st) == SQLITE_ROW) {
-        char *rd = abs_path(s->db, (const char *)sqlite3_column_text(st, 1));
+        char *rd = jobs_run_dir_abs(s->db, (const char *)sqlite3_column_text(st, 1));
         sbuf_addf(&m, "%lld\t%s\t%d\t%s\n", (long long)sqlite3_column_int64(st, 0), rd,
                   sqlite3_column_int(st, 2), (const char *)sqlite3_column_text(st, 3));
         free(rd);
@@ -1205,7 +1176,7 @@ int slurm_run(struct db *db, const struct slurm_opts *o)
     if (poll_s < 0.2) poll_s = 0.2;
     char *stem = jobs_run_dir(db_path(db), "0000000000000000");
     char *rel = path_dirname(stem);
-    s.runs_dir = abs_path(db, rel);
+    s.runs_dir = jobs_run_dir_abs(db, rel);
     free(rel);
     free(stem);
     if (ensure_tables(db) != 0 || load_live(&s) != 0) {
