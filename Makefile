@@ -91,7 +91,7 @@ bench: all
 
 # Fuzzing (libFuzzer, clang): every target for FUZZ_SECONDS (default 600) each; fuzz/run.sh builds them.
 fuzz:
-	bash fuzz/run.sh
+	DEM=$(BUILD)/dem bash fuzz/run.sh
 
 format:
 	clang-format -i solver/*.[ch] orchestrator/*.[ch] tests/*/*.[ch]
