@@ -4,7 +4,7 @@
  * Checks (ids of shared/physics/ACCEPTANCE.md; reference values in docs/validation.md):
  *   C1  mass normalisation on real snapshots: a settled pile's grains on an independent grid, and the
  *       scene's own time-averaged profile (its grid must hold every grain's kernel support, also for a
- *       kernel of width c = 1 d: fails while the grid starts at z = 0, /work/notes/engine-bugs.md).
+ *       kernel of width c = 1 d: the grid starts one kernel support below the floor).
  *   C2  exact stress identity on real snapshots (settled cohesionless and cohesive piles, a flowing incline):
  *       the pair route (forces of one recorded step, sim_record_pairs) equals the net-force route
  *       (cg_add_net_forces), and d sigma^c_az/dz = -(1/A) sum_i F_ia W(z - z_i) on a fine grid, the
