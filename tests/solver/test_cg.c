@@ -3,6 +3,7 @@
  * Deterministic: a fixed-seed xorshift generator; every reference value is computed here independently of
  * the code under test (own kernel formulas, Gauss-Legendre cell integrals, exact geometry). */
 #include "cg.h"
+#include "cg_fixture.h"
 #include "harness.h"
 #include "util.h"
 
@@ -22,26 +23,6 @@ static double urand(void) /* uniform in [0, 1) */
 static double urange(double a, double b) { return a + (b - a) * urand(); }
 
 static const char *kname[] = {"gauss", "lucy", "slab"};
-
-static struct cg *make(enum cg_kernel k, double c, double z0, double dz, int nz, double area)
-{
-    struct cg_config cfg;
-    cg_config_default(&cfg);
-    cfg.kernel = k;
-    cfg.width = c;
-    cfg.z0 = z0;
-    cfg.dz = dz;
-    cfg.nz = nz;
-    cfg.area = area;
-    char *cause = NULL;
-    struct cg *cg = cg_create(&cfg, &cause);
-    if (!cg) {
-        printf("cg_create failed: %s\n", cause);
-        free(cause);
-        exit(1);
-    }
-    return cg;
-}
 
 /* Independent point kernels (REFERENCE 9.2). */
 static double w_point(enum cg_kernel k, double c, double u)
@@ -84,7 +65,7 @@ static void test_mass_normalisation(void)
         double zlo = 1.3, zhi = 9.1, dz = 0.0731, area = 13.7;
         double z0 = zlo - s - 2 * dz;
         int nz = (int)ceil((zhi + s + 2 * dz - z0) / dz) + 1;
-        struct cg *cg = make((enum cg_kernel)k, c, z0, dz, nz, area);
+        struct cg *cg = make_cg((enum cg_kernel)k, c, z0, dz, nz, area);
         enum { N = 300 };
         double z[N], m[N], vol[N], vx[N];
         double msum = 0, vsum = 0;
@@ -139,7 +120,7 @@ static void test_mass_normalisation(void)
     }
     /* A grain cut by the grid end: exactly its outside part is reported lost (Gaussian, centre on face 0:
      * half the mass), and the in-grid values are untouched. */
-    struct cg *cg = make(CG_GAUSS, 0.5, 0.0, 0.1, 60, 1.0);
+    struct cg *cg = make_cg(CG_GAUSS, 0.5, 0.0, 0.1, 60, 1.0);
     double z = -0.05, m = 2.0, vol = 1.0; /* -0.05 = face 0 */
     cg_add_grains(cg, 1, &z, &m, &vol, NULL, NULL, NULL, 0);
     cg_end_snapshot(cg);
@@ -188,7 +169,7 @@ static void test_stress_identity(void)
         double c = k == 0 ? 0.4 : 0.9;
         double dz = 1e-3, z0 = 0.0;
         int nz = 10001;
-        struct cg *cg = make((enum cg_kernel)k, c, z0, dz, nz, area);
+        struct cg *cg = make_cg((enum cg_kernel)k, c, z0, dz, nz, area);
         CHECK(cg_add_contacts(cg, NP, P.zi, P.zj, P.f) == CG_OK, "add contacts");
         cg_end_snapshot(cg);
         struct cg_profile *p = cg_profile_create((size_t)nz);
@@ -236,8 +217,8 @@ static void test_stress_identity(void)
     for (int k = 0; k < 3; k++) {
         double dz = 0.05;
         int nz = 200;
-        struct cg *a = make((enum cg_kernel)k, 0.45, 0.0, dz, nz, area);
-        struct cg *b = make((enum cg_kernel)k, 0.45, 0.0, dz, nz, area);
+        struct cg *a = make_cg((enum cg_kernel)k, 0.45, 0.0, dz, nz, area);
+        struct cg *b = make_cg((enum cg_kernel)k, 0.45, 0.0, dz, nz, area);
         int bad = 0;
         for (int n = 0; n < NP; n++) bad += cg_add_contact(a, P.zi[n], P.zj[n], P.f + 3 * n) != CG_OK;
         CHECK(bad == 0, "single-pair calls accepted");
@@ -313,7 +294,7 @@ static void test_static_column(void)
     for (int k = 0; k < 3; k++) {
         double c = k == 0 ? 0.1 : 0.35, dz = 0.05; /* supports 0.3, 0.35 (slab 0) < half the 0.9 gap */
         int nz = 320;
-        struct cg *cg = make((enum cg_kernel)k, c, 0.0, dz, nz, area);
+        struct cg *cg = make_cg((enum cg_kernel)k, c, 0.0, dz, nz, area);
         cg_add_grains(cg, M * L, z, m, vol, NULL, NULL, NULL, 0);
         cg_add_contacts(cg, np, zi, zj, f);
         cg_end_snapshot(cg);
@@ -371,7 +352,7 @@ static void test_kinetic(void)
     double z[3] = {4.0, 4.0, 4.0}, m[3] = {1.0, 2.0, 0.5}, vol[3] = {0.5, 1.0, 0.25};
     double v1[3][3] = {{1.0, 0.2, 0.5}, {-1.0, 0.3, -0.5}, {0.5, 0.0, 2.0}};
     double v2[3][3] = {{2.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, {1.5, -0.4, 1.0}};
-    struct cg *cg = make(CG_LUCY, 0.6, 0.0, 0.1, 81, 3.0);
+    struct cg *cg = make_cg(CG_LUCY, 0.6, 0.0, 0.1, 81, 3.0);
     for (int s = 0; s < 2; s++) {
         double vx[3], vy[3], vz[3];
         for (int i = 0; i < 3; i++) {
@@ -420,7 +401,7 @@ static void test_kinetic(void)
 
     /* Rigid translation at a velocity that changes between snapshots: fluctuations are measured about the
      * time-averaged V, so v_rms_x = half the difference (they would vanish about the instantaneous V). */
-    cg = make(CG_GAUSS, 0.5, 0.0, 0.1, 101, 4.0);
+    cg = make_cg(CG_GAUSS, 0.5, 0.0, 0.1, 101, 4.0);
     double zz[4] = {4.8, 5.0, 5.1, 5.3}, mm[4] = {1, 1, 1, 1}, vv[4] = {0.52, 0.52, 0.52, 0.52};
     for (int s = 0; s < 2; s++) {
         double u[4];
@@ -491,8 +472,8 @@ static int profiles_identical(const struct cg_profile *a, const struct cg_profil
 static void test_state(void)
 {
     int nz = 101;
-    struct cg *straight = make(CG_GAUSS, 0.5, 0.0, 0.1, nz, 20.0);
-    struct cg *first = make(CG_GAUSS, 0.5, 0.0, 0.1, nz, 20.0);
+    struct cg *straight = make_cg(CG_GAUSS, 0.5, 0.0, 0.1, nz, 20.0);
+    struct cg *first = make_cg(CG_GAUSS, 0.5, 0.0, 0.1, nz, 20.0);
     for (int s = 0; s < 6; s++) feed(straight, s);
     for (int s = 0; s < 3; s++) feed(first, s);
     size_t n = cg_state_size(first);
@@ -508,7 +489,7 @@ static void test_state(void)
     cg_profile_destroy(po);
     cg_destroy(first);
 
-    struct cg *resumed = make(CG_GAUSS, 0.5, 0.0, 0.1, nz, 20.0);
+    struct cg *resumed = make_cg(CG_GAUSS, 0.5, 0.0, 0.1, nz, 20.0);
     CHECK(cg_state_import(resumed, buf, n) == CG_OK, "import: %s", cg_errmsg(resumed));
     CHECK(cg_snapshots(resumed) == 3, "import restores the snapshot count");
     for (int s = 3; s < 6; s++) feed(resumed, s);
@@ -521,10 +502,10 @@ static void test_state(void)
     cg_state_export(resumed, b3, n);
     CHECK(memcmp(b2, b3, n * sizeof *b2) == 0, "states identical bit for bit");
 
-    struct cg *other = make(CG_GAUSS, 0.5, 0.0, 0.11, nz, 20.0);
+    struct cg *other = make_cg(CG_GAUSS, 0.5, 0.0, 0.11, nz, 20.0);
     CHECK(cg_state_import(other, b2, n) == CG_ESTATE && strstr(cg_errmsg(other), "dz"),
           "import into another grid refused, naming the field: %s", cg_errmsg(other));
-    struct cg *lucy = make(CG_LUCY, 0.5, 0.0, 0.1, nz, 20.0);
+    struct cg *lucy = make_cg(CG_LUCY, 0.5, 0.0, 0.1, nz, 20.0);
     CHECK(cg_state_import(lucy, b2, n) == CG_ESTATE && strstr(cg_errmsg(lucy), "kernel"),
           "import into another kernel refused: %s", cg_errmsg(lucy));
     CHECK(cg_state_import(lucy, b2, n - 3) == CG_ESTATE, "import of a truncated state refused");
@@ -566,7 +547,7 @@ static void test_errors(void)
     cg_destroy(NULL);
     cg_profile_destroy(NULL);
 
-    struct cg *cg = make(CG_GAUSS, 0.5, 0.0, 0.1, 100, 4.0);
+    struct cg *cg = make_cg(CG_GAUSS, 0.5, 0.0, 0.1, 100, 4.0);
     double z[2] = {3.0, NAN}, m[2] = {1, 1}, vol[2] = {0.5, 0.5};
     CHECK(cg_add_grains(cg, 2, z, m, vol, NULL, NULL, NULL, 0) == CG_EINVAL, "NaN height refused: %s",
           cg_errmsg(cg));

@@ -34,6 +34,7 @@
 #include <string.h>
 
 #include "cg.h"
+#include "cg_fixture.h"
 #include "harness.h"
 #include "measure.h"
 #include "params.h"
@@ -114,26 +115,6 @@ static double surface_of(const struct cg_profile *p, double base_top)
 }
 
 /* ---- C1 and C2 on the present state of a sim ------------------------------------------------------------ */
-
-static struct cg *make_cg(enum cg_kernel k, double c, double z0, double dz, int nz, double area)
-{
-    struct cg_config cfg;
-    cg_config_default(&cfg);
-    cfg.kernel = k;
-    cfg.width = c;
-    cfg.z0 = z0;
-    cfg.dz = dz;
-    cfg.nz = nz;
-    cfg.area = area;
-    char *cause = NULL;
-    struct cg *cg = cg_create(&cfg, &cause);
-    if (!cg) {
-        printf("cg_create: %s\n", cause);
-        free(cause);
-        exit(1);
-    }
-    return cg;
-}
 
 static void z_range(const struct sim *s, int all, double *lo, double *hi)
 {
