@@ -33,8 +33,14 @@ SQL_LIBS    := $(shell pkg-config --libs sqlite3)
 
 GIT_VERSION := $(shell git describe --always --dirty 2>/dev/null || echo unknown)
 VERSION     := 0.1.0
-PROVENANCE  := -DCOHESIM_VERSION='"$(VERSION)"' -DCOHESIM_GIT='"$(GIT_VERSION)"' \
-               -DCOHESIM_CC='"$(shell $(CC) --version | head -1)"' -DCOHESIM_CFLAGS='"$(OPT) $(SANFLAGS)"'
+# Provenance (version, git commit, compiler, flags) lives in a generated header that is rewritten only when its
+# text changes (each commit or flag change), so the binaries never report a stale commit; only the objects
+# listed in PROV_OBJS include it (-include), so a commit recompiles those few files and nothing else.
+PROV_H    := $(BUILD)/provenance.h
+PROV_TEXT := \#define COHESIM_VERSION "$(VERSION)"\n\#define COHESIM_GIT "$(GIT_VERSION)"\n\#define COHESIM_CC "$(shell $(CC) --version | head -1)"\n\#define COHESIM_CFLAGS "$(OPT) $(SANFLAGS)"\n
+PROV_OBJS := $(addprefix $(BUILD)/solver/,checkpoint.o main.o params.o run.o) \
+             $(addprefix $(BUILD)/orch/,db.o aggregate.o main.o jobs.o)
+PROVENANCE = $(if $(filter $@,$(PROV_OBJS)),-include $(PROV_H))
 
 CFLAGS_ALL := $(CSTD) $(OPT) $(WARN) $(SANFLAGS) -MMD -MP -Isolver -Iorchestrator -Itests \
               $(HDF5_CFLAGS) $(YAML_CFLAGS) $(SQL_CFLAGS) $(CFLAGS)
@@ -57,8 +63,14 @@ ifneq ($(ORCH_SRC),)
 BINS += $(BUILD)/sweep
 endif
 
-.PHONY: all test test-unit bench fuzz clean format
+.PHONY: all test test-unit bench fuzz clean format FORCE
 all: $(BINS) $(TEST_BIN) $(OTEST_BIN)
+
+$(PROV_H): FORCE
+	@mkdir -p $(@D)
+	@printf '$(PROV_TEXT)' >$@.tmp; if cmp -s $@.tmp $@; then rm -f $@.tmp; else mv -f $@.tmp $@; fi
+$(PROV_OBJS): $(PROV_H)
+FORCE:
 
 $(BUILD)/solver/%.o: solver/%.c
 	@mkdir -p $(@D)
