@@ -421,6 +421,7 @@ static void add_common(struct flow *f, struct results *res)
     results_add(res, "dt", s->dt);
     results_add(res, "Nc_eff", flow_nc_eff(&s->p));
     results_add(res, "base_top", f->st.base_top);
+    results_add(res, "base_peak", flow_base_peak(s));
     results_add(res, "timed_out", (double)f->st.timed_out);
 }
 

@@ -350,6 +350,15 @@ static double ts_stat(const struct flow *f, int col, int64_t n, int want_max)
     return n > 0 ? (want_max ? mx : s / (double)n) : NAN;
 }
 
+
+/* Highest point of the frozen base (largest z + r), above which only mobile grains are found. */
+static double highest_base_top(const struct sim *s)
+{
+    double top = 0;
+    for (int i = s->nm; i < s->n; i++) top = fmax(top, s->z[i] + s->r[i]);
+    return top;
+}
+
 /* ---- C3, C5 (and C1, C2 on its snapshots): static piles ------------------------------------------------ */
 
 static void test_pile(double Nc, double Q, double t_max, const char *label)
@@ -395,10 +404,15 @@ static void test_pile(double Nc, double Q, double t_max, const char *label)
     if (!isfinite(zs)) zs = zs_own;
     CHECK(isfinite(zs) && r.prof, "%s: no free surface", label);
     if (isfinite(zs) && r.prof) {
-        struct window_err e = weight_balance(r.prof, 0, base + 2 * c, zs - 2 * c);
+        /* the identity holds above the base grains: the window starts 2c above the highest one (base_top is
+         * the mean height of the base surface, lower than its highest grain) */
+        const double top = key(&r, "base_peak");
+        CHECK(top == highest_base_top(s) && top > base, "%s: base_peak %g = highest base grain top %g > base_top %g",
+              label, top, highest_base_top(s), base);
+        struct window_err e = weight_balance(r.prof, 0, top + 2 * c, zs - 2 * c);
         printf("%s: C3 over z in [%.2f, %.2f] (%d nodes): max |sigma_zz/m_above - 1| = %.2e, max |sigma_xz|/sigma_zz "
                "= %.2e, max |sigma_yz|/sigma_zz = %.2e\n",
-               label, base + 2 * c, zs - 2 * c, e.nodes, e.zz, e.xz, e.yz);
+               label, top + 2 * c, zs - 2 * c, e.nodes, e.zz, e.xz, e.yz);
         CHECK(e.nodes >= 10, "C3 %s: %d nodes in the window", label, e.nodes);
         CHECK(e.zz <= 0.01, "C3 %s: sigma_zz = g m_above off by %.3g (tolerance 1%%)", label, e.zz);
         CHECK(e.xz < 0.01, "C3 %s: |sigma_xz| / sigma_zz = %.3g (tolerance 0.01)", label, e.xz);
@@ -424,10 +438,10 @@ static void test_pile(double Nc, double Q, double t_max, const char *label)
 
 static void test_incline_steady(void)
 {
-    const char *label = "incline-24";
+    const char *label = "incline-26";
     struct params p;
     params_defaults(&p, SCENE_INCLINE);
-    p.Lx = p.Ly = 5, p.H = 7, p.theta = 24, p.kn = 2e4, p.dt_factor = 10, p.t_collapse = 0;
+    p.Lx = p.Ly = 5, p.H = 7, p.theta = 26, p.kn = 2e4, p.dt_factor = 10, p.t_collapse = 0;
     p.window = 20, p.steady_tol = 0.2, p.t_avg = 100, p.t_max = 500, p.sample_every = 0.02;
     printf("--- %s: incline Lx = Ly = %g, H = %g, theta = %g, N_c = 0, k_n = %g, dt = t_c/%g, window %g, "
            "steady-tol %g, t-avg %g, sample-every %g\n",
@@ -467,8 +481,8 @@ static void test_incline_steady(void)
         CHECK(e.yz <= 0.03, "C4 %s: |sigma_yz| / sigma_zz = %.3g", label, e.yz);
     }
     /* C5 */
-    CHECK_REL(key(&r, "base_balance_z"), 1.0, 0.01, "C5 incline-24: time-averaged bz");
-    CHECK_REL(key(&r, "base_balance_x"), 1.0, p.steady_tol, "C5 incline-24: time-averaged bx (steady-tol)");
+    CHECK_REL(key(&r, "base_balance_z"), 1.0, 0.01, "C5 incline-26: time-averaged bz");
+    CHECK_REL(key(&r, "base_balance_x"), 1.0, p.steady_tol, "C5 incline-26: time-averaged bx (steady-tol)");
 
     /* C1 and C2 on the flowing state */
     check_c1_scene(&r, label);

@@ -63,7 +63,7 @@ incline() {
         "phi_bulk $(key "$dir" phi_bulk), KE max $kemax"
 }
 
-incline stiff 2 0 2e7 --theta 26 --H 5
+incline stiff 6 0 2e7 --theta 26 --H 5
 incline damped 5 0 2e5 --Q 0.94 --theta 26 --H 5
 incline Nc200 4 200 2e5 --theta 29 --H 5
 incline Nc500 4 500 2e5 --theta 29 --H 5

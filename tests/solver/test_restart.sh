@@ -165,7 +165,7 @@ resume_compare ramp-hold 2
 
 # --- pile: settles, averages, done; two resumes in a chain ---------------------------------------------------
 PILE2=(pile --Lx 5 --Ly 5 --H 2 --Q 0.5 --dt-factor 20 --sample-every 0.05 --Nc 5 --t-avg 1)
-straight pile-chain 34 "${PILE2[@]}"
+straight pile-chain 50 "${PILE2[@]}"
 A="$TMP/pile-chain.a/checkpoint.h5"
 check "pile-chain: straight run settled and finished (stage $(attr "$A" /scene/stage))" \
     test "$(attr "$A" /scene/stage)" = "$ST_DONE" -a "$(attr "$A" /scene/settled)" = 1
@@ -180,7 +180,7 @@ cp "$TMP/pile-chain.b/checkpoint.h5" "$TMP/pile-chain.half.h5"
 mid_sample pile-chain
 check "pile-chain: second stop (t = $t2) in the averaging stage (settled at t = $t_set)" \
     test "$RC" -eq 0 -a "$(attr "$TMP/pile-chain.half.h5" /scene/stage)" = "$ST_AVERAGE"
-resume_compare pile-chain 34
+resume_compare pile-chain 50
 
 # --- a stop exactly on a sample step -----------------------------------------------------------------------
 A="$TMP/incline-hooke_jkr.a/checkpoint.h5"

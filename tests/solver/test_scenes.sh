@@ -82,8 +82,8 @@ c1=$(paste "$TMP/p_z" "$TMP/p_rho" "$TMP/p_m_above" | awk 'NR == 1 {z0 = $1; m0 
 echo "pile C1 from result.h5: rel err, sum rho dz, m_above(z0) = $c1"
 check "C1 (file): sum rho dz = m_above(z0) within 1e-10 [$c1]" awk -v e="${c1%% *}" 'BEGIN { exit !(e <= 1e-10) }'
 
-# C3 from the file
-BASE=$(ykey "$P/summary.yaml" base_top); ZS=$(ykey "$P/summary.yaml" z_surface)
+# C3 from the file: above the highest base grain (base_peak; base_top is the mean height of the base surface)
+BASE=$(ykey "$P/summary.yaml" base_peak); ZS=$(ykey "$P/summary.yaml" z_surface)
 C=$(h5attr "$P/result.h5" /params/cg-width)
 c3=$(paste "$TMP/p_z" "$TMP/p_m_above" "$TMP/p_sigma_zz" "$TMP/p_tau_xz" "$TMP/p_sigma_yz" |
     awk -v b="$BASE" -v zs="$ZS" -v c="$C" '
