@@ -57,32 +57,40 @@ static int fsync_dir(const char *dir, char **cause)
 int atomic_commit(const char *tmp, const char *final_path, char **cause)
 {
     char *dir = NULL, *base = NULL;
+    int err = 0;
     int fd = open(tmp, O_RDONLY | O_CLOEXEC);
     if (fd < 0) {
-        *cause = xasprintf("open %s: %s", tmp, strerror(errno));
+        err = errno;
+        *cause = xasprintf("open %s: %s", tmp, strerror(err));
         goto fail;
     }
     /* fsync is per inode: it flushes what any descriptor (the writer's, now closed) left dirty. */
     if (fsync(fd) != 0) {
-        *cause = xasprintf("fsync %s: %s", tmp, strerror(errno));
+        err = errno;
+        *cause = xasprintf("fsync %s: %s", tmp, strerror(err));
         close(fd);
         goto fail;
     }
     if (close(fd) != 0) {
-        *cause = xasprintf("close %s: %s", tmp, strerror(errno));
+        err = errno;
+        *cause = xasprintf("close %s: %s", tmp, strerror(err));
         goto fail;
     }
     if (rename(tmp, final_path) != 0) {
-        *cause = xasprintf("rename %s -> %s: %s", tmp, final_path, strerror(errno));
+        err = errno;
+        *cause = xasprintf("rename %s -> %s: %s", tmp, final_path, strerror(err));
         goto fail;
     }
     split_path(final_path, &dir, &base);
     int rc = fsync_dir(dir, cause);
+    err = errno;
     free(dir);
     free(base);
+    if (rc) errno = err;
     return rc;
 fail:
     unlink(tmp);
+    errno = err;
     return -1;
 }
 
@@ -95,16 +103,19 @@ int atomic_write_file(const char *path, const void *buf, size_t n, char **cause)
 {
     char *tmp = atomic_begin(path);
     const char *p = buf;
+    int err = 0;
     int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
     if (fd < 0) {
-        *cause = xasprintf("create %s: %s", tmp, strerror(errno));
+        err = errno;
+        *cause = xasprintf("create %s: %s", tmp, strerror(err));
         goto fail;
     }
     while (n > 0) {
         ssize_t w = write(fd, p, n);
         if (w < 0 && errno == EINTR) continue;
         if (w < 0) {
-            *cause = xasprintf("write %s: %s", tmp, strerror(errno));
+            err = errno;
+            *cause = xasprintf("write %s: %s", tmp, strerror(err));
             close(fd);
             goto fail;
         }
@@ -112,15 +123,17 @@ int atomic_write_file(const char *path, const void *buf, size_t n, char **cause)
         n -= (size_t)w;
     }
     if (close(fd) != 0) {
-        *cause = xasprintf("close %s: %s", tmp, strerror(errno));
+        err = errno;
+        *cause = xasprintf("close %s: %s", tmp, strerror(err));
         goto fail;
     }
-    int rc = atomic_commit(tmp, path, cause); /* unlinks tmp itself on failure */
+    int rc = atomic_commit(tmp, path, cause); /* unlinks tmp itself on failure, keeps errno */
     free(tmp);
     return rc;
 fail:
     unlink(tmp);
     free(tmp);
+    errno = err;
     return -1;
 }
 

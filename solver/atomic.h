@@ -10,7 +10,8 @@
  * worst a crash leaves behind is a stale "<dir>/.<base>.tmp.<pid>" (see atomic_cleanup_stale).
  *
  * Errors: functions return 0 on success and -1 on failure with a message in *cause (caller frees) that
- * names the path and the system's reason, e.g. "fsync run/.checkpoint.h5.tmp.812: No space left on device".
+ * names the path and the system's reason, e.g. "fsync run/.checkpoint.h5.tmp.812: No space left on device",
+ * and errno holds that reason (ENOSPC, EACCES, ...) for callers that classify it.
  * On failure before the rename the temporary file is removed and final is untouched. */
 #ifndef COHESIM_ATOMIC_H
 #define COHESIM_ATOMIC_H

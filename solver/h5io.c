@@ -21,11 +21,20 @@
 #define CHECKSUM_NOTE                                                                                        \
     "fnv1a64 attribute of each dataset: 64-bit FNV-1a of its values as little-endian bytes, C order"
 
+/* The buffer of a writer's in-memory file: HDF5's core driver allocates and grows it through our
+ * callbacks (below) and, when the file is closed, hands it to us instead of freeing it. */
+struct image {
+    void *mem;  /* the closed file's buffer (ours to write and free); NULL until then */
+    size_t cap; /* its allocated size (bytes); the file proper is the superblock's end-of-file address */
+};
+
 struct h5io {
     hid_t file;         /* -1 once closed */
     hid_t gcpl;         /* writer: group creation list (creation order tracked); -1 for readers */
     char *path;         /* as the caller named it: every message starts with it */
     char *tmp;          /* writer: temporary file (atomic.h); NULL for a reader */
+    int tmp_fd;         /* writer: the temporary file, open for writing until the commit; -1 otherwise */
+    struct image img;   /* writer: the in-memory file (core driver buffer), ours once HDF5 closes it */
     int committed;      /* writer: h5io_commit succeeded */
     int64_t version;    /* layout_version */
     int64_t n_datasets; /* writer: datasets written so far */
@@ -318,11 +327,79 @@ static hid_t make_fapl(int writing)
     return fapl;
 }
 
+/* Growth step of the in-memory file image of a writer (HDF5 core driver): 1 MiB. */
+#define CORE_INCREMENT ((size_t)1 << 20)
+
+/* File image callbacks (H5Pset_file_image_callbacks): the C library's functions, except that the buffer
+ * of a file being closed is kept in the writer's struct image (udata) for h5io_commit to write out.
+ * udata is the handle's own struct image, shared by every copy of the property list (it outlives them:
+ * the file is closed before the handle is freed). */
+static void *image_malloc(size_t n, H5FD_file_image_op_t op, void *udata)
+{
+    (void)op, (void)udata;
+    return malloc(n);
+}
+
+static void *image_memcpy(void *dst, const void *src, size_t n, H5FD_file_image_op_t op, void *udata)
+{
+    (void)op, (void)udata;
+    return memcpy(dst, src, n);
+}
+
+static void *image_realloc(void *p, size_t n, H5FD_file_image_op_t op, void *udata)
+{
+    struct image *im = udata;
+    void *q = realloc(p, n);
+    if (q && op == H5FD_FILE_IMAGE_OP_FILE_RESIZE) im->cap = n;
+    return q;
+}
+
+static herr_t image_free(void *p, H5FD_file_image_op_t op, void *udata)
+{
+    struct image *im = udata;
+    if (op == H5FD_FILE_IMAGE_OP_FILE_CLOSE && !im->mem)
+        im->mem = p;
+    else
+        free(p);
+    return 0;
+}
+
+static void *image_udata_copy(void *udata)
+{
+    return udata;
+}
+
+static herr_t image_udata_free(void *udata)
+{
+    (void)udata;
+    return 0;
+}
+
+/* Length of the HDF5 file in a closed writer's buffer: the end-of-file address of its superblock
+ * (version 2, which the V18 format bounds give: signature 8 bytes, version, size of offsets, size of
+ * lengths, flags, then base, extension, end-of-file and root addresses of 8 bytes each; HDF5 file format
+ * specification, "Superblock"), i.e. what HDF5's own file driver would truncate the file to at close.
+ * 0 when the buffer does not hold such a superblock. */
+static size_t image_length(const struct image *im)
+{
+    static const unsigned char sig[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
+    const unsigned char *b = im->mem;
+    if (!b || im->cap < 48 || memcmp(b, sig, 8) != 0 || (b[8] != 2 && b[8] != 3) || b[9] != 8) return 0;
+    uint64_t base = 0, eof = 0;
+    for (int k = 7; k >= 0; k--) {
+        base = base << 8 | b[12 + k];
+        eof = eof << 8 | b[28 + k];
+    }
+    if (base != 0 || eof < 48 || eof > im->cap) return 0;
+    return (size_t)eof;
+}
+
 h5io *h5io_create(const char *path, const char *layout, int64_t layout_version, char **cause)
 {
     H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
     h5io *f = xcalloc(1, sizeof *f);
     f->file = f->gcpl = -1;
+    f->tmp_fd = -1;
     f->path = xstrdup(path);
     f->tmp = atomic_begin(path);
     f->version = layout_version;
@@ -330,6 +407,22 @@ h5io *h5io_create(const char *path, const char *layout, int64_t layout_version, 
     f->gcpl = H5Pcreate(H5P_GROUP_CREATE);
     if (fapl < 0 || fcpl < 0 || f->gcpl < 0) {
         seterr_h5(f, H5IO_EIO, "cannot set up HDF5 property lists");
+        goto fail;
+    }
+    /* The file is built in memory (core driver, no backing store) and written by h5io_commit with plain
+     * write(2): HDF5 never meets a failing write, so a full disk cannot reach its close path (in HDF5
+     * 1.10.8 a file whose close fails on a write error stays half-destroyed in the ID table, and the
+     * library's exit handler then crashes, SIGSEGV). The temporary file is created now, so an unwritable
+     * directory is reported here, as before. */
+    H5FD_file_image_callbacks_t cb = {image_malloc,     image_memcpy,     image_realloc, image_free,
+                                      image_udata_copy, image_udata_free, &f->img};
+    if (H5Pset_fapl_core(fapl, CORE_INCREMENT, 0) < 0 || H5Pset_file_image_callbacks(fapl, &cb) < 0) {
+        seterr_h5(f, H5IO_EIO, "cannot select the in-memory HDF5 driver");
+        goto fail;
+    }
+    f->tmp_fd = open(f->tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+    if (f->tmp_fd < 0) {
+        seterr(f, H5IO_EIO, "cannot create %s: %s", f->tmp, strerror(errno));
         goto fail;
     }
     /* the root group is made from fcpl (a group creation list too) */
@@ -509,16 +602,26 @@ int h5io_set_str(h5io *f, const char *obj, const char *name, const char *v)
     return set_attr(f, obj, name, H5IO_STR, v ? v : "");
 }
 
+/* Write n bytes of buf to fd (the whole of it, retrying short writes and EINTR); -1 with errno set. */
+static int write_all(int fd, const void *buf, size_t n)
+{
+    const char *p = buf;
+    while (n > 0) {
+        ssize_t w = write(fd, p, n);
+        if (w < 0 && errno == EINTR) continue;
+        if (w < 0) return -1;
+        p += w;
+        n -= (size_t)w;
+    }
+    return 0;
+}
+
 int h5io_commit(h5io *f)
 {
     int rc = writable(f, "commit");
     char *cause = NULL;
     if (rc) goto fail;
-    /* Everything written so far reaches the file before the marker that vouches for it. */
-    if (H5Fflush(f->file, H5F_SCOPE_GLOBAL) < 0) {
-        rc = seterr_h5(f, H5IO_EIO, "cannot flush");
-        goto fail;
-    }
+    /* The marker that vouches for the datasets goes into the file last. */
     int64_t one = 1;
     hid_t root = H5Oopen(f->file, "/", H5P_DEFAULT);
     herr_t e = root < 0 ? -1 : put_attr(root, "n_datasets", H5T_STD_I64LE, H5T_NATIVE_INT64, &f->n_datasets);
@@ -528,13 +631,32 @@ int h5io_commit(h5io *f)
         rc = seterr_h5(f, H5IO_EIO, "cannot write the complete marker");
         goto fail;
     }
+    /* Closing flushes every cached metadata object into the in-memory file (no I/O can fail here) and
+     * hands its buffer to image_free. */
     herr_t c = H5Fclose(f->file);
     f->file = -1;
     if (c < 0) {
         rc = seterr_h5(f, H5IO_EIO, "cannot close");
         goto fail;
     }
-    if (atomic_commit(f->tmp, f->path, &cause) != 0) {
+    size_t len = image_length(&f->img);
+    if (len == 0) {
+        rc = seterr(f, H5IO_EIO, "the in-memory file has no HDF5 superblock of version 2 or 3");
+        goto fail;
+    }
+    if (write_all(f->tmp_fd, f->img.mem, len) != 0) {
+        rc = seterr(f, H5IO_EIO, "write %s: %s", f->tmp, strerror(errno));
+        goto fail;
+    }
+    free(f->img.mem);
+    f->img.mem = NULL;
+    int fd = f->tmp_fd;
+    f->tmp_fd = -1;
+    if (close(fd) != 0) { /* NFS and others report a failed write-back here */
+        rc = seterr(f, H5IO_EIO, "close %s: %s", f->tmp, strerror(errno));
+        goto fail;
+    }
+    if (atomic_commit(f->tmp, f->path, &cause) != 0) { /* fsync, rename, fsync dir; unlinks tmp on failure */
         rc = seterr(f, H5IO_EIO, "%s", cause);
         goto fail;
     }
@@ -545,6 +667,10 @@ fail:
     if (f->tmp && !f->committed) {
         if (f->file >= 0) H5Fclose(f->file);
         f->file = -1;
+        if (f->tmp_fd >= 0) close(f->tmp_fd);
+        f->tmp_fd = -1;
+        free(f->img.mem);
+        f->img.mem = NULL;
         H5Eclear2(H5E_DEFAULT);
         atomic_abort(f->tmp);
     }
@@ -560,6 +686,7 @@ h5io *h5io_open(const char *path, const char *layout, int64_t max_version, int *
     H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
     h5io *f = xcalloc(1, sizeof *f);
     f->file = f->gcpl = -1;
+    f->tmp_fd = -1;
     f->path = xstrdup(path);
     int rc = 0;
     char *lay = NULL;
@@ -1130,6 +1257,8 @@ void h5io_close(h5io *f)
     if (!f) return;
     if (f->file >= 0) H5Fclose(f->file);
     if (f->gcpl >= 0) H5Pclose(f->gcpl);
+    if (f->tmp_fd >= 0) close(f->tmp_fd);
+    free(f->img.mem); /* a writer closed above without a commit */
     H5Eclear2(H5E_DEFAULT);
     if (f->tmp && !f->committed) atomic_abort(f->tmp);
     free(f->tmp);

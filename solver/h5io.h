@@ -18,10 +18,17 @@
  * superblock and object headers carry HDF5's own metadata checksums, our fnv1a64 covers the raw data, so
  * a flipped byte anywhere that matters is reported.
  *
- * Writing goes through atomic.h: h5io_create writes "<dir>/.<name>.tmp.<pid>", h5io_commit flushes, writes
- * n_datasets and complete, closes, fsyncs and renames it over the final path, fsyncs the directory.
- * Until the commit the final path keeps its previous content; h5io_close without a commit removes the
- * temporary file. A SIGKILL at any instant leaves the old file or the new one.
+ * Writing goes through atomic.h: h5io_create creates the empty temporary file "<dir>/.<name>.tmp.<pid>"
+ * (so an unwritable directory fails there) and builds the HDF5 file in memory (core driver, no backing
+ * store); h5io_commit writes n_datasets and complete, takes the file image, writes it to the temporary
+ * file with write(2) (every short write, write and close error checked), fsyncs and renames it over the
+ * final path, fsyncs the directory. HDF5 itself never writes to disk, so a full disk (ENOSPC), a size
+ * limit (EFBIG) or an I/O error is met by our own checked calls and reported as "<path>: write <tmp>:
+ * No space left on device"; the temporary file is removed and the final path is untouched. (With HDF5's
+ * own file driver, HDF5 1.10.8 left a file whose close failed half-destroyed and crashed in its exit
+ * handler.) Memory: a writer holds the whole file in memory, twice during the commit. Until the commit
+ * the final path keeps its previous content; h5io_close without a commit removes the temporary file.
+ * A SIGKILL at any instant leaves the old file or the new one.
  *
  * Reading: h5io_open refuses a file that is missing, not HDF5, truncated (HDF5 compares the file size with
  * the end address stored in the superblock), of another layout, of a newer layout version, or without the

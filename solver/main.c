@@ -19,8 +19,9 @@ static void usage(FILE *f)
                "       dem SCENE --help | --describe | --check [--key value ...]\n"
                "       dem --version | --help\n"
                "units: length d (mean diameter), time (d/g)^1/2, force m g (m: mean grain mass)\n"
-               "exit status: 0 done, 2 bad input, 3 numerical instability, 75 stopped by a signal "
-               "(checkpoint written, resumable)\n");
+               "exit status: 0 done, 1 I/O failure (e.g. disk full; the last checkpoint is intact), "
+               "2 bad input, 3 numerical instability, 75 stopped by a signal (checkpoint written, "
+               "resumable)\n");
 }
 
 int main(int argc, char **argv)

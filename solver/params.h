@@ -16,6 +16,11 @@
 /* Exit status table (schema/dem-cli.md); the orchestrator classifies on it. */
 enum {
     EXIT_OK = 0,
+    /* I/O failure (disk full, write error) while writing a run directory file: the message names the
+     * file and the system's reason; checkpoint.h5 holds the last complete checkpoint (or is absent) and no
+     * summary.yaml was written. dem-cli.md has no status of its own for this: it is one of "other"
+     * (crash: sweep retries from the checkpoint, up to max_attempts), which is what a full disk needs. */
+    EXIT_IO = 1,
     EXIT_BADINPUT = 2,
     EXIT_UNSTABLE = 3,
     EXIT_STOPPED = 75, /* EX_TEMPFAIL: stopped by a signal after writing a checkpoint (resumable) */

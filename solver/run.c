@@ -53,7 +53,16 @@ static void logf_(const char *dir, const char *fmt, ...)
     fclose(f);
 }
 
-/* mkdir -p: every missing component of dir is created. */
+/* The exit status of a failure to create or write a run-directory file, by its errno: the file system
+ * is full or failing (EXIT_IO: worth retrying from the checkpoint), or the path cannot be used (a
+ * permission, a file in the way, a read-only file system: EXIT_BADINPUT). */
+static int io_status(int err)
+{
+    return err == ENOSPC || err == EDQUOT || err == EIO || err == EFBIG ? EXIT_IO : EXIT_BADINPUT;
+}
+
+/* mkdir -p: every missing component of dir is created. Returns 0, or the exit status of the failure
+ * (io_status). */
 static int make_dir(const char *dir, char **cause)
 {
     char *path = xstrdup(dir);
@@ -62,9 +71,10 @@ static int make_dir(const char *dir, char **cause)
         if (c != '/' && c != '\0') continue;
         *q = '\0';
         if (mkdir(path, 0777) != 0 && errno != EEXIST) {
-            *cause = xasprintf("--out %s: cannot create directory %s: %s", dir, path, strerror(errno));
+            int e = errno;
+            *cause = xasprintf("--out %s: cannot create directory %s: %s", dir, path, strerror(e));
             free(path);
-            return -1;
+            return io_status(e);
         }
         *q = c;
         if (c == '\0') break;
@@ -73,7 +83,7 @@ static int make_dir(const char *dir, char **cause)
     struct stat st;
     if (stat(dir, &st) == 0 && S_ISDIR(st.st_mode)) return 0;
     *cause = xasprintf("--out %s: exists and is not a directory", dir);
-    return -1;
+    return EXIT_BADINPUT;
 }
 
 static int write_params(const struct params *p, const char *dir, char **cause)
@@ -85,8 +95,10 @@ static int write_params(const struct params *p, const char *dir, char **cause)
     fclose(f);
     char *path = xasprintf("%s/params", dir);
     int rc = atomic_write_file(path, buf, n, cause);
+    int err = errno;
     free(path);
     free(buf);
+    errno = err;
     return rc;
 }
 
@@ -188,7 +200,7 @@ static int finish(const char *dir, const struct params *p, struct results *res, 
         fprintf(stderr, "dem: %s\n", cause);
         logf_(dir, "error: %s", cause);
         free(cause);
-        return 1;
+        return EXIT_IO; /* no summary.yaml: not finished; the final checkpoint lets a resume redo this */
     }
     logf_(dir, "finished: wall %.1f s", wall_total);
     return 0;
@@ -205,7 +217,7 @@ static int run_flow(struct flow *f, const char *dir)
         fprintf(stderr, "dem: %s\n", cause);
         free(cause);
         free(ckpt);
-        return 1;
+        return EXIT_IO;
     }
     const double w0 = wall_seconds(), wall_before = f->st.wall_s;
     const int64_t step0 = s->step;
@@ -224,7 +236,7 @@ static int run_flow(struct flow *f, const char *dir)
                 logf_(dir, "checkpoint failed: %s", cause);
                 free(cause);
                 free(ckpt);
-                return 1; /* previous checkpoint intact; the orchestrator retries from it */
+                return EXIT_IO; /* previous checkpoint intact; the orchestrator retries from it */
             }
             logf_(dir, "checkpoint at t = %.6g (step %lld), %.3f s", s->time, (long long)s->step,
                   wall_seconds() - c0);
@@ -264,10 +276,12 @@ int run_start(const struct params *p, const char *out_dir)
 {
     char *cause = NULL;
     install_signals(); /* before anything slow: a signal while the scene is built is a stop, not a kill */
-    if (make_dir(out_dir, &cause) || write_params(p, out_dir, &cause)) {
+    int drc = make_dir(out_dir, &cause);
+    if (drc == 0 && write_params(p, out_dir, &cause)) drc = io_status(errno);
+    if (drc) {
         fprintf(stderr, "dem: %s\n", cause);
         free(cause);
-        return EXIT_BADINPUT;
+        return drc;
     }
     logf_(out_dir, "dem %s (git %s): %s run", COHESIM_VERSION, COHESIM_GIT, params_scene_name(p->scene));
     static const char *outputs[] = {"result.h5", "summary.yaml", "params"}; /* leftovers of a killed writer */
