@@ -1,11 +1,12 @@
 /* params.c: the parameter table and its parser; see params.h. */
 #include "params.h"
 
-#include <errno.h>
+#include <float.h>
 #include <math.h>
 #include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #include "util.h"
 
@@ -179,6 +180,52 @@ static int check_range(const struct pdef *d, double v, const char *text, char **
     return 0;
 }
 
+/* Strict number syntax: the one form a numeric value may take (it is what %.17g and %.12g print, so the
+ * params file, checkpoints and sweep's command lines all pass):
+ *     [+-] ( D+ [ . D* ] | . D+ ) [ (e|E) [+-] D+ ]      decimal, optional exponent (D: a digit 0-9)
+ *     [+-] ( inf | infinity | nan )                      in any case; the range decides (only Q takes inf)
+ * and nothing before or after it (no blanks). strtod alone also takes hexadecimal ("0x10", "0x1p4"),
+ * leading blanks (" 30"), "nan(chars)" payloads, and rounds a tiny nonzero text to 0 or to a subnormal
+ * double ("1e-400", "1e-310") silently; those are refused here. The value is strtod's (correctly rounded;
+ * dem never calls setlocale, so the decimal point is '.'). */
+enum num_rc {
+    NUM_OK,
+    NUM_SYNTAX,    /* not of the form above */
+    NUM_OVERFLOW,  /* a finite text beyond the largest double (1e400) */
+    NUM_UNDERFLOW, /* a nonzero text that becomes 0 or a subnormal double (1e-400, 4e-320) */
+};
+
+static int is_digit(char c) { return c >= '0' && c <= '9'; }
+
+static enum num_rc parse_number(const char *text, double *v)
+{
+    const char *s = text;
+    if (*s == '+' || *s == '-') s++;
+    if (!strcasecmp(s, "inf") || !strcasecmp(s, "infinity") || !strcasecmp(s, "nan")) {
+        *v = strtod(text, NULL);
+        return NUM_OK;
+    }
+    int digits = 0, nonzero = 0;
+    for (; is_digit(*s); s++) digits++, nonzero |= *s != '0';
+    if (*s == '.')
+        for (s++; is_digit(*s); s++) digits++, nonzero |= *s != '0';
+    if (digits == 0) return NUM_SYNTAX;
+    if (*s == 'e' || *s == 'E') {
+        s++;
+        if (*s == '+' || *s == '-') s++;
+        if (!is_digit(*s)) return NUM_SYNTAX;
+        while (is_digit(*s)) s++;
+    }
+    if (*s != '\0') return NUM_SYNTAX;
+    char *end = NULL;
+    double x = strtod(text, &end);
+    if (end != s) return NUM_SYNTAX; /* the form is a subset of strtod's: does not happen */
+    if (isinf(x)) return NUM_OVERFLOW;
+    if (nonzero && (x == 0 || fpclassify(x) == FP_SUBNORMAL)) return NUM_UNDERFLOW;
+    *v = x;
+    return NUM_OK;
+}
+
 int params_set(struct params *p, const char *name, const char *text, char **cause)
 {
     const struct pdef *d = lookup(p->scene, name);
@@ -198,14 +245,26 @@ int params_set(struct params *p, const char *name, const char *text, char **caus
         *cause = xasprintf("--%s = %s: unknown value; allowed %s", d->name, text, r);
         return EXIT_BADINPUT;
     }
-    char *end = NULL;
-    errno = 0;
-    double v = strtod(text, &end);
+    double v = 0;
     char r[96];
     range_text(d, r, sizeof r);
-    if (end == text || *end != '\0' || (errno == ERANGE && isinf(v))) {
-        *cause = xasprintf("--%s = '%s': not a number (%s); allowed %s (%s)", d->name, text,
-                           d->type == T_INT ? "an integer" : "a real number", r, d->unit);
+    switch (parse_number(text, &v)) {
+    case NUM_OK:
+        break;
+    case NUM_SYNTAX:
+        *cause = xasprintf("--%s = '%s': not a number (%s in decimal notation, e.g. %s, without blanks); "
+                           "allowed %s (%s)",
+                           d->name, text, d->type == T_INT ? "an integer" : "a real number",
+                           d->type == T_INT ? "12" : "1.5 or 2e-3", r, d->unit);
+        return EXIT_BADINPUT;
+    case NUM_OVERFLOW:
+        *cause = xasprintf("--%s = %s: out of range (beyond the largest double, %.3g); allowed %s (%s)", d->name,
+                           text, DBL_MAX, r, d->unit);
+        return EXIT_BADINPUT;
+    case NUM_UNDERFLOW:
+        *cause = xasprintf("--%s = %s: out of range (nonzero, but below the smallest normal double %.3g, so it "
+                           "would not be held exactly); allowed %s (%s)",
+                           d->name, text, DBL_MIN, r, d->unit);
         return EXIT_BADINPUT;
     }
     if (isinf(v) && !isinf(d->max)) return check_range(d, v, text, cause);
@@ -226,6 +285,7 @@ int params_parse(struct params *p, int scene, int argc, char **argv, char *mode,
     params_defaults(p, scene);
     *mode = 0;
     *out_dir = NULL;
+    const char *given[NTABLE] = {0}; /* the text each parameter was given, to refuse a second --key */
     for (int k = 0; k < argc; k++) {
         const char *a = argv[k];
         if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) { *mode = 'h'; continue; }
@@ -253,11 +313,22 @@ int params_parse(struct params *p, int scene, int argc, char **argv, char *mode,
             val = argv[++k];
         }
         if (strcmp(name, "out") == 0) {
+            if (*out_dir) {
+                *cause = xasprintf("--out given twice ('%s', then '%s'); give it once", *out_dir, val);
+                return EXIT_BADINPUT;
+            }
             *out_dir = (char *)val;
             continue;
         }
+        const struct pdef *d = lookup(scene, name);
+        if (d && given[d - table]) {
+            *cause = xasprintf("--%s given twice ('%s', then '%s'); give each parameter once", name,
+                               given[d - table], val);
+            return EXIT_BADINPUT;
+        }
         int rc = params_set(p, name, val, cause);
         if (rc) return rc;
+        if (d) given[d - table] = val;
     }
     return params_validate(p, cause);
 }

@@ -328,12 +328,16 @@ int run_resume(const char *out_dir, int argc, char **argv)
         free(cause);
         return EXIT_BADINPUT;
     }
-    for (int k = 0; k < argc; k++) { /* only --t-max may change on resume */
+    const char *given = NULL;
+    for (int k = 0; k < argc; k++) { /* only --t-max may change on resume, and only once */
         const char *a = argv[k], *val = NULL;
         if (strncmp(a, "--t-max=", 8) == 0) val = a + 8;
         else if (strcmp(a, "--t-max") == 0 && k + 1 < argc) val = argv[++k];
-        int rc = val ? params_set(&f->s->p, "t-max", val, &cause) : EXIT_BADINPUT;
+        int rc = EXIT_BADINPUT;
         if (!val) cause = xasprintf("resume accepts only --t-max T, not '%s'", a);
+        else if (given) cause = xasprintf("--t-max given twice ('%s', then '%s'); give it once", given, val);
+        else rc = params_set(&f->s->p, "t-max", val, &cause);
+        given = val;
         if (rc) {
             fprintf(stderr, "dem: %s\n", cause);
             free(cause);

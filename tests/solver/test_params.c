@@ -17,6 +17,12 @@
  * "out of range") is accepted as the outcome. The rules themselves are probed in named_cases() with values
  * chosen from the rule (3 cells of 1 + p + skin), not from the table, so they survive range changes.
  * Both spellings "--name value" and "--name=value" are used (alternating by case).
+ * Strict number syntax (hardening finding #8): every numeric parameter is also given hexadecimal, blanks
+ * before/after, nan(...) payloads and other partial forms (refused as malformed, range stated), texts that
+ * underflow to 0 or to a subnormal double or overflow (refused with the range), the accepted spellings of
+ * an allowed value (leading +, exponent, upper-case E, inf/infinity/nan in any case where the range
+ * allows them), and itself twice (refused naming the key); the values sweep prints (%.12g, and %.17g as in
+ * the params file) are accepted and read back to strtod's value.
  * Deterministic, in process, well under a second. */
 #include <math.h>
 #include <stdio.h>
@@ -262,6 +268,65 @@ static void walk_numeric(int scene, const struct dp *d, int *norange, char *list
     }
 }
 
+/* A parameter given twice (both spellings, the same valid text): refused, naming --name and "twice". */
+static void expect_repeat_refusal(int scene, const struct dp *d, const char *text)
+{
+    struct params p;
+    char mode = 0, *out = NULL, *cause = NULL, key[80], kv[192];
+    snprintf(key, sizeof key, "--%s", d->name);
+    snprintf(kv, sizeof kv, "--%s=%s", d->name, text);
+    char *argv[3] = {key, (char *)text, kv};
+    int rc = params_parse(&p, scene, 3, argv, &mode, &out, &cause);
+    CHECK(rc == EXIT_BADINPUT && cause && strstr(cause, key) && strstr(cause, "twice"),
+          "%s %s %s %s: rc %d, message '%s' (want status 2 naming %s, 'twice')", params_scene_name(scene), key,
+          text, kv, rc, cause ? cause : "", key);
+    free(cause);
+}
+
+/* Strict number syntax (params.c parse_number) on one numeric parameter. */
+static void walk_syntax(int scene, const struct dp *d, int *norange, char *list, size_t nlist)
+{
+    int is_int = !strcmp(d->type, "int");
+    /* malformed: hexadecimal, blanks, nan payloads, partial or doubled forms */
+    static const char *bad[] = {"0x10", "0X1P4", "0x0", " 1", "1 ", "\t1", "1\n", " ", "nan(1)", "NAN()",
+                                "nan(", "+", "-", ".", "+.", "e5", "1e", "1e+", "1.5.2", "1_0", "++1", "--1",
+                                "1e5.5", "infin", "infinityy", "+-1", "1d5", "0b1", "1e0x"};
+    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) expect_type_refusal(scene, d, bad[k], norange, list, nlist);
+    /* nonzero texts that underflow (to 0 or to a subnormal double), finite texts that overflow */
+    static const char *range_bad[] = {"1e-400", "-1e-400", "4e-320", "2.2e-308", "0.00001e-305", "1e400",
+                                      "-1e400", "1e99999999999999999999"};
+    for (size_t k = 0; k < sizeof range_bad / sizeof range_bad[0]; k++)
+        expect_range_refusal(scene, d, range_bad[k], "underflow or overflow");
+    /* the accepted spellings of an allowed value: the lower bound if inclusive, else the upper */
+    double w = !d->min_excl ? d->min : d->max;
+    char t[80];
+    if (isfinite(w)) {
+        const char *fmts[] = {"+%.17g", "%.17e", "%.17E", "%.12g"};
+        for (size_t k = 0; k < sizeof fmts / sizeof fmts[0]; k++) {
+            snprintf(t, sizeof t, fmts[k], w);
+            expect_accept(scene, d, t, strtod(t, NULL), "another spelling of a bound");
+        }
+        if (w == 0) {
+            expect_accept(scene, d, "0e-999", 0, "zero with a huge negative exponent (no underflow)");
+            expect_accept(scene, d, "-0.000", 0, "negative zero");
+        }
+    }
+    /* the words, in any case: the range decides */
+    static const struct {
+        const char *text;
+        double v;
+    } words[] = {{"INF", INFINITY}, {"Infinity", INFINITY}, {"+iNfInItY", INFINITY}, {"-INF", -INFINITY},
+                 {"nAn", NAN},      {"-NaN", NAN}};
+    for (size_t k = 0; k < sizeof words / sizeof words[0]; k++) {
+        if (is_int && isnan(words[k].v)) expect_type_refusal(scene, d, words[k].text, norange, list, nlist);
+        else if (in_range(d, words[k].v)) expect_accept(scene, d, words[k].text, words[k].v, "a word");
+        else expect_range_refusal(scene, d, words[k].text, "a word outside the range");
+    }
+    /* given twice */
+    num(t, sizeof t, w);
+    expect_repeat_refusal(scene, d, t);
+}
+
 static void walk_choice(int scene, const struct dp *d)
 {
     for (int i = 0; i < d->nchoices; i++) {
@@ -282,6 +347,20 @@ static void walk_choice(int scene, const struct dp *d)
               params_scene_name(scene), d->name, bad[k], o.rc, o.cause ? o.cause : "", key);
         free(o.cause);
     }
+}
+
+/* text through params_set: Q (range (0, inf]) for a positive value, Nc ([0, 1e6]) for zero; 0 when
+ * accepted, with the value stored in *v */
+static int parse_for_test(const char *text, double *v)
+{
+    struct params p;
+    char *cause = NULL;
+    params_defaults(&p, SCENE_INCLINE);
+    int zero = strtod(text, NULL) == 0;
+    int rc = params_set(&p, zero ? "Nc" : "Q", text, &cause);
+    free(cause);
+    *v = zero ? p.Nc : p.Q;
+    return rc;
 }
 
 /* The cases named in issue 9, spelled out (they are also covered by the walk). */
@@ -359,6 +438,54 @@ static void named_cases(void)
     o = try_value(SCENE_INCLINE, "Q", "inf");
     CHECK(o.rc == 0 && isinf(o.value), "Q = inf (no damping) accepted: rc %d", o.rc);
     free(o.cause);
+    /* finding #8 of docs/hardening.md: lenient strtod syntax, each refused with the parameter, the value
+     * and the range in the message */
+    static const char *strict[][3] = {
+        {"theta", "0x10", "'0x10': not a number"},
+        {"theta", " 30", "' 30': not a number"},
+        {"theta", "30 ", "'30 ': not a number"},
+        {"theta", "nan(0x7)", "'nan(0x7)': not a number"},
+        {"Nc", "1e-400", "1e-400: out of range"},
+        {"Nc", "1e-310", "1e-310: out of range"},
+    };
+    for (size_t k = 0; k < sizeof strict / sizeof strict[0]; k++) {
+        o = try_value(SCENE_INCLINE, strict[k][0], strict[k][1]);
+        const char *r = !strcmp(strict[k][0], "theta") ? "[0, 89.99]" : "[0, 1e+06]";
+        snprintf(d.name, sizeof d.name, "--%s", strict[k][0]);
+        CHECK(o.rc == EXIT_BADINPUT && o.cause && strstr(o.cause, d.name) && strstr(o.cause, strict[k][2]) &&
+                  strstr(o.cause, r),
+              "incline %s '%s': rc %d '%s' (want '%s' and %s)", d.name, strict[k][1], o.rc, o.cause ? o.cause : "",
+              strict[k][2], r);
+        free(o.cause);
+    }
+    {
+        struct params p;
+        char mode = 0, *out = NULL, *cause = NULL;
+        char *argv[] = {"--theta", "30", "--theta", "40"};
+        int rc = params_parse(&p, SCENE_INCLINE, 4, argv, &mode, &out, &cause);
+        CHECK(rc == EXIT_BADINPUT && cause && strstr(cause, "--theta given twice ('30', then '40')"),
+              "--theta 30 --theta 40: rc %d '%s'", rc, cause ? cause : "");
+        free(cause);
+        cause = NULL;
+        char *argv2[] = {"--out", "a", "--out=b"};
+        rc = params_parse(&p, SCENE_INCLINE, 3, argv2, &mode, &out, &cause);
+        CHECK(rc == EXIT_BADINPUT && cause && strstr(cause, "--out given twice"), "--out a --out=b: rc %d '%s'", rc,
+              cause ? cause : "");
+        free(cause);
+    }
+    /* what sweep sends (orchestrator/demdesc.c pval_format: %.12g) and the params file holds (%.17g) */
+    static const double sent[] = {0, 1e-5, 0.1, 1.0 / 3, 29, 2e5, 1e12 / 7, 6.02214076e23, 1e-300, INFINITY};
+    int sweep_ok = 0, nsent = 0;
+    for (size_t k = 0; k < sizeof sent / sizeof sent[0]; k++)
+        for (int f = 0; f < 2; f++) {
+            char t[64];
+            snprintf(t, sizeof t, f ? "%.17g" : "%.12g", sent[k]);
+            double v = NAN;
+            nsent++;
+            sweep_ok += parse_for_test(t, &v) == 0 && (v == strtod(t, NULL) || (isinf(v) && isinf(sent[k])));
+        }
+    CHECK(sweep_ok == nsent, "%d of %d values printed with %%.12g / %%.17g accepted as strtod reads them", sweep_ok,
+          nsent);
 }
 
 int main(void)
@@ -378,6 +505,7 @@ int main(void)
             CHECK(t[i].has_min && t[i].has_max, "%s %s: describe gives min and max", params_scene_name(scene),
                   t[i].name);
             walk_numeric(scene, &t[i], &norange, list, sizeof list);
+            walk_syntax(scene, &t[i], &norange, list, sizeof list);
         }
         printf("ok   %s: walked %d parameters\n", params_scene_name(scene), n);
     }

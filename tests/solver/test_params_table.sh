@@ -5,7 +5,10 @@
 #     --NAME and the allowed range as dem prints it ("[lo, hi]" or "(lo, hi]", %g);
 #   - one malformed or non-finite value, rotating over the kinds so that each kind meets the binary on many
 #     parameters: negative, NaN, inf, -inf, huge (1e308), just above the maximum, "abc", a unit suffix
-#     ("20d", "0.5deg"), "1.5" for ints: exit 2, stderr names --NAME;
+#     ("20d", "0.5deg"), "1.5" for ints, and the strict number syntax of finding #8 (docs/hardening.md):
+#     hexadecimal "0x10", a blank before or after (" 1", "1 "), a NaN payload "nan(1)", texts that underflow
+#     to 0 ("1e-400") or to a subnormal double ("4e-320"), the parameter given twice: exit 2, stderr names
+#     --NAME (and the range, or "given twice");
 #   - per scene, every parameter at its lower bound in one --check, and at its upper bound in another: exit 0
 #     (an exclusive minimum is replaced by a value just above it; incline theta stays below 90).
 # The exhaustive walk (every kind on every parameter, values read back) is the C test test_params.c; this
@@ -69,7 +72,8 @@ describe() {
         END { flush() }'
 }
 
-kinds=(negative nan inf -inf huge above abc 20d 0.5deg int-fraction)
+kinds=(negative nan inf -inf huge above abc 20d 0.5deg int-fraction hex blank-before blank-after nan-payload
+       underflow subnormal repeat)
 k=0
 for scene in collision incline ramp pile; do
     describe "$scene" >"$TMP/table_$scene"
@@ -91,9 +95,17 @@ for scene in collision incline ramp pile; do
         case $kind in
         negative) v=-1 ;; nan) v=nan ;; inf) v=inf ;; -inf) v=-inf ;; huge) v=1e308 ;;
         above) v=$above ;; abc) v=abc ;; 20d) v=20d ;; 0.5deg) v=0.5deg ;; int-fraction) v=1.5 ;;
+        hex) v=0x10 ;; blank-before) v=" 1" ;; blank-after) v="1 " ;; nan-payload) v="nan(1)" ;;
+        underflow) v=1e-400 ;; subnormal) v=4e-320 ;; repeat) v=$low ;;
         esac
-        case $kind in negative | inf | -inf | huge | above) want+=("$range") ;; esac
-        if { [ "$kind" = inf ] || [ "$kind" = huge ]; } && [ "$high" = inf ]; then
+        case $kind in
+        negative | inf | -inf | huge | above | hex | blank-before | blank-after | nan-payload | underflow | subnormal)
+            want+=("$range") ;;
+        esac
+        if [ "$kind" = repeat ]; then
+            refused "$scene --$name $v --$name=$v (given twice)" "--$name given twice" -- \
+                "$scene" --check "--$name" "$v" "--$name=$v"
+        elif { [ "$kind" = inf ] || [ "$kind" = huge ]; } && [ "$high" = inf ]; then
             run_dem "$scene" --check "--$name=$v"
             check "$scene --$name=$v (the maximum is inf): accepted" test "$RC" -eq 0
         else
@@ -127,6 +139,24 @@ refused "--kn 0" "--kn" "(0, 1e+12]" -- collision --check --kn 0
 refused "--kn -2e5" "--kn" "(0, 1e+12]" -- ramp --check --kn -2e5
 refused "--polydispersity 1 (the range caps it at 0.5)" "--polydispersity" "[0, 0.5]" -- incline --check --polydispersity 1
 refused "--polydispersity 0.6" "--polydispersity" "[0, 0.5]" -- pile --check --polydispersity 0.6
+# finding #8 (docs/hardening.md): strict number syntax, the cases as the finding names them
+refused "incline --theta 0x10 (hexadecimal)" "--theta = '0x10': not a number" "[0, 89.99] (deg)" -- incline --check --theta 0x10
+refused "incline --theta ' 30' (leading blank)" "--theta = ' 30': not a number" "[0, 89.99]" -- incline --check --theta ' 30'
+refused "incline --theta '30 ' (trailing blank)" "--theta = '30 ': not a number" "[0, 89.99]" -- incline --check --theta '30 '
+refused "incline --theta 'nan(1)' (NaN payload)" "--theta = 'nan(1)': not a number" "[0, 89.99]" -- incline --check --theta 'nan(1)'
+refused "incline --Nc 1e-400 (underflows to 0)" "--Nc = 1e-400: out of range" "[0, 1e+06] (m g)" -- incline --check --Nc 1e-400
+refused "incline --Nc 1e-310 (a subnormal double)" "--Nc = 1e-310: out of range" "[0, 1e+06]" -- incline --check --Nc 1e-310
+refused "incline --theta 30 --theta 40 (repeated)" "--theta given twice ('30', then '40')" -- incline --check --theta 30 --theta 40
+refused "incline --out a --out b (repeated)" "--out given twice" -- incline --check --out a --out b
+for v in 30 3e1 3.0E+01 +30 30. .3e2 0030; do
+    run_dem incline --check --theta "$v"
+    check "incline --theta $v (plain decimal or exponent) accepted" test "$RC" -eq 0
+done
+for v in inf INF Infinity +infinity; do
+    run_dem incline --check --Q "$v"
+    check "incline --Q $v (the range allows inf) accepted" test "$RC" -eq 0
+done
+refused "incline --theta NAN (a word the range refuses)" "--theta" "[0, 89.99]" -- incline --check --theta NAN
 
 # boxes smaller than a grain: only a run sees them (the cell list needs 3 cells of 2 R_max + skin)
 small() { # DESC WANT -- ARGS: a short run that must be refused with exit 2, WANT in stderr, no summary.yaml
@@ -158,5 +188,10 @@ check "incline --Lx 1e4 --Ly 1e4 --H 20 (billions of grains): exit 2 before allo
 rm -rf "$TMP/run"
 run_dem incline --out "$TMP/run" --Lx 5 --Ly 5 --H 2 --polydispersity 0.5 --t-max 0.2 --t-collapse 0
 check "incline --polydispersity 0.5 (the cap) runs: exit 0 ('$(err1)')" test "$RC" -eq 0
+# dem resume takes --t-max once, in the same strict syntax
+refused "resume --t-max 1 --t-max 2 (repeated)" "--t-max given twice ('1', then '2')" -- resume "$TMP/run" --t-max 1 --t-max 2
+refused "resume --t-max 0x10 (hexadecimal)" "--t-max = '0x10': not a number" "(0, 1e+09]" -- resume "$TMP/run" --t-max 0x10
+run_dem resume "$TMP/run" --t-max 2e-1
+check "resume --t-max 2e-1 (exponent form) accepted: exit 0 ('$(err1)')" test "$RC" -eq 0
 
 finish
