@@ -781,6 +781,57 @@ static int cmp_dupkey(const void *pa, const void *pb)
     return c ? c : a->pos - b->pos;
 }
 
+/* Zip groups may repeat a value on one axis (e.g. N_c = 200 with two stiffnesses); what must not repeat is a
+ * whole tuple. The tuples of a group are sorted by their canonical values (O(n log n)), then neighbours are
+ * compared. zip_ctx: the group's axes, their value types and canonical values (the first scene's table). */
+struct zip_ctx {
+    int nax;
+    const enum ptype *type;
+    struct pval *const *tv;
+};
+
+static int cmp_value(enum ptype t, const struct pval *a, const struct pval *b)
+{
+    struct dupkey ka = {t, a, 0}, kb = {t, b, 0};
+    return cmp_dupkey(&ka, &kb);
+}
+
+static int cmp_tuple(const void *pa, const void *pb, void *vctx)
+{
+    const struct zip_ctx *z = vctx;
+    int i = *(const int *)pa, j = *(const int *)pb;
+    for (int a = 0; a < z->nax; a++) {
+        int c = cmp_value(z->type[a], &z->tv[a][i], &z->tv[a][j]);
+        if (c) return c;
+    }
+    return i - j;
+}
+
+static void check_zip_tuples(struct campaign *c, struct errs *e, const struct dim *dm, const enum ptype *type,
+                             struct pval *const *tv)
+{
+    struct zip_ctx z = {dm->nax, type, tv};
+    int *pos = xcalloc((size_t)dm->len, sizeof *pos);
+    for (int i = 0; i < dm->len; i++) pos[i] = i;
+    qsort_r(pos, (size_t)dm->len, sizeof *pos, cmp_tuple, &z);
+    for (int i = 1; i < dm->len; i++) {
+        int same = 1;
+        for (int a = 0; a < dm->nax && same; a++) same = !cmp_value(type[a], &tv[a][pos[i]], &tv[a][pos[i - 1]]);
+        if (!same) continue;
+        int first = pos[i - 1];
+        for (int j = i - 1; j >= 0; j--) {
+            int eq = 1;
+            for (int a = 0; a < dm->nax && eq; a++) eq = !cmp_value(type[a], &tv[a][pos[j]], &tv[a][pos[i]]);
+            if (!eq) break;
+            first = pos[j];
+        }
+        const struct axis *ax0 = &c->ax[dm->ax[0]];
+        err_at(e, ax0->v[pos[i]].node, "duplicate entry %d of the zip group starting at axis '%s': every zipped "
+               "value equals entry %d once canonicalised", pos[i] + 1, ax0->name, first + 1);
+    }
+    free(pos);
+}
+
 static void validate(struct campaign *c, struct errs *e, campaign_describe_fn describe, void *ctx)
 {
     for (int k = 0; k < c->nsc; k++) {
@@ -801,6 +852,8 @@ static void validate(struct campaign *c, struct errs *e, campaign_describe_fn de
             check_setting(c, e, s, &c->sc[k]);
             if (!strcmp(s->name, "seed")) c->seed_explicit = 1;
         }
+    struct pval **ztv = xcalloc((size_t)c->nax + 1, sizeof *ztv); /* canonical values of zipped axes */
+    enum ptype *ztype = xcalloc((size_t)c->nax + 1, sizeof *ztype);
     for (int a = 0; a < c->nax; a++) {
         struct axis *ax = &c->ax[a];
         if (reserved_param(e, ax->key, ax->name)) continue;
@@ -829,7 +882,7 @@ static void validate(struct campaign *c, struct errs *e, campaign_describe_fn de
             int ok = 1;
             for (int i = 0; i < ax->n; i++)
                 if (type_value(c, e, p, c->sc[k].name, &ax->v[i], &tv[i]) != 0) ok = 0;
-            if (ok && ax->n > 1) { /* duplicates: sort by (canonical value, position), compare neighbours */
+            if (ok && ax->n > 1 && ax->zip < 0) { /* duplicates: sort by (canonical value, position) */
                 struct dupkey *keys = xcalloc((size_t)ax->n, sizeof *keys);
                 for (int i = 0; i < ax->n; i++)
                     keys[i] = (struct dupkey){p->type, &tv[i], i};
@@ -848,10 +901,33 @@ static void validate(struct campaign *c, struct errs *e, campaign_describe_fn de
                     }
                 free(keys);
             }
+            if (ok && ax->zip >= 0 && !ztv[a]) { /* zipped: tuples are checked below */
+                ztv[a] = tv;
+                ztype[a] = p->type;
+                tv = NULL;
+            }
             free(tv);
             if (!ok) break;
         }
     }
+    for (int d = 0; d < c->ndims; d++) {
+        const struct dim *dm = &c->dims[d];
+        if (dm->nax < 2 || dm->len < 2) continue;
+        enum ptype *type = xcalloc((size_t)dm->nax, sizeof *type);
+        struct pval **tvs = xcalloc((size_t)dm->nax, sizeof *tvs);
+        int all = 1;
+        for (int j = 0; j < dm->nax; j++) {
+            tvs[j] = ztv[dm->ax[j]];
+            type[j] = ztype[dm->ax[j]];
+            all &= tvs[j] != NULL;
+        }
+        if (all) check_zip_tuples(c, e, dm, type, tvs);
+        free(type);
+        free(tvs);
+    }
+    for (int a = 0; a < c->nax; a++) free(ztv[a]);
+    free(ztv);
+    free(ztype);
     for (int r = 0; r < c->nrules; r++)
         for (int j = 0; j < c->rules[r].n; j++) {
             struct cond *cd = &c->rules[r].c[j];

@@ -94,6 +94,12 @@ static void test_expansions(void)
                     show_all,
                     "incline Nc=0 kn=100000 Q=1 theta=20 H=20\nincline Nc=0 kn=100000 Q=1 theta=25 H=20\n"
                     "incline Nc=0 kn=200000 Q=2 theta=20 H=20\nincline Nc=0 kn=200000 Q=2 theta=25 H=20\n");
+    check_expansion("zip group may repeat a value on one axis (distinct tuples)",
+                    "campaign: z\nscene: incline\naxes:\n  kn: [1e5, 2e5, 2e5]\n  Q: [1, 1, 2]\n"
+                    "zip: [[kn, Q]]\n",
+                    show_all,
+                    "incline Nc=0 kn=100000 Q=1 theta=25 H=20\nincline Nc=0 kn=200000 Q=1 theta=25 H=20\n"
+                    "incline Nc=0 kn=200000 Q=2 theta=25 H=20\n");
     check_expansion(
         "range with a float step is canonicalised (0.1+0.2 = 0.3)",
         "campaign: r\nscene: incline\naxes:\n  Nc: {range: [0, 0.3, 0.1]}\n", show_nt,
@@ -254,6 +260,8 @@ static void test_errors(void)
                 "you mean 'linspace'?)");
     check_error("zip with mismatched lengths", HDR "axes:\n  kn: [1, 2]\n  Q: [1, 2, 3]\nzip: [[kn, Q]]\n",
                 "6:12", "zip group mixes lengths: axis 'Q' has 3 values but 'kn' has 2");
+    check_error("zip group with a repeated tuple", HDR "axes:\n  kn: [1, 2, 2.0]\n  Q: [1, 3, 3]\nzip: [[kn, Q]]\n",
+                "4:14", "duplicate entry 3 of the zip group starting at axis 'kn': every zipped value equals entry 2");
     check_error("zip of an unknown axis", HDR "axes:\n  kn: [1, 2]\nzip: [[kn, Qq]]\n", "5:12",
                 "unknown key 'Qq' in zip");
     check_error("unknown key in run", HDR "run: {max_attempt: 3}\n", "3:7",
