@@ -2,8 +2,10 @@
 #include "db.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <limits.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -221,23 +223,187 @@ static int migrate(struct db *db)
     return db_commit(db);
 }
 
+/* ---- opening: what is checked before anything is written ----
+ *
+ * A file sweep refuses must be left exactly as it was: not switched to WAL, no -wal/-shm/-journal created
+ * beside it. So the checks run in this order, each before anything that could write:
+ *   1. header_check: the first 100 bytes read with plain read(2), before SQLite opens the file (an SQLite
+ *      connection creates -wal/-shm beside a WAL database even to read it).
+ *   2. for writing commands: the file and its directory must be writable (SQLite keeps -wal/-shm there).
+ *   3. SQLite opens the file: application_id and user_version as SQLite sees them (a non-empty -wal may hold
+ *      newer pages than the header of step 1), then PRAGMA quick_check over the whole file (every b-tree
+ *      page and its cells, not the free space; cost measured at 0.4 s for 110 MB on a loaded 2-core
+ *      machine, so about 4 s per GB at each open), and only then WAL mode and the migration. */
+
+static unsigned be16(const unsigned char *p)
+{
+    return (unsigned)p[0] << 8 | p[1];
+}
+static unsigned long be32(const unsigned char *p)
+{
+    return (unsigned long)p[0] << 24 | (unsigned long)p[1] << 16 | (unsigned long)p[2] << 8 | p[3];
+}
+
+/* The database header (https://www.sqlite.org/fileformat2.html, "1.3 The Database Header"): magic at 0,
+ * page size at 16 (big-endian; 1 means 65536), file change counter at 24, page count at 28 (valid when it
+ * is non-zero and the counter at 92 equals the one at 24), schema cookie at 40 (0: no table was ever
+ * created), user_version at 60, application_id at 68. Fields other than the magic are trusted only when
+ * no non-empty PATH-wal exists: committed pages may still wait there. 0, or -1 with *cause. */
+static int header_check(const char *path, off_t size, int create, char **cause)
+{
+    if (size == 0) {
+        if (create) return 0; /* SQLite treats an empty file as a new database */
+        return set_cause(cause,
+                         "%s is empty (0 bytes), not a sweep database; `sweep run CAMPAIGN.yaml --db %s` "
+                         "creates one",
+                         path, path);
+    }
+    unsigned char h[100];
+    int fd = open(path, O_RDONLY | O_CLOEXEC);
+    if (fd < 0) return set_cause(cause, "cannot read %s: %s", path, strerror(errno));
+    ssize_t n = read(fd, h, sizeof h);
+    int e = errno;
+    close(fd);
+    if (n < 0) return set_cause(cause, "cannot read %s: %s", path, strerror(e));
+    if (n < (ssize_t)sizeof h)
+        return set_cause(cause, "%s is not an SQLite database (%lld bytes, shorter than an SQLite header)",
+                         path, (long long)size);
+    if (memcmp(h, "SQLite format 3", 16) != 0)
+        return set_cause(cause, "%s is not an SQLite database (it does not start with the SQLite header)",
+                         path);
+    char *wal = xasprintf("%s-wal", path);
+    struct stat ws;
+    int hot = stat(wal, &ws) == 0 && ws.st_size > 0;
+    free(wal);
+    if (hot) return 0; /* SQLite reads the real header through the WAL; db_open checks it after opening */
+    unsigned long ps = be16(h + 16) == 1 ? 65536 : be16(h + 16);
+    if (ps < 512 || ps > 65536 || (ps & (ps - 1)))
+        return set_cause(cause, "%s is damaged (its header gives an impossible page size %lu)", path, ps);
+    if (size % (off_t)ps)
+        return set_cause(cause,
+                         "%s is damaged or truncated (%lld bytes is not a whole number of %lu-byte pages)",
+                         path, (long long)size, ps);
+    unsigned long pages = be32(h + 28);
+    if (pages && be32(h + 24) == be32(h + 92) && (unsigned long long)size < (unsigned long long)pages * ps)
+        return set_cause(cause, "%s is truncated (%lld bytes; its header says %lu pages of %lu bytes)", path,
+                         (long long)size, pages, ps);
+    unsigned long app = be32(h + 68), cookie = be32(h + 40);
+    long ver = (long)(int32_t)be32(h + 60);
+    if (app != DB_APPLICATION_ID && app != 0)
+        return set_cause(cause,
+                         "%s is not a sweep database (an SQLite database of another application: "
+                         "application_id %lu)",
+                         path, app);
+    if (app == 0 && cookie != 0)
+        return set_cause(
+            cause, "%s is not a sweep database (an SQLite database without sweep's application_id)", path);
+    if (app == 0 && !create)
+        return set_cause(cause, "%s is an empty SQLite database, not a sweep database", path);
+    if (ver > DB_SCHEMA_VERSION)
+        return set_cause(cause,
+                         "%s has schema version %ld, newer than this sweep understands (%d): use a newer "
+                         "sweep",
+                         path, ver, DB_SCHEMA_VERSION);
+    return 0;
+}
+
+/* "file:PATH?immutable=1" with the URI's special bytes of PATH percent-encoded (fresh) */
+static char *immutable_uri(const char *path)
+{
+    struct sbuf b = {0};
+    sbuf_add(&b, "file:");
+    for (const unsigned char *p = (const unsigned char *)path; *p; p++) {
+        if (*p == '%' || *p == '?' || *p == '#' || *p <= 0x20 || *p >= 0x7f)
+            sbuf_addf(&b, "%%%02X", *p);
+        else
+            sbuf_addc(&b, (char)*p);
+    }
+    sbuf_add(&b, "?mode=ro&immutable=1");
+    return sbuf_take(&b);
+}
+
+/* PRAGMA quick_check over the whole file: 0 when it says "ok", else -1 with *cause (one line) */
+static int integrity_check(struct db *db, char **cause)
+{
+    sqlite3_stmt *st = NULL;
+    int rc = -1;
+    if (sqlite3_prepare_v2(db->h, "PRAGMA quick_check(1)", -1, &st, NULL) != SQLITE_OK) {
+        set_cause(cause, "%s is damaged (%s)", db->path, sqlite3_errmsg(db->h));
+        goto done;
+    }
+    int r = sqlite3_step(st);
+    const char *t = r == SQLITE_ROW ? (const char *)sqlite3_column_text(st, 0) : NULL;
+    if (t && !strcmp(t, "ok")) {
+        rc = 0;
+        goto done;
+    }
+    const char *head = "*** in database main ***\n"; /* quick_check's banner before the first problem */
+    if (t && !strncmp(t, head, strlen(head))) t += strlen(head);
+    struct sbuf b = {0};
+    sbuf_add_escaped(&b, t ? t : sqlite3_errmsg(db->h), 200);
+    char *what = sbuf_take(&b);
+    set_cause(cause, "%s is damaged (SQLite quick_check: %s); restore it from a copy", db->path, what);
+    free(what);
+done:
+    sqlite3_finalize(st);
+    return rc;
+}
+
 int db_open(const char *path, int flags, struct db **out, char **cause)
 {
     struct db *db = xcalloc(1, sizeof *db);
+    char *uri = NULL, *wal = xasprintf("%s-wal", path);
     *out = NULL;
     db->path = xstrdup(path);
     char *dir = path_dirname(path), real[4096];
     db->dir = realpath(dir, real) ? xstrdup(real) : xstrdup(dir); /* run directories hang off it */
-    free(dir);
     db->readonly = (flags & DB_READONLY) != 0;
-    struct stat st;
-    if (stat(path, &st) != 0 && !(flags & DB_CREATE)) {
+    struct stat st, ws;
+    int exists = stat(path, &st) == 0;
+    if (!exists && !(flags & DB_CREATE)) {
         set_cause(cause, "cannot open database %s: %s", path, strerror(errno));
         goto fail;
     }
-    int oflags = db->readonly ? SQLITE_OPEN_READONLY
-                              : SQLITE_OPEN_READWRITE | (flags & DB_CREATE ? SQLITE_OPEN_CREATE : 0);
-    if (sqlite3_open_v2(path, &db->h, oflags | SQLITE_OPEN_NOMUTEX, NULL) != SQLITE_OK) {
+    if (exists && !S_ISREG(st.st_mode)) {
+        set_cause(cause, "%s is not a regular file, so not a sweep database", path);
+        goto fail;
+    }
+    if (exists && header_check(path, st.st_size, !db->readonly && (flags & DB_CREATE), cause) != 0) goto fail;
+    int have_wal = stat(wal, &ws) == 0;
+    int fd = exists ? open(path, O_RDWR | O_CLOEXEC) : -1;
+    int file_w = fd >= 0, file_errno = errno;
+    if (fd >= 0) close(fd);
+    int dir_w = access(dir, W_OK) == 0, dir_errno = errno;
+    int oflags;
+    if (db->readonly) {
+        /* A read-only SQLite connection cannot remove the -wal/-shm it creates; a read-write one removes
+         * them when it closes as the last connection. So: read-write (with query_only) where possible; the
+         * file opened as immutable where nobody can write it and no -wal exists (SQLite then creates
+         * nothing and takes no locks); a plain read-only connection beside an existing -wal. */
+        if (!have_wal && file_w && dir_w)
+            oflags = SQLITE_OPEN_READWRITE;
+        else if (!have_wal) {
+            uri = immutable_uri(path);
+            oflags = SQLITE_OPEN_READONLY | SQLITE_OPEN_URI;
+        } else
+            oflags = SQLITE_OPEN_READONLY;
+    } else {
+        if (exists && !file_w) {
+            set_cause(cause,
+                      "cannot write %s: %s (it is read-only; `sweep status` and `sweep query` can read it)",
+                      path, strerror(file_errno));
+            goto fail;
+        }
+        if (!dir_w) {
+            set_cause(cause,
+                      "cannot write %s: its directory %s is not writable (%s), and SQLite keeps %s-wal "
+                      "and %s-shm there",
+                      path, dir, strerror(dir_errno), path, path);
+            goto fail;
+        }
+        oflags = SQLITE_OPEN_READWRITE | (flags & DB_CREATE ? SQLITE_OPEN_CREATE : 0);
+    }
+    if (sqlite3_open_v2(uri ? uri : path, &db->h, oflags | SQLITE_OPEN_NOMUTEX, NULL) != SQLITE_OK) {
         set_cause(cause, "cannot open database %s: %s", path,
                   db->h ? sqlite3_errmsg(db->h) : "out of memory");
         goto fail;
@@ -245,31 +411,36 @@ int db_open(const char *path, int flags, struct db **out, char **cause)
     const char *bt = getenv("SWEEP_BUSY_TIMEOUT_MS");
     sqlite3_busy_timeout(db->h, bt && *bt ? atoi(bt) : 10000);
     sqlite3_extended_result_codes(db->h, 0);
+    /* identity and version as SQLite sees them (the WAL included), before anything is written */
+    long long app = pragma_int(db, "PRAGMA application_id");
+    int v = db_version(db);
+    long long ntab = pragma_int(db, "SELECT count(*) FROM sqlite_schema");
+    if (app < 0 || v < 0 || ntab < 0) {
+        set_cause(cause, "cannot read %s: %s", path, sqlite3_errmsg(db->h));
+        goto fail;
+    }
+    if (db->readonly ? app != DB_APPLICATION_ID : app != DB_APPLICATION_ID && (app != 0 || ntab > 0)) {
+        set_cause(cause, "%s is not a sweep database (application_id %lld)", path, app);
+        goto fail;
+    }
+    if (v > DB_SCHEMA_VERSION) {
+        set_cause(cause,
+                  "%s has schema version %d, newer than this sweep understands (%d): use a newer sweep", path,
+                  v, DB_SCHEMA_VERSION);
+        goto fail;
+    }
+    if (ntab > 0 && integrity_check(db, cause) != 0) goto fail;
     if (db->readonly) {
-        int v = db_version(db);
-        if (v < 0) {
-            set_cause(cause, "cannot read %s: %s", path, sqlite3_errmsg(db->h));
-            goto fail;
-        }
-        if (pragma_int(db, "PRAGMA application_id") != DB_APPLICATION_ID) {
-            set_cause(cause, "%s is not a sweep database", path);
-            goto fail;
-        }
         if (v < DB_SCHEMA_VERSION) {
             set_cause(cause, "%s has schema version %d, older than %d: `sweep resume --db %s` upgrades it",
                       path, v, DB_SCHEMA_VERSION, path);
-            goto fail;
-        }
-        if (v > DB_SCHEMA_VERSION) {
-            set_cause(cause, "%s has schema version %d, newer than this sweep understands (%d)", path, v,
-                      DB_SCHEMA_VERSION);
             goto fail;
         }
         db_exec(db, "PRAGMA query_only = ON");
     } else {
         /* a new file: 16 KiB pages (fewer, fuller B-tree pages: a 100,000-job insert costs about a quarter
          * less than with 4 KiB); only possible before the first write */
-        if (pragma_int(db, "SELECT count(*) FROM sqlite_schema") == 0) db_exec(db, "PRAGMA page_size = 16384");
+        if (ntab == 0) db_exec(db, "PRAGMA page_size = 16384");
         if (db_exec(db, "PRAGMA journal_mode = WAL") != 0 ||
             db_exec(db, "PRAGMA synchronous = NORMAL") != 0 || db_exec(db, "PRAGMA foreign_keys = ON") != 0) {
             set_cause(cause, "cannot configure %s: %s", path, db_errmsg(db));
@@ -280,9 +451,15 @@ int db_open(const char *path, int flags, struct db **out, char **cause)
             goto fail;
         }
     }
+    free(dir);
+    free(uri);
+    free(wal);
     *out = db;
     return 0;
 fail:
+    free(dir);
+    free(uri);
+    free(wal);
     db_close(db);
     return -1;
 }
@@ -302,7 +479,14 @@ void db_close(struct db *db)
     free(db);
 }
 
-/* ---- lease ---- */
+/* ---- lease ----
+ * Clocks: on this host and boot, whether the holder lives is decided by its pid, the start time of that
+ * pid (/proc/PID/stat, defeats pid reuse) and the boot id, never by a clock, so a jump of the wall clock
+ * can neither make a live runner look dead nor keep a dead one alive. Across hosts (or boots) there is no
+ * shared monotonic clock, so the lease's expires_at (written from the holder's CLOCK_REALTIME, compared
+ * with ours) is the only test left: it necessarily uses wall time, and a clock skew or jump of S seconds
+ * between the machines lengthens or shortens the lease by S (keep the hosts NTP-synchronised).
+ * heartbeat_age is informational (messages, `sweep status`). */
 
 static int owner_read(struct db *db, struct db_owner *o, char *boot, unsigned long long *pstart,
                       double *expires)
