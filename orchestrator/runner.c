@@ -25,12 +25,17 @@
 
 #include "campaign.h"
 #include "ingest.h"
+#include "jobclock.h"
 #include "jobs.h"
 #include "proc.h"
 #include "shim.h"
 #include "xalloc.h"
 
 enum stop_why { STOP_NONE, STOP_SHUTDOWN, STOP_TIMEOUT, STOP_CANCEL };
+
+/* jobs.not_before is wall time (stored, read by later runs); sweep never backs off for longer than this, so
+ * a not_before further ahead is the trace of a backward jump of the wall clock, and is ignored */
+#define BACKOFF_MAX_S 60.0
 
 struct live {
     long long job_id, attempt_id;
@@ -40,12 +45,14 @@ struct live {
     int via_spawner; /* a child of the spawner: its end arrives as a spawner record */
     int reconciled;  /* found at startup: an exit 75 was not requested by us but is not counted */
     int threads;
-    double started_wall; /* for the wall-clock limit */
+    double started_wall;   /* wall time it started: records and messages only */
+    struct jobclock clock; /* how long it has run, for the wall-clock limit (jobclock.h: immune to jumps) */
     double time_limit, grace;
-    int stop;            /* enum stop_why */
-    double term_sent_at; /* wall time of the SIGTERM, 0: none */
-    int killed;          /* SIGKILL sent */
-    int finished;        /* the group has ended (reaped, exit file seen, or lock free) */
+    int stop;      /* enum stop_why */
+    int term_sent; /* SIGTERM sent, at the monotonic time term_sent_at (grace counts from it) */
+    double term_sent_at;
+    int killed;   /* SIGKILL sent */
+    int finished; /* the group has ended (reaped, exit file seen, or lock free) */
     int have_wstatus;
     int wstatus;        /* the shim's status when reaped */
     int pid_recorded;   /* the attempt row says 'running' with pid */
@@ -68,6 +75,7 @@ struct claim {
 struct runner {
     struct db *db;
     const struct runner_opts *o;
+    const struct jobclock_src *clk; /* o->clock, or the system's */
     struct live *live;
     int nlive, cap;
     int stopping;
@@ -75,13 +83,16 @@ struct runner {
     int launch_blocked;
     char *blocked_why;
     int lease_lost;
-    double last_heartbeat, last_cancel_check, last_progress, last_report;
+    /* intervals of this process are monotonic: a jump of the wall clock must not stop the heartbeat (a
+     * backward jump) or make the database look unwritable for too long (a forward one) */
+    double db_fail_mono; /* monotonic time of the first failed transaction, for SWEEP_DB_GIVEUP_S */
+    double last_heartbeat, last_cancel_check, last_progress, last_report; /* monotonic */
     char **axes;
     int naxes;
     int interrupted;
     size_t n_done_run, n_failed_run;
-    double next_wake;  /* earliest not_before of a pending job */
-    double idle_until; /* nothing was pending at the last claim: do not look again before this */
+    double next_wake;  /* earliest not_before of a pending job (wall time, as stored) */
+    double idle_until; /* nothing was pending at the last claim: do not look again before this (monotonic) */
     int progress_shown;
 };
 
@@ -367,6 +378,7 @@ static int reconcile(struct runner *r)
             l->pgid = ss.pgid;
             if (ss.started_at > 0) l->started_wall = ss.started_at;
         }
+        jobclock_adopted(&l->clock, l->started_wall, r->clk); /* the time already spent counts */
         if (l->started_wall <= 0) l->started_wall = now_wall();
         struct shim_exit ex;
         if (shim_read_exit(l->run_dir, l->attempt_id, &ex) == 0) {
@@ -411,18 +423,16 @@ static char *last_line(const char *text)
     return xstrndup(start, (size_t)(end - start));
 }
 
-/* summary.yaml, then the profiles of result.h5; as ingest_summary (0, 1, -1). A result.h5 that exists but
- * cannot be used is reported and leaves the job without profiles (the summary is what makes it done). */
+/* summary.yaml, then the profiles of result.h5, as ingest_run (0, 1: garbage or missing, nothing stored and
+ * the summary set aside; -1). A result.h5 of another layout, or without profiles, is reported and leaves the
+ * job without profiles (the summary is what makes it done); a damaged one makes the run garbage. */
 static int ingest_all(struct runner *r, long long job_id, long long attempt_id, const char *run_dir,
                       const char *label, char **cause)
 {
-    int rc = ingest_summary(r->db, job_id, attempt_id, run_dir, cause);
-    if (rc != 0) return rc;
     char *pc = NULL;
-    long n = 0;
-    int pr = ingest_profiles(r->db, job_id, run_dir, &n, &pc);
-    if (pr < 0) rc = -1;
-    if (pr == 1 && file_exists(run_dir, "result.h5")) say(r, "%s: profiles not ingested: %s", label, pc);
+    int rc = ingest_run(r->db, job_id, attempt_id, run_dir, &pc, cause);
+    if (rc == 0 && pc && file_exists(run_dir, "result.h5"))
+        say(r, "%s: profiles not ingested: %s", label, pc);
     free(pc);
     return rc;
 }
@@ -446,8 +456,8 @@ static int update_attempt(struct runner *r, struct live *l, const char *state, i
         sqlite3_bind_double(st, 7, ex->user_s);
         sqlite3_bind_double(st, 8, ex->sys_s);
         sqlite3_bind_int64(st, 9, ex->maxrss_kb);
-    } else if (l->started_wall > 0 && l->pid > 0) {
-        sqlite3_bind_double(st, 6, now_wall() - l->started_wall);
+    } else if (l->pid > 0) {
+        sqlite3_bind_double(st, 6, jobclock_elapsed(&l->clock, r->clk));
     }
     if (tail && *tail) sqlite3_bind_text(st, 10, tail, -1, SQLITE_TRANSIENT);
     if (l->pid > 0) sqlite3_bind_int(st, 11, l->pid);
@@ -523,6 +533,13 @@ static int record_end(struct runner *r, struct live *l)
         if (fin) {
             char *cause = NULL;
             int ig = ingest_all(r, l->job_id, l->attempt_id, l->run_dir, l->label, &cause);
+            if (ig == 1) { /* it wrote garbage: a failure that counts, as after an exit 0 */
+                reason = xasprintf("finished while unsupervised, but %s", cause);
+                free(cause);
+                astate = "crashed";
+                count = 1;
+                goto resumable;
+            }
             free(cause);
             if (ig < 0) goto done;
             if (ig == 0) {
@@ -536,13 +553,20 @@ static int record_end(struct runner *r, struct live *l)
                 goto done;
             }
         }
-        if (update_attempt(r, l, "lost", 0, 0, 0, "its processes vanished without an exit record", NULL,
-                           tail) ||
-            jobs_end_running(r->db, l->job_id, "pending", 0, "resuming: the previous attempt was lost", 0))
+        if (l->stop != STOP_NONE) { /* adopted and stopped by us: its group died of our signal before the
+                                     * shim could write an exit record; classified below as the stop says */
+            if (l->killed) sig = SIGKILL;
+        } else {
+            if (update_attempt(r, l, "lost", 0, 0, 0, "its processes vanished without an exit record", NULL,
+                               tail) ||
+                jobs_end_running(r->db, l->job_id, "pending", 0, "resuming: the previous attempt was lost",
+                                 0))
+                goto done;
+            l->log =
+                xasprintf("%s: attempt %d lost; will resume from its checkpoint", l->label, l->attempt_no);
+            rc = 0;
             goto done;
-        l->log = xasprintf("%s: attempt %d lost; will resume from its checkpoint", l->label, l->attempt_no);
-        rc = 0;
-        goto done;
+        }
     }
     if (l->stop == STOP_CANCEL) {
         if (have_code && code == 0) { /* finished anyway: keep the result */
@@ -571,8 +595,8 @@ static int record_end(struct runner *r, struct live *l)
                 jobs_end_running(r->db, l->job_id, "done", 0, NULL, 0))
                 goto done;
             r->n_done_run++;
-            l->log =
-                xasprintf("%s: done in %.1f s", l->label, have_ex ? ex.wall_s : now_wall() - l->started_wall);
+            l->log = xasprintf("%s: done in %.1f s", l->label,
+                               have_ex ? ex.wall_s : jobclock_elapsed(&l->clock, r->clk));
             rc = 0;
             goto done;
         }
@@ -608,8 +632,10 @@ static int record_end(struct runner *r, struct live *l)
         char what[96];
         if (have_code)
             snprintf(what, sizeof what, "exit %d", code);
-        else
+        else if (sig)
             snprintf(what, sizeof what, "signal %d (%s)", sig, strsignal(sig));
+        else
+            snprintf(what, sizeof what, "ended without an exit record");
         if (l->stop == STOP_TIMEOUT) {
             reason = xasprintf("passed its wall-clock limit of %.0f s; %s", l->time_limit, what);
             astate = "timeout";
@@ -623,7 +649,7 @@ static int record_end(struct runner *r, struct live *l)
             count = 1;
         }
     }
-    /* a resumable end: back to pending unless the failures are used up */
+resumable: /* a resumable end: back to pending unless the failures are used up */
     if (job_failures(r, l->job_id, &failures, &max_att) != 0) goto done;
     jstate = jobs_resumable_end(count, failures, max_att, reason, &message);
     if (!strcmp(jstate, "failed")) {
@@ -661,15 +687,17 @@ static int claim_jobs(struct runner *r, int want, int threads_free, int idle, st
     *out = NULL;
     *nout = 0;
     if (want <= 0) return 0;
-    sqlite3_stmt *st =
-        db_stmt(db, "SELECT id, hash, scene, params, seed, run_dir, attempts, threads, time_limit_s, "
-                    "grace_s FROM jobs WHERE state = 'pending' AND (not_before IS NULL OR "
-                    "not_before <= ?1) AND (?2 = 0 OR id IN (SELECT job_id FROM campaign_jobs "
-                    "WHERE campaign_id = ?2)) ORDER BY id LIMIT ?3");
+    sqlite3_stmt *st = db_stmt(
+        db,
+        "SELECT id, hash, scene, params, seed, run_dir, attempts, threads, time_limit_s, "
+        "grace_s FROM jobs WHERE state = 'pending' AND (not_before IS NULL OR "
+        "not_before <= ?1 OR not_before > ?1 + ?4) AND (?2 = 0 OR id IN (SELECT job_id FROM campaign_jobs "
+        "WHERE campaign_id = ?2)) ORDER BY id LIMIT ?3");
     if (!st) return -1;
     sqlite3_bind_double(st, 1, now);
     sqlite3_bind_int64(st, 2, r->o->campaign_id);
     sqlite3_bind_int(st, 3, want + 8);
+    sqlite3_bind_double(st, 4, BACKOFF_MAX_S);
     struct claim *cl = xcalloc((size_t)want + 8, sizeof *cl);
     int n = 0, rows = 0;
     int auto_threads = r->o->cores / (r->o->slots > 0 ? r->o->slots : 1);
@@ -797,13 +825,26 @@ static int claim_jobs(struct runner *r, int want, int threads_free, int idle, st
                 }
                 say(r, "%s: found finished in its run directory; ingested without running", c->label);
                 r->n_done_run++;
-            } else { /* unreadable summary: run it again, from its checkpoint if any */
-                if (update_attempt(r, &tmp, "lost", 0, 0, 0, cause, NULL, NULL) ||
-                    jobs_end_running(r->db, tmp.job_id, "pending", 0, cause, 0)) {
+            } else { /* missing or garbage summary (now set aside): a failure that counts, then run it
+                      * again from its checkpoint if any (counted, so that a dem that always writes garbage
+                      * ends failed after max_attempts instead of being claimed forever) */
+                int failures = 0, max_att = 1;
+                char *reason = xasprintf("found in its run directory, but %s", cause), *message = NULL;
+                const char *jstate = NULL;
+                int bad = job_failures(r, tmp.job_id, &failures, &max_att) != 0;
+                if (!bad) jstate = jobs_resumable_end(1, failures, max_att, reason, &message);
+                if (bad || update_attempt(r, &tmp, "crashed", 0, 0, 0, reason, NULL, NULL) ||
+                    jobs_end_running(r->db, tmp.job_id, jstate, 1, message, 0)) {
+                    free(reason);
+                    free(message);
                     free(cause);
                     claim_free(c);
                     goto fail;
                 }
+                say(r, "%s: %s", c->label, message);
+                if (!strcmp(jstate, "failed")) r->n_failed_run++;
+                free(reason);
+                free(message);
             }
             free(cause);
             claim_free(c);
@@ -838,6 +879,7 @@ static void spawn(struct runner *r, struct claim *c)
     l->run_dir = xstrdup(c->run_dir);
     l->label = xstrdup(c->label);
     l->started_wall = now_wall();
+    jobclock_launched(&l->clock, r->clk);
     char *sdir = xasprintf("%s/.sweep", c->run_dir);
     if (mkdir_p(sdir) != 0) {
         l->launch_error = xasprintf("cannot create run directory %s: %s", sdir, strerror(errno));
@@ -971,7 +1013,7 @@ static void reap(struct runner *r)
 
 static void supervise(struct runner *r)
 {
-    double now = now_wall();
+    double now = r->clk->mono(); /* SIGTERM times and the grace period: monotonic */
     if (sig_stops && !r->stopping) {
         r->stopping = 1;
         r->interrupted = 1;
@@ -981,8 +1023,9 @@ static void supervise(struct runner *r)
             struct live *l = &r->live[i];
             if (l->finished) continue;
             if (l->stop == STOP_NONE) l->stop = STOP_SHUTDOWN;
-            if (!l->term_sent_at) {
+            if (!l->term_sent) {
                 signal_group(l, SIGTERM);
+                l->term_sent = 1;
                 l->term_sent_at = now;
             }
         }
@@ -999,13 +1042,15 @@ static void supervise(struct runner *r)
     for (int i = 0; i < r->nlive; i++) {
         struct live *l = &r->live[i];
         if (l->finished || l->pgid <= 0) continue;
-        if (l->time_limit > 0 && l->stop == STOP_NONE && now - l->started_wall > l->time_limit) {
+        if (l->time_limit > 0 && l->stop == STOP_NONE &&
+            jobclock_elapsed(&l->clock, r->clk) > l->time_limit) {
             l->stop = STOP_TIMEOUT;
             say(r, "%s: passed its wall-clock limit (%.0f s); stopping it", l->label, l->time_limit);
             signal_group(l, SIGTERM);
+            l->term_sent = 1;
             l->term_sent_at = now;
         }
-        if (l->term_sent_at > 0 && !l->killed && now - l->term_sent_at > l->grace) {
+        if (l->term_sent && !l->killed && now - l->term_sent_at > l->grace) {
             signal_group(l, SIGKILL);
             l->killed = 1;
         }
@@ -1016,7 +1061,7 @@ static void supervise(struct runner *r)
 static int tick(struct runner *r)
 {
     struct db *db = r->db;
-    double now = now_wall();
+    double now = now_wall(), mono = r->clk->mono(); /* wall: compared with not_before as stored */
     int nfin = 0, nnew = 0;
     for (int i = 0; i < r->nlive; i++) {
         if (r->live[i].finished) nfin++;
@@ -1029,11 +1074,12 @@ static int tick(struct runner *r)
     int can_launch =
         !r->stopping && !r->launch_blocked && !r->lease_lost && !(r->db_fail_since > 0 && nfin > 0);
     int want = can_launch ? r->o->slots - nrun : 0;
-    if (want > 0 && (r->next_wake > now || r->idle_until > now)) want = 0; /* nothing to claim yet */
-    int hb_due = now - r->last_heartbeat > 2;
-    int cancel_due = nrun > 0 && now - r->last_cancel_check > 1;
+    if (want > 0 && ((r->next_wake > now && r->next_wake - now <= BACKOFF_MAX_S) || r->idle_until > mono))
+        want = 0; /* nothing to claim yet */
+    int hb_due = mono - r->last_heartbeat > 2;
+    int cancel_due = nrun > 0 && mono - r->last_cancel_check > 1;
     if (!nfin && !nnew && want <= 0 && !hb_due && !cancel_due) return 0;
-    if (r->db_fail_since > 0 && now - r->db_fail_since < 0.5) return 0; /* retry at most twice a second */
+    if (r->db_fail_since > 0 && mono - r->db_fail_mono < 0.5) return 0; /* retry at most twice a second */
     if (db_begin(db) != 0) goto fail;
     for (int i = 0; i < r->nlive; i++)
         if (r->live[i].finished && record_end(r, &r->live[i]) != 0) goto fail;
@@ -1073,7 +1119,8 @@ static int tick(struct runner *r)
                 !strcmp((const char *)sqlite3_column_text(st, 0), "cancelled")) {
                 l->stop = STOP_CANCEL;
                 signal_group(l, SIGTERM);
-                l->term_sent_at = now;
+                l->term_sent = 1;
+                l->term_sent_at = mono;
                 if (l->grace > 5) l->grace = 5;
             }
         }
@@ -1094,15 +1141,15 @@ static int tick(struct runner *r)
         r->next_wake = 0;
         if (sqlite3_step(st) == SQLITE_ROW && ncl == 0) {
             if (sqlite3_column_int64(st, 0) == 0)
-                r->idle_until = now + 1; /* sweep cancel/retry from outside may add work: look again soon */
+                r->idle_until = mono + 1; /* sweep cancel/retry from outside may add work: look again soon */
             else if (sqlite3_column_type(st, 1) != SQLITE_NULL)
                 r->next_wake = sqlite3_column_double(st, 1);
         }
         sqlite3_reset(st);
     }
     if (db_commit(db) != 0) goto fail_claims;
-    if (hb_due) r->last_heartbeat = now;
-    if (cancel_due) r->last_cancel_check = now;
+    if (hb_due) r->last_heartbeat = mono;
+    if (cancel_due) r->last_cancel_check = mono;
     if (r->db_fail_since > 0) say(r, "database writable again");
     r->db_fail_since = 0;
     /* committed: forget the recorded ends, mark the recorded starts, then launch */
@@ -1132,6 +1179,7 @@ fail:
     db_rollback(db);
     if (r->db_fail_since == 0) {
         r->db_fail_since = now;
+        r->db_fail_mono = mono;
         say(r, "cannot write the database (%s); jobs keep running, retrying", db_errmsg(db));
     }
     return -1;
@@ -1155,6 +1203,7 @@ int runner_run(struct db *db, const struct runner_opts *o)
     struct runner r = {0};
     r.db = db;
     r.o = o;
+    r.clk = o->clock ? o->clock : &jobclock_system;
     sig_stops = 0;
     install_signals();
     load_axes(&r);
@@ -1179,7 +1228,7 @@ int runner_run(struct db *db, const struct runner_opts *o)
             if (r.db_fail_since == 0 && scope_counts(&r, n) == 0 && n[JS_PENDING] == 0 && n[JS_RUNNING] == 0)
                 break;
         }
-        if (nrun == 0 && r.db_fail_since > 0 && now_wall() - r.db_fail_since > giveup) {
+        if (nrun == 0 && r.db_fail_since > 0 && r.clk->mono() - r.db_fail_mono > giveup) {
             say(&r,
                 "giving up: the database stayed unwritable for %.0f s (%s); `sweep resume` records what "
                 "finished",
@@ -1189,7 +1238,7 @@ int runner_run(struct db *db, const struct runner_opts *o)
         }
         int ms = 250;
         if (r.next_wake > 0 && nrun == 0) {
-            double left = r.next_wake - now_wall();
+            double left = r.next_wake - now_wall(); /* (a wake far ahead, past a backward jump, is ignored) */
             if (left > 0 && left < 0.25) ms = (int)(left * 1000) + 1;
         }
         struct pollfd pfd[2] = {{sig_pipe[0], POLLIN, 0}, {-1, POLLIN, 0}};

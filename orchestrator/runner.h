@@ -21,19 +21,23 @@
 #ifndef SWEEP_RUNNER_H
 #define SWEEP_RUNNER_H
 #include "db.h"
+#include "jobclock.h"
 #include "spawner.h"
 
 struct runner_opts {
-    const char *dem;         /* absolute path of the solver */
-    const char *self_exe;    /* this sweep binary, exec'd as the shim */
-    const char *dem_version; /* provenance for the attempts */
-    int slots;               /* most dem processes at once, >= 1 */
-    int cores;               /* cores this process may use (threads default to cores / slots) */
-    long long campaign_id;   /* 0: every pending job in the database */
-    long long runner_id;     /* the lease holder's row (db_lease_acquire) */
-    int progress;            /* 1: a live progress line on stderr; 0: plain log lines */
-    int quiet;               /* 1: no per-job lines */
-    struct spawner *spawner; /* forks the shims cheaply; NULL: fork + exec of self_exe */
+    const char *dem;                  /* absolute path of the solver */
+    const char *self_exe;             /* this sweep binary, exec'd as the shim */
+    const char *dem_version;          /* provenance for the attempts */
+    int slots;                        /* most dem processes at once, >= 1 */
+    int cores;                        /* cores this process may use (threads default to cores / slots) */
+    long long campaign_id;            /* 0: every pending job in the database */
+    long long runner_id;              /* the lease holder's row (db_lease_acquire) */
+    int progress;                     /* 1: a live progress line on stderr; 0: plain log lines */
+    int quiet;                        /* 1: no per-job lines */
+    struct spawner *spawner;          /* forks the shims cheaply; NULL: fork + exec of self_exe */
+    const struct jobclock_src *clock; /* clocks for the wall-clock limit, grace and intervals (jobclock.h);
+                                       * NULL: jobclock_system. Elapsed time of an attempt is monotonic from
+                                       * the moment this process launched or adopted it. */
 };
 
 enum {

@@ -409,16 +409,11 @@ static int job_info(struct srun *s, long long job_id, int *failures, int *max_at
     return 0;
 }
 
-/* summary.yaml and the profiles, as the local backend: 0 ingested, 1 no usable summary, -1 db error */
+/* summary.yaml and the profiles, as the local backend: 0 ingested, 1 missing or garbage (nothing stored, the
+ * summary set aside), -1 db error */
 static int ingest(struct srun *s, struct task *t, char **cause)
 {
-    int rc = ingest_summary(s->db, t->job_id, t->attempt_id, t->run_dir, cause);
-    if (rc != 0) return rc;
-    char *pc = NULL;
-    long n = 0;
-    int pr = ingest_profiles(s->db, t->job_id, t->run_dir, &n, &pc);
-    free(pc);
-    return pr < 0 ? -1 : 0;
+    return ingest_run(s->db, t->job_id, t->attempt_id, t->run_dir, NULL, cause);
 }
 
 static char *last_line_of(const char *text)

@@ -20,6 +20,14 @@
 #   hang         ignore SIGTERM and sleep forever half way (needs SIGKILL)
 #   hang-once    like hang on the first attempt only
 #   nosummary    exit 0 without writing summary.yaml
+# Garbage results: exit 0 after writing outputs that must not be ingested (sweep counts the attempt as
+# failed and retries it):
+#   garbage-truncated  summary.yaml cut to half its bytes      garbage-empty    summary.yaml of 0 bytes
+#   garbage-nan        sim_time: .nan (must be finite)         garbage-inf      v_s: .inf (never a value)
+#   garbage-type       n_grains: "many" (a string)             garbage-flag     steady: 2 (flags are 0 or 1)
+#   garbage-missing    no v_s line (a required incline key)    garbage-scene    a complete collision summary
+#   garbage-h5         a good summary.yaml, but a result.h5 that is not HDF5
+#   garbage-once       garbage-scene on the first attempt only; the retry writes a good summary
 # Exit status: 0, 2, 3, 75 as in the contract; SIGTERM/SIGINT -> checkpoint, exit 75.
 # Test instrumentation through the environment (not parameters, so it never changes a job's identity):
 #   FAKE_DEM_TRACE=FILE   append "start NS PID RUN_DIR" / "end NS PID RUN_DIR" lines (concurrency measurements)
@@ -41,7 +49,7 @@ seed int 1 0 2147483647
 threads int 1 1 1024
 fake-sleep double 0 0 3600
 fake-steps int 4 1 100000
-fake-mode choice ok - - ok,crash,crash-once,instability,badinput,exit75-once,hang,hang-once,nosummary'
+fake-mode choice ok - - ok,crash,crash-once,instability,badinput,exit75-once,hang,hang-once,nosummary,garbage-truncated,garbage-empty,garbage-nan,garbage-inf,garbage-type,garbage-flag,garbage-missing,garbage-scene,garbage-h5,garbage-once'
 TABLE_FLOW='theta double 25 0 90
 polydispersity double 0.2 0 0.5
 Lx double 20 1 10000
@@ -170,6 +178,22 @@ results() { # start end (EPOCHREALTIME): the summary, a pure function of the par
     }'
 }
 
+garble() { # mode file start end: rewrite the good summary in FILE as the garbage mode asks for
+    local m=$1 f=$2
+    if [ "$m" = garbage-once ]; then marker garbled || return 0; m=garbage-scene; fi
+    case "$m" in
+        garbage-truncated) head -c $(($(wc -c <"$f") / 2)) "$f" >"$f.cut" && mv -f "$f.cut" "$f" ;;
+        garbage-empty) : >"$f" ;;
+        garbage-nan) sed -i 's/^sim_time: .*/sim_time: .nan/' "$f" ;;
+        garbage-inf) sed -i 's/^v_s: .*/v_s: .inf/' "$f" ;;
+        garbage-type) sed -i 's/^n_grains: .*/n_grains: "many"/' "$f" ;;
+        garbage-flag) sed -i 's/^steady: .*/steady: 2/' "$f" ;;
+        garbage-missing) sed -i '/^v_s: /d' "$f" ;;
+        garbage-scene) (SCENE=collision; results "$3" "$4") >"$f" ;;
+        garbage-h5) printf 'this is not an HDF5 file\n' >"$OUT/result.h5" ;;
+    esac
+}
+
 run_loop() { # from step $STEP to fake-steps
     [ -n "${FAKE_DEM_TRACE:-}" ] && now_ns && echo "start $NOW_NS $$ $OUT" >>"$FAKE_DEM_TRACE"
     local steps=${P[fake-steps]} mode=${P[fake-mode]} t0=$EPOCHREALTIME half per=0
@@ -199,7 +223,9 @@ run_loop() { # from step $STEP to fake-steps
     [ "$mode" = nosummary ] && { trace_end; exit 0; }
     now_ns
     echo "completed $NOW_NS" >>"$OUT/fake-completions"
-    results "$t0" "$EPOCHREALTIME" >"$OUT/summary.yaml.tmp" && mv -f "$OUT/summary.yaml.tmp" "$OUT/summary.yaml"
+    local t1=$EPOCHREALTIME
+    results "$t0" "$t1" >"$OUT/summary.yaml.tmp" && garble "$mode" "$OUT/summary.yaml.tmp" "$t0" "$t1" &&
+        mv -f "$OUT/summary.yaml.tmp" "$OUT/summary.yaml"
     trace_end
     exit 0
 }

@@ -1,7 +1,8 @@
 /* test_store.c: the database layer and its helpers: SHA-256 vectors, canonical floats, N_c^eff, core
  * detection from cgroup/SLURM fixtures, schema creation and migration from version 1, refusal of newer or
- * foreign files, the state-machine trigger, idempotent and shared job insertion, summary ingestion, and the
- * lease (alive, dead, other host). Scratch files under /tmp/sweep-test-store-PID. */
+ * foreign files, the state-machine trigger, idempotent and shared job insertion, summary ingestion and its
+ * contract checks (garbage stores nothing), and the lease (alive, dead, other host). Scratch files under
+ * /tmp/sweep-test-store-PID. */
 #include <hdf5.h>
 #include <math.h>
 #include <stdint.h>
@@ -287,7 +288,7 @@ static void test_jobs(void)
     char *rd = xasprintf("%s/run1", tmp), *sf = xasprintf("%s/run1/summary.yaml", tmp);
     put(sf, "scene: incline\nmodel: hooke_jkr\nn_grains: 4800\nsteps: 1000\nsim_time: 300\nwall_s: 12.5\n"
             "particle_steps_per_s: 3.84e5\ndem_version: \"0.1.0\"\nv_s: 1.25\nh_c: 3.5\nphi_bulk: 0.58\n"
-            "yield_z: .nan\nsteady: 1\narrested: 0\nextra_key: hello\n");
+            "yield_z: .nan\nyield_tau: .nan\nyield_sigma: .nan\nsteady: 1\narrested: 0\nextra_key: hello\n");
     long long jid = q1(db, "SELECT id FROM jobs WHERE theta = 40");
     db_begin(db);
     CHECK(ingest_summary(db, jid, 0, rd, &cause) == 0, "ingest summary: %s %s", cause ? cause : "",
@@ -303,7 +304,7 @@ static void test_jobs(void)
           "unknown keys kept in result_scalars");
     CHECK(q1(db, "SELECT count(*) FROM job_results") == 1, "only done jobs in job_results");
     db_begin(db);
-    CHECK(ingest_summary(db, jid, 0, rd, &cause) == 0 && q1(db, "SELECT count(*) FROM result_scalars") == 15,
+    CHECK(ingest_summary(db, jid, 0, rd, &cause) == 0 && q1(db, "SELECT count(*) FROM result_scalars") == 17,
           "re-ingestion replaces, never duplicates");
     db_commit(db);
     char *rd2 = xasprintf("%s/run-missing", tmp);
@@ -401,19 +402,106 @@ static void test_profiles(void)
     write_result_h5(h5, 1, 1);
     free(cause);
     cause = NULL;
-    CHECK(ingest_profiles(db, 7, rd, &n, &cause) == 1 && strstr(cause, "fails its fnv1a64 checksum"),
+    CHECK(ingest_profiles(db, 7, rd, &n, &cause) == 2 && strstr(cause, "fails its fnv1a64 checksum"),
           "a corrupt dataset is refused: %s", cause ? cause : "");
     write_result_h5(h5, 0, 0);
-    CHECK(ingest_profiles(db, 7, rd, &n, &cause) == 1 && strstr(cause, "incomplete"),
+    CHECK(ingest_profiles(db, 7, rd, &n, &cause) == 2 && strstr(cause, "incomplete"),
           "an incomplete file is refused");
     put(h5, "not hdf5");
-    CHECK(ingest_profiles(db, 7, rd, &n, &cause) == 1 && strstr(cause, "not a readable HDF5"),
+    CHECK(ingest_profiles(db, 7, rd, &n, &cause) == 2 && strstr(cause, "not a readable HDF5"),
           "a non-HDF5 file is refused");
     db_close(db);
     free(rd);
     free(h5);
     free(path);
     free(cause);
+}
+
+/* ingest_run: a good summary with a damaged result.h5 stores nothing (one savepoint) and sets the summary
+ * aside; judged again from the set-aside copy; the contract checks of ingest_summary */
+static void test_ingest_run(void)
+{
+    char *path = xasprintf("%s/run.db", tmp), *cause = NULL, *warn = NULL;
+    struct db *db = NULL;
+    db_open(path, DB_CREATE, &db, &cause);
+    db_exec(db, "INSERT INTO jobs(id, hash, scene, model, params, run_dir, created_at, state_changed_at) "
+                "VALUES (9, 'p9', 'incline', 'hooke_jkr', '{}', 'r', 0, 0); INSERT INTO attempts(id, job_id, "
+                "attempt_no, state) VALUES (55, 9, 1, 'running')");
+    char *rd = xasprintf("%s/irun", tmp), *h5 = xasprintf("%s/irun/result.h5", tmp);
+    char *sf = xasprintf("%s/irun/summary.yaml", tmp),
+         *aside = xasprintf("%s/irun/.sweep/attempt-55.rejected-summary.yaml", tmp);
+    const char *good =
+        "scene: \"incline\"\nmodel: \"hooke_jkr\"\nn_grains: 500\nsteps: 100\nsim_time: 10\n"
+        "wall_s: 1.5\nparticle_steps_per_s: 3.3e4\ndem_version: \"0.1.0\"\nv_s: 1.25\nh_c: .nan\n"
+        "phi_bulk: 0.58\nyield_z: .nan\nyield_tau: .nan\nyield_sigma: .nan\nsteady: 1\narrested: 0\n";
+    put(sf, good);
+    write_result_h5(h5, 1, 1); /* a checksum that does not match */
+    db_begin(db);
+    CHECK(ingest_run(db, 9, 55, rd, &warn, &cause) == 1 && strstr(cause, "fails its fnv1a64 checksum"),
+          "good summary, damaged result.h5: refused: %s", cause ? cause : "");
+    db_commit(db);
+    CHECK(q1(db, "SELECT (SELECT count(*) FROM results) + (SELECT count(*) FROM result_scalars) + "
+                 "(SELECT count(*) FROM job_profiles)") == 0,
+          "nothing of it stored: the summary's rows were rolled back with the profiles");
+    struct stat st;
+    CHECK(stat(sf, &st) != 0 && stat(aside, &st) == 0,
+          "summary.yaml set aside as attempt-55.rejected-summary.yaml");
+    free(cause);
+    cause = NULL;
+    CHECK(ingest_run(db, 9, 55, rd, &warn, &cause) == 1 && cause &&
+              strstr(cause, "fails its fnv1a64 checksum"),
+          "judged again from the set-aside copy (a rolled-back record): the same reason: %s",
+          cause ? cause : "");
+    CHECK(q1(db, "SELECT count(*) FROM results") == 0 && stat(aside, &st) == 0, "... still nothing stored");
+    /* the retry writes good outputs */
+    put(sf, good);
+    write_result_h5(h5, 0, 1);
+    db_begin(db);
+    CHECK(ingest_run(db, 9, 55, rd, &warn, &cause) == 0, "good outputs ingested");
+    db_commit(db);
+    CHECK(q1(db, "SELECT count(*) FROM results WHERE job_id = 9 AND attempt_id = 55 AND h_c IS NULL") == 1 &&
+              q1(db, "SELECT count(*) FROM job_profiles WHERE job_id = 9") == 8,
+          "results (h_c .nan as NULL) and 8 profile rows");
+    /* contract checks, one line each (nothing stored, file set aside) */
+    static const struct {
+        const char *from, *to, *why;
+    } bad[] = {
+        {"v_s: 1.25\n", "", "lacks the key v_s, which every incline summary holds"},
+        {"sim_time: 10\n", "sim_time: .nan\n", "sim_time = .nan is not finite"},
+        {"v_s: 1.25\n", "v_s: -.inf\n", "v_s = -.inf is infinite"},
+        {"v_s: 1.25\n", "v_s: \"1.25\"\n", "v_s = 1.25 is not a number (nor .nan)"},
+        {"steps: 100\n", "steps: 1.5\n", "steps = 1.5 is not a whole number >= 0"},
+        {"n_grains: 500\n", "n_grains: -2\n", "n_grains = -2 is not a whole number >= 0"},
+        {"steady: 1\n", "steady: true\n", "steady = true is not a flag (0 or 1)"},
+        {"scene: \"incline\"\n", "scene: \"ramp\"\n",
+         "is the summary of a ramp run, but the job's scene is incline"},
+        {"model: \"hooke_jkr\"\n", "model: \"hertz_dmt\"\n",
+         "reports model hertz_dmt, but the job asked for hooke_jkr"},
+        {"dem_version: \"0.1.0\"\n", "dem_version: \"\"\n", "dem_version =  is empty"},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof *bad; i++) {
+        const char *at = strstr(good, bad[i].from);
+        char *text = xasprintf("%.*s%s%s", (int)(at - good), good, bad[i].to, at + strlen(bad[i].from));
+        put(sf, text);
+        free(cause);
+        cause = NULL;
+        db_begin(db);
+        db_exec(db, "DELETE FROM results; DELETE FROM result_scalars; DELETE FROM job_profiles");
+        int rc = ingest_run(db, 9, 0, rd, &warn, &cause);
+        db_commit(db);
+        CHECK(rc == 1 && cause && strstr(cause, bad[i].why) && !strchr(cause, '\n') &&
+                  q1(db, "SELECT count(*) FROM results") == 0,
+              "%s -> refused: %s", bad[i].to[0] ? bad[i].to : "(key removed)", cause ? cause : "");
+        free(text);
+    }
+    db_close(db);
+    free(rd);
+    free(h5);
+    free(sf);
+    free(aside);
+    free(path);
+    free(cause);
+    free(warn);
 }
 
 static void test_lease(void)
@@ -467,6 +555,7 @@ int main(void)
     test_jobs();
     test_lease();
     test_profiles();
+    test_ingest_run();
     tables_free(&T);
     char *cmd = xasprintf("rm -rf '%s'", tmp);
     if (system(cmd) != 0) printf("could not remove %s\n", tmp);
