@@ -159,9 +159,10 @@ a=$(q "SELECT id FROM attempts")
 sf=$(ls campaign.runs/*/.sweep/attempt-$a.start)
 old_pid=$(sed -n 's/^pid //p' "$sf")
 old_start=$(sed -n 's/^pid_start //p' "$sf")
-setsid sleep 300 >/dev/null 2>&1 </dev/null & # the "reused" pid: its own session and group
-wait_for bash -c "[ \$(ps -o pgid= -p $!) -eq $! ] 2>/dev/null"
+setsid sleep 120 >/dev/null 2>&1 </dev/null & # the "reused" pid: its own session and group
 other=$!
+trap 'kill $other 2>/dev/null; cleanup_scratch' EXIT
+wait_for bash -c "[ \$(ps -o pgid= -p $other) -eq $other ] 2>/dev/null"
 other_start=$(awk '{ print $22 }' /proc/$other/stat)
 sed -i "s/^pid .*/pid $other/; s/^pgid .*/pgid $other/" "$sf"
 command -v sqlite3 >/dev/null && sqlite3 campaign.db "UPDATE attempts SET pid = $other, pgid = $other WHERE id = $a"
