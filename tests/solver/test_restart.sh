@@ -27,7 +27,8 @@ trap 'rm -rf "$TMP"' EXIT
 ST_SEEK=1 ST_AVERAGE=2 ST_SETTLE=3 ST_HOLD=4 ST_DONE=5
 
 SMALL=(--Lx 5 --Ly 5 --H 4 --sample-every 0.05 --Nc 5)
-INCLINE=(incline "${SMALL[@]}" --t-collapse 0.2 --window 0.2 --steady-tol 1 --t-avg 2)
+INCLINE0=(incline "${SMALL[@]}" --t-collapse 0.2 --window 0.2 --steady-tol 1) # dem refuses a repeated --key
+INCLINE=("${INCLINE0[@]}" --t-avg 2)
 RAMP=(ramp "${SMALL[@]}" --ke-threshold 200 --dtheta 2 --t-step 0.3)
 PILE=(pile "${SMALL[@]}" --t-avg 1)
 
@@ -214,7 +215,7 @@ signal_case() {
     check "$name: no summary.yaml for the stopped run" test ! -e "$TMP/$name.b/summary.yaml"
     resume_compare "$name" "$t"
 }
-signal_case incline-term TERM 6 "${INCLINE[@]}" --t-avg 100 --checkpoint-every 1
+signal_case incline-term TERM 6 "${INCLINE0[@]}" --t-avg 100 --checkpoint-every 1
 signal_case ramp-int INT 5 "${RAMP[@]}" --model hooke_dmt_hyst --checkpoint-every 1
 
 # --- SIGTERM while dem is still setting up (building the scene, reading the checkpoint) ---------------------
@@ -222,10 +223,10 @@ signal_case ramp-int INT 5 "${RAMP[@]}" --model hooke_dmt_hyst --checkpoint-ever
 # its 2 MB checkpoint ~40 ms to read: the signal is sent once `params` exists (fresh start) or once the
 # process has the checkpoint open (resume). Either way the run must stay resumable: exit 75, then `dem
 # resume` to the end equals the straight run.
-BIG=(incline --Lx 20 --Ly 20 --H 22.7 --t-max 0.002)
+BIG=(incline --Lx 20 --Ly 20 --H 22.7)
 straight setup-term 0.002 "${BIG[@]}"
 mkdir -p "$TMP/setup-term.b"
-"$DEM" "${BIG[@]}" --out "$TMP/setup-term.b" >"$TMP/setup-term.b.log" 2>&1 &
+"$DEM" "${BIG[@]}" --t-max 0.002 --out "$TMP/setup-term.b" >"$TMP/setup-term.b.log" 2>&1 &
 pid=$!
 while kill -0 "$pid" 2>/dev/null && [ ! -s "$TMP/setup-term.b/params" ]; do :; done
 kill -TERM "$pid" 2>/dev/null
