@@ -70,7 +70,10 @@ int main(int argc, char **argv)
     snprintf(fin, sizeof fin, "%s/summary.yaml", out);
     FILE *f = fopen(tmp, "w");
     if (!f) return 1;
-    fprintf(f, "scene: incline\nsteps: 0\nwall_s: 0\n");
+    /* every key the incline contract requires (sweep refuses a partial summary as garbage) */
+    fprintf(f, "scene: incline\nmodel: none\nn_grains: 0\nsteps: 0\nsim_time: 0\nwall_s: 0\n"
+               "particle_steps_per_s: 0\ndem_version: null\nv_s: 0\nh_c: 0\nphi_bulk: 0\nyield_z: .nan\n"
+               "yield_tau: .nan\nyield_sigma: .nan\nsteady: 0\narrested: 0\n");
     fclose(f);
     return rename(tmp, fin) ? 1 : 0;
 }
