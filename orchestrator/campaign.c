@@ -204,6 +204,11 @@ static int rawval_of(struct errs *e, yaml_node_t *n, const char *what, struct ra
     }
     r->str = ynode_str(n);
     int k = ynode_number(n, &r->num, &r->is_int);
+    if (k == -2) {
+        err_at(e, n, "value '%s' for %s is beyond the range of a double (overflow, or a nonzero value below "
+               "2.2e-308), expected a finite number", r->str, what);
+        return -1;
+    }
     if (k < 0) {
         err_at(e, n, "value '%s' for %s is not finite, expected a finite number", r->str, what);
         return -1;

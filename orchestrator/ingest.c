@@ -64,11 +64,25 @@ int ingest_summary_exists(const char *run_dir)
 }
 
 /* kind: 'r' real column, 'i' integer column, 't' text column, 'a' any (result_scalars) */
+
+/* A number of summary.yaml: ynode_number, except that a denormal result (a genuine tiny value dem printed
+ * with %.17g) is accepted as it is; overflow and .nan/.inf keep their codes. */
+static int summary_number(const yaml_node_t *v, double *x, int *is_int)
+{
+    int num = ynode_number(v, x, is_int);
+    if (num == -2) {
+        double y = strtod(ynode_str(v), NULL);
+        if (isfinite(y)) *x = y, num = 1;
+        else num = -1;
+    }
+    return num;
+}
+
 static void bind_value(sqlite3_stmt *st, int i, yaml_node_t *v, char kind)
 {
     double x;
     int is_int;
-    int num = ynode_number(v, &x, &is_int);
+    int num = summary_number(v, &x, &is_int);
     const char *s = ynode_str(v);
     if (!s || (ynode_plain(v) && (!*s || !strcmp(s, "~") || !strcmp(s, "null")))) return; /* NULL */
     if (kind == 't')
@@ -110,7 +124,7 @@ static const char *value_problem(const yaml_node_t *v, char check)
 {
     double x;
     int is_int = 0;
-    int num = ynode_number(v, &x, &is_int);
+    int num = summary_number(v, &x, &is_int);
     const char *s = ynode_str(v);
     if (!s || !*s) return "is empty";
     switch (check) {

@@ -1,6 +1,7 @@
 /* ydoc.c: see ydoc.h. */
 #include "ydoc.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -107,7 +108,12 @@ int ynode_number(const yaml_node_t *n, double *v, int *is_int)
     if (*p) return 0;
     char *end;
     double x = strtod(s, &end);
-    if (!isfinite(x)) return -1;
+    if (!isfinite(x)) return -2; /* overflow (1e400) */
+    if (fabs(x) < DBL_MIN) {     /* underflow to 0 or a denormal: zero only when every digit is 0 */
+        for (const char *q = s; *q && *q != 'e' && *q != 'E'; q++)
+            if (*q >= '1' && *q <= '9') return -2;
+        x = 0.0 * x; /* an exact zero (sign kept) */
+    }
     *v = x;
     if (is_int) *is_int = !frac && !expo;
     return 1;

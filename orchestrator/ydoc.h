@@ -23,7 +23,9 @@ const char *ynode_str(const yaml_node_t *n);
 int ynode_plain(const yaml_node_t *n);
 /* ynode_number: 1 and *v when n is a plain scalar spelling a finite decimal number (YAML 1.2 core: no hex,
  * no words); *is_int is 1 when it has no fraction and no exponent. 0 when it is not a number; -1 when
- * it is .nan/.inf (callers report "not finite"). */
+ * it is .nan/.inf (callers report "not finite"); -2 when the text is a number that a double cannot hold
+ * (overflow, or a nonzero value that underflows to 0 or a denormal, such as 1e-400 or 1e-310: dem refuses
+ * those too, so a campaign must not send them). */
 int ynode_number(const yaml_node_t *n, double *v, int *is_int);
 /* ynode_kind: "a mapping", "a list", "a string", "a number" for messages. */
 const char *ynode_kind(const yaml_node_t *n);

@@ -260,6 +260,14 @@ static void test_errors(void)
                 "you mean 'linspace'?)");
     check_error("zip with mismatched lengths", HDR "axes:\n  kn: [1, 2]\n  Q: [1, 2, 3]\nzip: [[kn, Q]]\n",
                 "6:12", "zip group mixes lengths: axis 'Q' has 3 values but 'kn' has 2");
+    check_error("a value that underflows to a denormal (dem refuses it)", HDR "params: {Nc: 1e-310}\n", "3:14",
+                "value '1e-310' for Nc is beyond the range of a double");
+    check_error("a value that underflows to 0", HDR "params: {Nc: 1e-400}\n", "3:14",
+                "value '1e-400' for Nc is beyond the range of a double");
+    check_error("a value that overflows", HDR "params: {kn: 1e400}\n", "3:14",
+                "value '1e400' for kn is beyond the range of a double");
+    check_expansion("an exact zero written with a tiny exponent is zero", HDR "params: {Nc: 0.0e-400}\n", show_nt,
+                    "incline Nc=0 theta=25\n");
     check_error("zip group with a repeated tuple", HDR "axes:\n  kn: [1, 2, 2.0]\n  Q: [1, 3, 3]\nzip: [[kn, Q]]\n",
                 "4:14", "duplicate entry 3 of the zip group starting at axis 'kn': every zipped value equals entry 2");
     check_error("zip of an unknown axis", HDR "axes:\n  kn: [1, 2]\nzip: [[kn, Qq]]\n", "5:12",
