@@ -8,7 +8,8 @@
 # 45 deg for 2 (d/g)^1/2, is lowered to theta, and runs with steady-state detection on windows of 10
 # (d/g)^1/2 until t = 150; such a small box fluctuates by several per cent from window to window, hence
 # steady-tol 0.1 (the default 0.02 is for the paper's 20 x 20 boxes). Thin cohesive piles stop (arrested: 1)
-# where the paper's 40 d deep flows still move: that is the h_stop of a thin layer, not a bug.
+# where the paper's 40 d deep flows still move: that is the h_stop of a thin layer, not a bug. theta = 25 and
+# 27 deg: on the deposited rough base a cohesionless 7 d layer in this box arrested at 24 deg (test_flow).
 campaign: demo
 description: small-box cohesive inclines over N_c and theta (hooke_jkr, k_n = 2e5, Q = 8.7)
 scene: incline
@@ -26,7 +27,7 @@ params:
   t-max: 150
 axes:
   Nc: [0, 2, 5, 10]
-  theta: [23, 25]
+  theta: [25, 27]
 run:
   max_attempts: 3
   time_limit: 15m
