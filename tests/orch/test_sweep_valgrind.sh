@@ -19,18 +19,15 @@
 # Without valgrind every case is counted as skipped. Ends "N passed, N failed, N skipped". About 30 s.
 set -u
 source "$COHESIM_ROOT/tests/lib.sh"
-T_SKIP=0
-skip() { T_SKIP=$((T_SKIP + 1)); echo "skip $*"; }
-done_() { echo "$T_PASS passed, $T_FAIL failed, $T_SKIP skipped"; [ "$T_FAIL" -eq 0 ]; }
 CASES=9
 
 if ! command -v valgrind >/dev/null 2>&1; then
     for ((i = 1; i <= CASES; i++)); do skip "valgrind not installed (apt-get install valgrind): memcheck case $i not run"; done
-    done_
+    finish
     exit
 fi
 DEM="$BUILD/dem"
-[ -x "$DEM" ] || { fail "missing $DEM"; done_; exit; }
+[ -x "$DEM" ] || { fail "missing $DEM"; finish; exit; }
 TMP=$(mktemp -d "${TMPDIR:-/tmp}/cohesim-vgsweep.XXXXXX")
 trap 'cd /; [ -n "${KEEP:-}" ] || rm -rf "$TMP"' EXIT
 
@@ -40,7 +37,7 @@ if "$SWEEP" --version | grep -Eq 'march=native|fsanitize'; then
     if ! (cd "$COHESIM_ROOT" && env -u SANITIZE -u CFLAGS -u MAKEFLAGS -u MFLAGS -u MAKELEVEL make -s BUILD="$BUILD/valgrind" \
         OPT='-O1 -g' SANITIZE= WERROR= "$BUILD/valgrind/sweep") >"$TMP/make.log" 2>&1; then
         fail "build a portable sweep for valgrind (make BUILD=$BUILD/valgrind OPT='-O1 -g'): $(tail -3 "$TMP/make.log")"
-        done_
+        finish
         exit
     fi
     SWEEP="$BUILD/valgrind/sweep"
@@ -114,4 +111,4 @@ sed 's/Nc: \[0, 1, 2\]/Nc: [0, 1, 2, 3]/' c.yaml >c2.yaml
 vg plan 0 plan c2.yaml --dem "$DEM"
 printf 'campaign: bad\nscene: pile\naxes:\n  Nc: [1, "x"]\n' >bad.yaml
 vg refused 2 plan bad.yaml --dem "$DEM"
-done_
+finish

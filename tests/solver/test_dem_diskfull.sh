@@ -49,22 +49,7 @@ fill_to() {
 }
 unfill() { rm -f "$DISK"/fill.*; }
 ntemps() { ls -a "$1" | grep -c '\.tmp\.'; }
-same_h5() {
-    "$CK" cmp "$@" >"$TMP/cmp.out" 2>&1; local rc=$?
-    sed 's/^/    /' "$TMP/cmp.out" | head -10
-    return $rc
-}
-same_summary() {
-    local x='^(wall_s|particle_steps_per_s):'
-    [ -s "$1" ] && [ -s "$2" ] || { echo "    missing summary"; return 1; }
-    diff <(grep -Ev "$x" "$1") <(grep -Ev "$x" "$2") | head -10 | sed 's/^/    /'
-    [ "${PIPESTATUS[0]}" -eq 0 ]
-}
-same_run() {
-    same_h5 "$1/checkpoint.h5" "$2/checkpoint.h5" wall_s &&
-        same_h5 "$1/result.h5" "$2/result.h5" wall_s particle_steps_per_s &&
-        same_summary "$1/summary.yaml" "$2/summary.yaml"
-}
+source "$COHESIM_ROOT/tests/solver/runcompare.sh"   # same_h5, same_summary, same_run
 # enospc_msg ERRFILE NAME: the last stderr line names NAME and the system's reason
 enospc_msg() {
     local last; last=$(tail -1 "$1")

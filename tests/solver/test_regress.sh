@@ -14,8 +14,6 @@
 # are sanitizer runs too. Ends "N passed, N failed, N skipped". Scratch in a private temporary directory.
 set -u
 source "$COHESIM_ROOT/tests/lib.sh"
-T_SKIP=0
-skip() { T_SKIP=$((T_SKIP + 1)); echo "skip $*"; }
 TMP=$(mktemp -d "${TMPDIR:-/tmp}/cohesim-regress.XXXXXX")
 trap 'rm -rf "$TMP"' EXIT
 DEM="$BUILD/dem" SWEEP="$BUILD/sweep"

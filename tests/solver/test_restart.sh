@@ -40,25 +40,7 @@ CK="$BUILD/tests/test_ckpt_compare"
 attr() { "$CK" attr "$1" "$2" 2>/dev/null; }
 # series_col FILE COL: column COL (0 t, 1 theta, 2 KE per grain) of /scene/series, one value per line.
 series_col() { "$CK" col "$1" /scene/series "$2"; }
-# same_h5 A B EXCLUDED...: same links, attributes (EXCLUDED names aside) and datasets, bit for bit.
-same_h5() {
-    "$CK" cmp "$@" >"$TMP/cmp.out" 2>&1; local rc=$?
-    sed 's/^/    /' "$TMP/cmp.out"
-    return $rc
-}
-# same_summary A B: the summary.yaml files agree on every key but wall_s and particle_steps_per_s.
-same_summary() {
-    local x='^(wall_s|particle_steps_per_s):'
-    [ -s "$1" ] && [ -s "$2" ] || { echo "    missing summary"; return 1; }
-    diff <(grep -Ev "$x" "$1") <(grep -Ev "$x" "$2") | head -10 | sed 's/^/    /'
-    [ "${PIPESTATUS[0]}" -eq 0 ]
-}
-# same_run DIR_A DIR_B: final checkpoint, result.h5 and summary.yaml of two run directories agree.
-same_run() {
-    same_h5 "$1/checkpoint.h5" "$2/checkpoint.h5" wall_s &&
-        same_h5 "$1/result.h5" "$2/result.h5" wall_s particle_steps_per_s &&
-        same_summary "$1/summary.yaml" "$2/summary.yaml"
-}
+source "$COHESIM_ROOT/tests/solver/runcompare.sh"   # same_h5, same_summary, same_run
 # dem_run NAME ARGS...: runs dem with stdout/stderr into $TMP/NAME.log; status in RC.
 dem_run() {
     local name=$1; shift

@@ -15,14 +15,11 @@
 # Scratch files live in a private temporary directory, removed at exit.
 set -u
 source "$COHESIM_ROOT/tests/lib.sh"
-T_SKIP=0
-skip() { T_SKIP=$((T_SKIP + 1)); echo "skip $*"; }
-done_() { echo "$T_PASS passed, $T_FAIL failed, $T_SKIP skipped"; [ "$T_FAIL" -eq 0 ]; }
 CASES=5
 
 if ! command -v valgrind >/dev/null 2>&1; then
     for ((i = 1; i <= CASES; i++)); do skip "valgrind not installed (apt-get install valgrind): memcheck case $i not run"; done
-    done_
+    finish
     exit
 fi
 TMP=$(mktemp -d "${TMPDIR:-/tmp}/cohesim-vg.XXXXXX")
@@ -34,7 +31,7 @@ if "$DEM" --version | grep -Eq 'march=native|fsanitize'; then
     if ! (cd "$COHESIM_ROOT" && env -u SANITIZE -u CFLAGS -u MAKEFLAGS -u MFLAGS -u MAKELEVEL make -s BUILD="$BUILD/valgrind" OPT='-O1 -g' SANITIZE= \
         WERROR= "$BUILD/valgrind/dem") >"$TMP/make.log" 2>&1; then
         fail "build a portable dem for valgrind (make BUILD=$BUILD/valgrind OPT='-O1 -g'): $(tail -3 "$TMP/make.log")"
-        done_
+        finish
         exit
     fi
     DEM="$BUILD/valgrind/dem"
@@ -71,4 +68,4 @@ vg pile 0 pile --out "$TMP/pile" --Lx 5 --Ly 5 --H 2 --t-max 0.3 --t-avg 0.1 --w
 vg resume 0 resume "$TMP/pile" --t-max 0.4
 vg badvalue 2 incline --check --kn -1
 vg smallbox 2 incline --out "$TMP/small" --Lx 1 --Ly 5 --H 2 --t-max 0.1
-done_
+finish
