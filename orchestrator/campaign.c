@@ -917,7 +917,7 @@ static void validate(struct campaign *c, struct errs *e, campaign_describe_fn de
     }
     for (int d = 0; d < c->ndims; d++) {
         const struct dim *dm = &c->dims[d];
-        if (dm->nax < 2 || dm->len < 2) continue;
+        if (dm->len < 2) continue; /* a zip group of one axis too: its tuples are its values */
         enum ptype *type = xcalloc((size_t)dm->nax, sizeof *type);
         struct pval **tvs = xcalloc((size_t)dm->nax, sizeof *tvs);
         int all = 1;
