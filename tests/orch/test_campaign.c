@@ -268,6 +268,8 @@ static void test_errors(void)
                 "value '1e400' for kn is beyond the range of a double");
     check_expansion("an exact zero written with a tiny exponent is zero", HDR "params: {Nc: 0.0e-400}\n", show_nt,
                     "incline Nc=0 theta=25\n");
+    check_error("a one-axis zip group with a repeated value", HDR "axes:\n  kn: [1e5, 100000]\nzip: [[kn]]\n", "4:13",
+                "duplicate entry 2 of the zip group starting at axis 'kn'");
     check_error("zip group with a repeated tuple", HDR "axes:\n  kn: [1, 2, 2.0]\n  Q: [1, 3, 3]\nzip: [[kn, Q]]\n",
                 "4:14", "duplicate entry 3 of the zip group starting at axis 'kn': every zipped value equals entry 2");
     check_error("zip of an unknown axis", HDR "axes:\n  kn: [1, 2]\nzip: [[kn, Qq]]\n", "5:12",
