@@ -26,9 +26,11 @@ double flow_base_peak(const struct sim *s)
 
 double flow_base_top(const struct sim *s)
 {
-    /* mean over a grid of spacing <= 0.2 d of the base's upper envelope: at each point the height of the
-     * highest base sphere surface above it (0 where no base grain covers it) */
-    int ngx = (int)ceil(s->Lx / 0.2), ngy = (int)ceil(s->Ly / 0.2);
+    /* mean over a grid of the base's upper envelope: at each point the height of the highest base sphere
+     * surface above it (0 where no base grain covers it). Spacing 0.2 d, coarser for boxes above 200 x 200 d
+     * so that the grid never holds more than about 1e6 points (8 MB). */
+    double g = fmax(0.2, sqrt(s->Lx * s->Ly / 1e6));
+    int ngx = (int)ceil(s->Lx / g), ngy = (int)ceil(s->Ly / g);
     double gx = s->Lx / ngx, gy = s->Ly / ngy, sum = 0;
     double *h = xcalloc((size_t)ngx * ngy, sizeof *h);
     for (int i = s->nm; i < s->n; i++) {

@@ -19,7 +19,7 @@ struct sim;
 int flow_grain_count(const struct sim *s);
 /* Add the flowing grains (first) and the base grains to an empty sim, periodic box set. */
 void flow_build(struct sim *s);
-/* Height of the base surface: the mean, over a 0.2 d grid of (x, y), of the highest base sphere surface
+/* Height of the base surface: the mean, over a 0.2 d grid of (x, y) (coarser above 200 x 200 d), of the highest base sphere surface
  * above each point (the reference z of the measurements: h_c, the bulk window, the Bagnold fit). */
 double flow_base_top(const struct sim *s);
 /* Highest point of the base (largest z + r of a base grain): only mobile grains lie above it. */
