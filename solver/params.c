@@ -367,7 +367,10 @@ int params_validate(const struct params *p, char **cause)
             return EXIT_BADINPUT;
         }
         double vmean = M_PI / 6.0 * (1.0 + p->polydispersity * p->polydispersity);
-        double nflow = 0.6 * p->Lx * p->Ly * p->H / vmean, nbase = floor(p->Lx) * floor(p->Ly) * 3;
+        /* the base (flow.c bed_build): a square floor of ceil(Lx) ceil(Ly) grains, then deposited grains until
+         * the bed holds the volume of a base_thickness layer at phi 0.6 */
+        double nflow = 0.6 * p->Lx * p->Ly * p->H / vmean,
+               nbase = ceil(p->Lx) * ceil(p->Ly) + 0.6 * p->Lx * p->Ly * p->base_thickness / vmean;
         if (nflow < 1) {
             *cause = xasprintf("--H = %g: the pile holds no grain in a %g x %g box (need H >= %.3g)", p->H, p->Lx,
                                p->Ly, vmean / (0.6 * p->Lx * p->Ly));
