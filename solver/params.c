@@ -377,8 +377,8 @@ int params_validate(const struct params *p, char **cause)
             return EXIT_BADINPUT;
         }
         if (nflow + nbase > PARAMS_MAX_GRAINS) {
-            *cause = xasprintf("--Lx = %g, --Ly = %g, --H = %g: %.3g grains, more than the limit %.0e", p->Lx, p->Ly,
-                               p->H, nflow + nbase, PARAMS_MAX_GRAINS);
+            *cause = xasprintf("--Lx = %g, --Ly = %g, --H = %g, --base-thickness = %g: %.3g grains, more than the "
+                               "limit %.0e", p->Lx, p->Ly, p->H, p->base_thickness, nflow + nbase, PARAMS_MAX_GRAINS);
             return EXIT_BADINPUT;
         }
     }
