@@ -271,8 +271,10 @@ static void test_kill(void)
     int64_t last = check_gen(p);
     CHECK(last == 4, "calibration writer finished");
     uint64_t s = 0x2545f4914f6cdd1dULL; /* fixed seed */
-    int kills = 0, intact = 0, advanced = 0, mid_write = 0;
-    for (int k = 0; k < 60; k++) {
+    /* at least 60 kills, and more (up to 600) until 10 have landed inside a write and 5 after a commit: where
+     * the kills land depends on the machine's speed (sanitizers, load), the checks below do not */
+    int kills = 0, intact = 0, advanced = 0, mid_write = 0, k = 0;
+    for (; k < 60 || ((mid_write < 10 || advanced < 5) && k < 600); k++) {
         s ^= s << 13, s ^= s >> 7, s ^= s << 17;
         double u = (double)(s >> 11) * 0x1.0p-53;
         pid_t pid = fork();
@@ -297,8 +299,8 @@ static void test_kill(void)
     printf("info summary kill test: %d kills, %d in the middle of a write; intact after %d, new content "
            "after %d\n",
            kills, mid_write, intact, advanced);
-    CHECK(kills == 60 && intact == 60,
-          "summary.yaml parsed and was one whole generation after %d of %d kills", intact, kills);
+    CHECK(kills == k && intact == k,
+          "summary.yaml parsed and was one whole generation after %d of %d kills (%d children)", intact, kills, k);
     CHECK(mid_write >= 10 && advanced >= 5, "kills inside writes (%d) and commits between them (%d)",
           mid_write, advanced);
     free(p);
