@@ -13,3 +13,10 @@ finish() {
     else echo "$T_PASS passed, $T_FAIL failed"; fi
     [ "$T_FAIL" -eq 0 ]
 }
+# require_tool CMD WHY: without CMD on PATH, report the whole test as one skip (with WHY) and exit 0.
+require_tool() {
+    command -v "$1" >/dev/null 2>&1 && return 0
+    echo "$1 not found ($2): skipped"
+    echo "0 passed, 0 failed, 1 skipped"
+    exit 0
+}

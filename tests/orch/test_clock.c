@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "db.h"
+#include "dbq.h"
 #include "harness.h"
 #include "jobclock.h"
 #include "proc.h"
@@ -78,16 +79,6 @@ static void test_jobclock(void)
     jobclock_launched(&r, &jobclock_system);
     double e = jobclock_elapsed(&r, &jobclock_system);
     CHECK(e >= 0 && e < 1, "real clocks: just launched, %g s", e);
-}
-
-static long long q1(struct db *db, const char *sql)
-{
-    sqlite3_stmt *st = NULL;
-    long long v = -1;
-    if (sqlite3_prepare_v2(db_sql(db), sql, -1, &st, NULL) == SQLITE_OK && sqlite3_step(st) == SQLITE_ROW)
-        v = sqlite3_column_int64(st, 0);
-    sqlite3_finalize(st);
-    return v;
 }
 
 /* the lease held by runner 100: host, pid, its start time, boot id, heartbeat and expiry (wall times) */

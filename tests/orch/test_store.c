@@ -14,6 +14,7 @@
 
 #include "cores.h"
 #include "db.h"
+#include "dbq.h"
 #include "fixtures.h"
 #include "harness.h"
 #include "ingest.h"
@@ -36,16 +37,6 @@ static void put(const char *path, const char *text)
         fputs(text, f);
         fclose(f);
     }
-}
-
-static long long q1(struct db *db, const char *sql)
-{
-    sqlite3_stmt *st = NULL;
-    long long v = -1;
-    if (sqlite3_prepare_v2(db_sql(db), sql, -1, &st, NULL) == SQLITE_OK && sqlite3_step(st) == SQLITE_ROW)
-        v = sqlite3_column_int64(st, 0);
-    sqlite3_finalize(st);
-    return v;
 }
 
 static double qd(struct db *db, const char *sql)

@@ -27,11 +27,7 @@
 set -u
 source "$COHESIM_ROOT/tests/lib.sh"
 DEM="$BUILD/dem"
-if ! command -v h5dump >/dev/null 2>&1; then
-    echo "h5dump not found (hdf5-tools): skipped"
-    echo "0 passed, 0 failed, 1 skipped"
-    exit 0
-fi
+require_tool h5dump hdf5-tools
 TMP=$(mktemp -d "${TMPDIR:-/tmp}/test_hard_cases.XXXXXX")
 trap 'rm -rf "$TMP"' EXIT
 
