@@ -18,6 +18,7 @@
 #include "demdesc.h"
 #include "jobs.h"
 #include "proc.h"
+#include "render.h"
 #include "report.h"
 #include "runner.h"
 #include "sha256.h"
@@ -41,6 +42,8 @@ static const char usage_text[] =
     "  sweep aggregate [--db FILE] [--campaign NAME]             fits and derived tables (docs/analysis.md)\n"
     "  sweep report [--db FILE] [--out DIR]                      report.md and plots of the analysis\n"
     "  sweep query [--db FILE] [--header] SQL                    read-only SQL, rows as sqlite3 prints them\n"
+    "  sweep render TEMPLATE [--db FILE] [--out FILE]            a Markdown template with {{= SQL}} and\n"
+    "                                                            {{table SQL}} filled in (docs/results.md)\n"
     "  sweep cores                                               the cores this process may use, and why\n"
     "  sweep schema [VERSION]                                    print the embedded SQL schema\n"
     "  sweep --version | --help\n"
@@ -362,6 +365,40 @@ static char *recorded_dem(const char *path, const char *campaign)
 }
 
 /* run and resume share everything after the campaign is applied */
+/* sweep render TEMPLATE: the template filled in from a read-only connection, to stdout or (--out FILE)
+ * atomically to a file. A bad template is bad input (exit 2: line and reason); nothing is written then. */
+static int render_common(const struct opts *o, const char *template_path)
+{
+    char *text = NULL, *doc = NULL, *cause = NULL;
+    size_t len = 0;
+    struct db *db = NULL;
+    int rc = EX_OK;
+    if (read_file(template_path, &text, &len) != 0) {
+        fprintf(stderr, "sweep: render: cannot read template %s: %s\n", template_path, strerror(errno));
+        return EX_USAGE;
+    }
+    if (strlen(text) != len) {
+        fprintf(stderr, "sweep: render: template %s contains a NUL byte\n", template_path);
+        rc = EX_USAGE;
+    } else if (db_open(db_path_of(o), DB_READONLY, &db, &cause) != 0) {
+        fprintf(stderr, "sweep: %s\n", cause);
+        rc = EX_DB;
+    } else if (render_template(db, template_path, text, &doc, &cause) != 0) {
+        fprintf(stderr, "sweep: render: %s\n", cause);
+        rc = EX_USAGE;
+    } else if (o->out ? write_file_atomic(o->out, doc, strlen(doc)) != 0
+                      : (fputs(doc, stdout) == EOF || fflush(stdout) != 0)) {
+        fprintf(stderr, "sweep: render: cannot write %s: %s\n", o->out ? o->out : "standard output",
+                strerror(errno));
+        rc = EX_FAILED;
+    }
+    db_close(db);
+    free(doc);
+    free(text);
+    free(cause);
+    return rc;
+}
+
 static int run_common(struct opts *o, int argc, char **argv, const char *campaign_file)
 {
     char *cause = NULL, *errors = NULL, *cmdline = command_line(argc, argv), *version = NULL, *self = NULL;
@@ -646,6 +683,8 @@ int main(int argc, char **argv)
         } else
             rc = EX_OK;
         db_close(db);
+    } else if (!strcmp(o.cmd, "render")) {
+        rc = o.nargs == 1 ? render_common(&o, o.args[0]) : usage("render needs one template file");
     } else if (!strcmp(o.cmd, "cores")) {
         struct cores_info ci;
         cores_detect("/sys/fs/cgroup", "/proc/self/cgroup", &ci);
