@@ -552,3 +552,146 @@ int fit_bin2d(const double *x, const double *y, size_t n, double wx, double wy, 
     *nout = nb;
     return 0;
 }
+
+/* ---- collapse of curves (fit_curves_collapse) ---- */
+
+struct cpoint {
+    long g, bin;
+    double u, y;
+};
+
+static int by_group_u(const void *a, const void *b)
+{
+    const struct cpoint *p = a, *q = b;
+    if (p->g != q->g) return p->g < q->g ? -1 : 1;
+    return p->u < q->u ? -1 : p->u > q->u;
+}
+
+static int by_bin_group(const void *a, const void *b)
+{
+    const struct cpoint *p = a, *q = b;
+    if (p->bin != q->bin) return p->bin < q->bin ? -1 : 1;
+    if (p->g != q->g) return p->g < q->g ? -1 : 1;
+    return p->u < q->u ? -1 : p->u > q->u;
+}
+
+/* the curve c[0..n) (sorted by u, u[0] < u[n-1]) at u in [u[0], u[n-1]], linear between its points (the mean
+ * of equal-u neighbours at a tie) */
+static double curve_at(const struct cpoint *c, size_t n, double u)
+{
+    size_t lo = 0, hi = n - 1;
+    while (hi - lo > 1) { /* c[lo].u <= u <= c[hi].u */
+        size_t mid = lo + (hi - lo) / 2;
+        if (c[mid].u <= u)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    double du = c[hi].u - c[lo].u;
+    if (!(du > 0)) return 0.5 * (c[lo].y + c[hi].y);
+    double t = (u - c[lo].u) / du;
+    return c[lo].y + t * (c[hi].y - c[lo].y);
+}
+
+/* the d of the points of a inside b's u range, signed sign (y_a − b(u)) */
+static void pair_diffs(const struct cpoint *a, size_t na, const struct cpoint *b, size_t nb, double sign,
+                       double *sum, double *sumsq, size_t *m)
+{
+    for (size_t i = 0; i < na; i++) {
+        if (a[i].u < b[0].u || a[i].u > b[nb - 1].u) continue;
+        double d = sign * (a[i].y - curve_at(b, nb, a[i].u));
+        *sum += d;
+        *sumsq += d * d;
+        (*m)++;
+    }
+}
+
+int fit_curves_collapse(const double *x, const double *y, const long *group, size_t n, double log_width,
+                        struct fit_curves *c)
+{
+    memset(c, 0, sizeof *c);
+    c->status = FIT_TOO_FEW;
+    c->scatter = c->eta2 = c->offset_rms = c->offset_max = NAN;
+    c->max_a = c->max_b = -1;
+    if (!(log_width > 0)) return -1;
+    struct cpoint *p = xcalloc(n ? n : 1, sizeof *p);
+    size_t m = 0;
+    for (size_t i = 0; i < n; i++) {
+        if (!(isfinite(x[i]) && x[i] > 0 && isfinite(y[i]))) continue;
+        double u = log10(x[i]), fb = floor(u / log_width);
+        if (!isfinite(fb) || fabs(fb) > 1e15) continue;
+        p[m++] = (struct cpoint){group[i], (long)fb, u, y[i]};
+    }
+    c->n = m;
+    /* binned: bins shared by >= 2 groups */
+    qsort(p, m, sizeof *p, by_bin_group);
+    double ssw = 0, df = 0;
+    struct fit_stats all = {0};
+    for (size_t s = 0; s < m;) {
+        size_t e = s, ng = 1;
+        while (e < m && p[e].bin == p[s].bin) {
+            if (e > s && p[e].g != p[e - 1].g) ng++;
+            e++;
+        }
+        if (ng >= 2) {
+            struct fit_stats b = {0};
+            for (size_t k = s; k < e; k++)
+                fit_stats_add(&b, p[k].y);
+            ssw += b.m2;
+            df += (double)(b.n - 1);
+            for (size_t k = s; k < e; k++)
+                fit_stats_add(&all, p[k].y);
+            c->n_bins++;
+            c->n_binned += e - s;
+        }
+        s = e;
+    }
+    if (df > 0) c->scatter = sqrt(ssw / df);
+    if (c->n_bins && all.m2 > 0) c->eta2 = 1 - ssw / all.m2;
+    /* pairwise: curves are the groups with two distinct u */
+    qsort(p, m, sizeof *p, by_group_u);
+    size_t *start = xcalloc(m + 1, sizeof *start), *len = xcalloc(m + 1, sizeof *len), ncur = 0;
+    for (size_t s = 0; s < m;) {
+        size_t e = s;
+        while (e < m && p[e].g == p[s].g)
+            e++;
+        c->n_groups++;
+        if (p[e - 1].u > p[s].u) {
+            start[ncur] = s;
+            len[ncur++] = e - s;
+        }
+        s = e;
+    }
+    c->n_curves = ncur;
+    double sumsq = 0, best = -1;
+    size_t mtot = 0;
+    for (size_t i = 0; i < ncur; i++)
+        for (size_t j = i + 1; j < ncur; j++) {
+            const struct cpoint *a = p + start[i], *b = p + start[j];
+            if (!(fmin(a[len[i] - 1].u, b[len[j] - 1].u) > fmax(a[0].u, b[0].u)))
+                continue; /* disjoint/touching */
+            double sum = 0, sq = 0;
+            size_t k = 0;
+            pair_diffs(a, len[i], b, len[j], 1.0, &sum, &sq, &k);
+            pair_diffs(b, len[j], a, len[i], -1.0, &sum, &sq, &k);
+            if (k < 2) continue; /* too short an overlap: not a pair */
+            c->n_pairs++;
+            sumsq += sq;
+            mtot += k;
+            double off = sum / (double)k;
+            if (fabs(off) > best) {
+                best = fabs(off);
+                c->offset_max = fabs(off);
+                c->max_a = off >= 0 ? a->g : b->g;
+                c->max_b = off >= 0 ? b->g : a->g;
+            }
+        }
+    free(start);
+    free(len);
+    free(p);
+    if (c->n_pairs) {
+        c->status = FIT_OK;
+        c->offset_rms = sqrt(sumsq / (double)mtot);
+    }
+    return 0;
+}

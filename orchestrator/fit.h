@@ -152,4 +152,32 @@ struct fit_bin {
  * allocated; 0 on success. */
 int fit_bin2d(const double *x, const double *y, size_t n, double wx, double wy, const double *const *vals,
               int nv, struct fit_bin **out, size_t *nout);
+
+/* The collapse of several curves y_g(x) on one master curve (paper Fig. 6: phi against C^eff, one curve per
+ * pile; ACCEPTANCE E9). The points (x_i, y_i) carry a group g_i (the pile); only finite x > 0 and finite y
+ * are used, on u = log10 x. Two measures (docs/analysis.md):
+ *  - Binned: u in bins of width log_width (bin floor(u / log_width)). A bin counts when it holds points of
+ *    at least 2 groups. scatter = (SS_w / Σ(n_b − 1))^1/2, the pooled sd of y about the bin means, and
+ *    eta2 = 1 − SS_w / SS_t (SS_t about the mean of the same points), the share of the variance of y that
+ *    the bins of x explain (the correlation ratio).
+ *  - Pairwise: a group with at least 2 distinct u is a curve, linear in u between its points. For each pair
+ *    of curves, every point of one inside the u range of the other gives d = y − (the other curve at u),
+ *    signed as (first group − second group); a pair overlaps when the two u ranges share an interval of
+ *    positive length and there are at least 2 such d. Its offset is the mean
+ *    of its d. offset_max = the largest |offset| over the pairs, offset_rms = (Σ d² / Σ m)^1/2 over every d
+ *    of every pair. These do not depend on a bin width, nor on the slope of the curve inside a bin. */
+struct fit_curves {
+    int status;                    /* FIT_OK: at least one overlapping pair; FIT_TOO_FEW: none */
+    size_t n, n_groups;            /* usable points and their groups */
+    size_t n_bins;                 /* bins shared by >= 2 groups */
+    size_t n_binned;               /* points in those bins */
+    double scatter, eta2;          /* NaN when no bin counts (eta2 also when SS_t = 0) */
+    size_t n_curves, n_pairs;      /* groups that are curves; overlapping pairs */
+    double offset_rms, offset_max; /* NaN unless FIT_OK */
+    long max_a, max_b;             /* the pair with offset_max: curve max_a lies above max_b; -1 when none */
+};
+/* fit_curves_collapse: the measures above; log_width must be > 0 (else -1 and *c is zeroed with status
+ * FIT_TOO_FEW). Returns 0. Allocates only temporaries. */
+int fit_curves_collapse(const double *x, const double *y, const long *group, size_t n, double log_width,
+                        struct fit_curves *c);
 #endif

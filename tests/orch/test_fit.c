@@ -1,7 +1,8 @@
 /* test_fit.c: the numerics of orchestrator/fit.h on synthetic data of known answer: lines (plain, weighted,
  * through the origin) recover their parameters within the stated errors, and the stated errors are right
  * (Monte-Carlo coverage and spread); power laws; the thick-pile rule drops a known tail; the (a, b) search
- * finds a known collapse and its confidence region covers the truth at about the stated rate; binning; and
+ * finds a known collapse and its confidence region covers the truth at about the stated rate; binning; the
+ * collapse measures of several curves (known offsets of parallel lines); and
  * every degenerate case (no point, one point, two points, a vertical locus, no plug points) gives a status
  * and NaN fields, never a crash. Deterministic (fixed seeds). */
 #include <math.h>
@@ -381,6 +382,89 @@ static void test_bins(void)
     CHECK_REL(fit_stats_se(&s), sqrt(2.0 / 5.0), 1e-15, "stats se");
 }
 
+/* fit_curves_collapse: parallel lines in u = log10 x with known offsets (linear interpolation is exact on
+ * them), a disjoint pair, identical curves, two constant curves for the binned measure, skipped points */
+static void test_curves(void)
+{
+    /* group 0: u = -1 + 0.1 i (i = 0..20), y = 0.5 - 0.05 u; group 1: u = -0.55 + 0.13 j (j = 0..15), 0.01
+     * higher; group 2: u = 1.05 + 0.1 k (k = 0..14), 0.03 higher: 0-1 and 1-2 overlap, 0-2 do not */
+    double x[60], y[60];
+    long g[60];
+    size_t n = 0;
+    const double c[3] = {0, 0.01, 0.03}, u0[3] = {-1, -0.55, 1.05}, du[3] = {0.1, 0.13, 0.1};
+    const int np[3] = {21, 16, 15};
+    for (int q = 0; q < 3; q++)
+        for (int i = 0; i < np[q]; i++) {
+            double u = u0[q] + du[q] * i;
+            x[n] = pow(10, u);
+            y[n] = 0.5 - 0.05 * u + c[q];
+            g[n++] = 10 + q;
+        }
+    /* the d of each pair, counted from the definition: points of one inside the other's range */
+    double ssq = 0;
+    size_t m = 0;
+    for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 3; b++) {
+            if (a == b || (a + b == 2 && a != 1)) continue; /* the 0-2 pair does not overlap */
+            double lo = u0[b], hi = u0[b] + du[b] * (np[b] - 1);
+            for (int i = 0; i < np[a]; i++) {
+                double u = u0[a] + du[a] * i;
+                if (u >= lo && u <= hi) {
+                    ssq += (c[a] - c[b]) * (c[a] - c[b]);
+                    m++;
+                }
+            }
+        }
+    x[n] = -1; /* skipped: x <= 0, NaN y */
+    y[n] = 0.5;
+    g[n++] = 10;
+    x[n] = 1;
+    y[n] = NAN;
+    g[n++] = 11;
+    struct fit_curves fc;
+    CHECK(fit_curves_collapse(x, y, g, n, 0.25, &fc) == 0, "curves rc");
+    CHECK(fc.status == FIT_OK && fc.n == 52 && fc.n_groups == 3 && fc.n_curves == 3,
+          "curves: %d n %zu groups %zu", fc.status, fc.n, fc.n_groups);
+    CHECK(fc.n_pairs == 2, "two overlapping pairs (%zu)", fc.n_pairs);
+    CHECK(fabs(fc.offset_max - 0.02) < 1e-12, "largest offset 0.02 (%.15g)", fc.offset_max);
+    CHECK(fc.max_a == 12 && fc.max_b == 11, "group 12 above group 11 (%ld, %ld)", fc.max_a, fc.max_b);
+    CHECK(m == 35 && fabs(fc.offset_rms - sqrt(ssq / (double)m)) < 1e-12, "rms offset %.15g over %zu d",
+          fc.offset_rms, m);
+    /* the same curve sampled twice at shifted points: no offset, the bins explain nearly all variance */
+    n = 0;
+    for (int q = 0; q < 2; q++)
+        for (int i = 0; i < 30; i++) {
+            double u = -1 + 0.1 * i + 0.05 * q;
+            x[n] = pow(10, u);
+            y[n] = 0.6 - 0.1 * u;
+            g[n++] = q;
+        }
+    CHECK(fit_curves_collapse(x, y, g, n, 0.1, &fc) == 0 && fc.status == FIT_OK, "one curve");
+    CHECK(fc.offset_max < 1e-12 && fc.offset_rms < 1e-12, "one curve: offsets %g %g", fc.offset_max,
+          fc.offset_rms);
+    CHECK(fc.eta2 > 0.99 && fc.scatter < 0.01, "one curve: eta2 %g, scatter %g", fc.eta2, fc.scatter);
+    /* two constant curves 0.02 apart at the same u: each bin has one point of each, sd 0.02/sqrt(2) */
+    n = 0;
+    for (int q = 0; q < 2; q++)
+        for (int i = 0; i < 10; i++) {
+            x[n] = pow(10, 0.1 * i + 0.05);
+            y[n] = 0.5 + 0.02 * q;
+            g[n++] = q;
+        }
+    CHECK(fit_curves_collapse(x, y, g, n, 0.1, &fc) == 0, "constants rc");
+    CHECK(fc.n_bins == 10 && fc.n_binned == 20, "ten shared bins (%zu, %zu points)", fc.n_bins, fc.n_binned);
+    CHECK(fabs(fc.scatter - 0.02 / sqrt(2.0)) < 1e-12, "pooled scatter %.15g", fc.scatter);
+    CHECK(fabs(fc.eta2) < 1e-9, "bins explain nothing: eta2 %g", fc.eta2);
+    CHECK(fabs(fc.offset_max - 0.02) < 1e-12 && fc.max_a == 1, "constant offset %g", fc.offset_max);
+    /* nothing to compare: one group, or no usable point; a bad width */
+    CHECK(fit_curves_collapse(x, y, g, 10, 0.1, &fc) == 0 && fc.status == FIT_TOO_FEW && fc.n_pairs == 0 &&
+              isnan(fc.offset_max) && isnan(fc.scatter) && fc.max_a == -1,
+          "one group: not enough data");
+    CHECK(fit_curves_collapse(x, y, g, 0, 0.1, &fc) == 0 && fc.status == FIT_TOO_FEW && fc.n == 0,
+          "no point");
+    CHECK(fit_curves_collapse(x, y, g, n, 0, &fc) == -1 && fc.status == FIT_TOO_FEW, "width 0 refused");
+}
+
 int main(void)
 {
     test_exact_line();
@@ -392,5 +476,6 @@ int main(void)
     test_nc_eff();
     test_collapse();
     test_bins();
+    test_curves();
     return test_report();
 }
