@@ -1,8 +1,10 @@
 /* aggregate.c: see aggregate.h. Three phases:
  *   read     one read transaction over jobs/results/result_scalars/job_profiles/attempts, plus the result.h5
- *            of incline jobs whose profiles are not in the database (HDF5 C API, checksums verified);
+ *            of incline and pile jobs whose profiles are not in the database (HDF5 C API, checksums
+ *            verified);
  *   compute  in memory, with fit.h: flags, per-material loci fits, pooled static fits, fits across
- *            materials, plug onset, exponent search, rheology selection and bins, paper comparison;
+ *            materials, plug onset, exponent search, rheology selection and bins, pile samples and their
+ *            collapse against C_eff and C, paper comparison;
  *   write    one BEGIN IMMEDIATE transaction: the analysis DDL (idempotent), DELETE of every analysis
  *            table, INSERT of the new rows, one analysis_runs row; COMMIT. Any failure rolls back.
  * Statements are prepared here with sqlite3_prepare_v2 and finalized here (not the handle's cache: the
@@ -52,19 +54,23 @@ void aggregate_opts_default(struct aggregate_opts *o)
     o->sigma_min_stat = 0;
     o->grid = (struct fit_grid){0.0, 1.0, 41, 0.0, 1.0, 41};
     o->lr_crit = FIT_CHI2_2_95;
+    o->pile_edge_points = 3;
+    o->pile_log_width = 0.1;
 }
 
 /* ---- data read from the database ---- */
 
 enum { Q_VX, Q_PHI, Q_GD, Q_I, Q_CEFF, Q_MU, Q_SZZ, Q_TXZ, NQ };
 static const char *const qname[NQ] = {"v_x", "phi", "gamma_dot", "I", "C_eff", "mu", "sigma_zz", "tau_xz"};
+/* the profile quantities an incline job needs (its rheology), and those a pile job needs (phi, C_eff, C) */
 static const int qrequired[NQ] = {1, 1, 0, 1, 1, 1, 1, 1};
+static const int prequired[NQ] = {0, 1, 0, 0, 1, 0, 1, 0};
 
 struct profile {
     size_t nz;
     double *z, *q[NQ];   /* owned, nz each; NaN where undefined */
     unsigned char *keep; /* stored in profile_samples (granular nodes) */
-    unsigned char *used; /* in the rheology pool */
+    unsigned char *used; /* in the rheology pool (incline), in the compaction curves (pile) */
     const char **reason; /* static strings; NULL when used */
 };
 
@@ -242,8 +248,9 @@ done:
     return rc;
 }
 
-/* the profiles of path into p: 0, or -1 with *cause (the job is then analysed without profiles) */
-static int h5_profiles(const char *path, struct profile *p, char **cause)
+/* the profiles of path into p, with the quantities req[] marks required: 0, or -1 with *cause (the job is
+ * then analysed without profiles) */
+static int h5_profiles(const char *path, const int *req, struct profile *p, char **cause)
 {
     H5E_auto2_t efn = NULL;
     void *edata = NULL;
@@ -287,9 +294,9 @@ static int h5_profiles(const char *path, struct profile *p, char **cause)
     for (int k = 0; k < NQ; k++) {
         char *dp = xasprintf("/profiles/%s", qname[k]);
         r = h5_dataset(f, dp, &arr[k], &len[k], cause);
-        if (r == 1 && qrequired[k]) set_cause(cause, "%s: no dataset %s", path, dp);
+        if (r == 1 && req[k]) set_cause(cause, "%s: no dataset %s", path, dp);
         free(dp);
-        if (r < 0 || (r == 1 && qrequired[k])) goto done;
+        if (r < 0 || (r == 1 && req[k])) goto done;
         if (r == 0 && len[k] != len[NQ]) {
             set_cause(cause, "%s: /profiles/%s has %zu values, z has %zu", path, qname[k], len[k], len[NQ]);
             goto done;
@@ -309,8 +316,9 @@ done:
     return rc;
 }
 
-/* profiles from job_profiles: 1 loaded, 0 none there, -1 database error */
-static int db_profiles(sqlite3 *h, long long job_id, struct profile *p, char **cause)
+/* profiles from job_profiles with the quantities req[] marks required: 1 loaded, 0 none there (or one
+ * required quantity missing), -1 database error */
+static int db_profiles(sqlite3 *h, long long job_id, const int *req, struct profile *p, char **cause)
 {
     sqlite3_stmt *st = NULL;
     int rc = -1;
@@ -350,7 +358,7 @@ static int db_profiles(sqlite3 *h, long long job_id, struct profile *p, char **c
     }
     rc = 1;
     for (int k = 0; k < NQ; k++)
-        if (qrequired[k] && !have[k]) rc = 0; /* incomplete: fall back on result.h5 */
+        if (req[k] && !have[k]) rc = 0; /* incomplete: fall back on result.h5 */
     if (rc == 0) profile_free(p);
 done:
     sqlite3_finalize(st);
@@ -466,8 +474,9 @@ static int read_input(struct db *db, const struct aggregate_opts *o, struct inpu
     for (size_t i = 0; i < in->nj; i++) {
         struct job *j = &in->j[i];
         if (!j->material && (is_scene(j, "incline") || is_scene(j, "ramp"))) in->n_no_material++;
-        if (!is_scene(j, "incline")) continue;
-        int r = db_profiles(h, j->id, &j->prof, cause);
+        if (!is_scene(j, "incline") && !is_scene(j, "pile")) continue;
+        const int *req = is_scene(j, "pile") ? prequired : qrequired;
+        int r = db_profiles(h, j->id, req, &j->prof, cause);
         if (r < 0) goto done;
         if (r == 1) {
             j->have_prof = 1;
@@ -475,7 +484,7 @@ static int read_input(struct db *db, const struct aggregate_opts *o, struct inpu
         } else if (j->run_dir) {
             char *dir = j->run_dir[0] == '/' ? xstrdup(j->run_dir) : path_join(db_dir(db), j->run_dir);
             char *path = path_join(dir, "result.h5"), *why = NULL;
-            if (h5_profiles(path, &j->prof, &why) == 0) {
+            if (h5_profiles(path, req, &j->prof, &why) == 0) {
                 j->have_prof = 1;
                 j->prof_source = "result.h5";
             } else {
@@ -563,10 +572,20 @@ struct cbin {
     struct fit_line f;
 };
 
+/* the collapse of the piles' phi against one variable ('C_eff' or 'C'), per model (pile_collapse) */
+struct pcollapse {
+    const char *model, *variable;
+    size_t n_piles, n_used_piles, n_zero; /* pile jobs of the model; with used samples; samples at x = 0 */
+    struct fit_curves c;
+    long long max_a, max_b; /* job ids of the pair with the largest offset (0: none) */
+    char *note;
+};
+
 struct compare {
     const char *quantity, *model;
     double value, se, paper, tol;
     size_t n;
+    int above; /* within = value > paper (a lower bound: E9's non-collapse), not |value - paper| <= tol */
     char *note;
 };
 
@@ -587,6 +606,8 @@ struct analysis {
     size_t nrb;
     struct cbin *cb;
     size_t ncb;
+    struct pcollapse *pc;
+    size_t npc;
     struct compare *cmp;
     size_t ncmp;
     const char **models;
@@ -612,6 +633,9 @@ static void analysis_free(struct analysis *a)
     }
     for (size_t i = 0; i < a->ncmp; i++)
         free(a->cmp[i].note);
+    for (size_t i = 0; i < a->npc; i++)
+        free(a->pc[i].note);
+    free(a->pc);
     free(a->m);
     free(a->p);
     free(a->s);
@@ -1023,9 +1047,20 @@ static void compute_onset_and_search(struct analysis *a)
     free(v);
 }
 
-/* the rheology selection of one incline job's profile (docs/analysis.md) */
+/* C = N_c/(sigma_zz d^2) at node i of a pile profile (d = 1); NaN unless sigma_zz > 0 and N_c is known */
+static double pile_c(const struct job *j, size_t i)
+{
+    double szz = j->prof.q[Q_SZZ][i];
+    return szz > 0 && isfinite(j->Nc) ? j->Nc / szz : NAN;
+}
+
+/* the sample selection of one job's profile (docs/analysis.md): the rheology samples of an incline job, or
+ * the compaction samples of a pile job. Both take one node every sample_dz between base_top and z_surface
+ * and drop the first and last samples (edge_points, pile_edge_points); then an incline job keeps the
+ * samples of a steady flowing run with I >= i_min, a pile job those of a settled pile. */
 static void select_samples(const struct aggregate_opts *o, struct job *j)
 {
+    const int pile = is_scene(j, "pile");
     struct profile *p = &j->prof;
     size_t nz = p->nz;
     p->keep = xcalloc(nz ? nz : 1, 1);
@@ -1041,7 +1076,8 @@ static void select_samples(const struct aggregate_opts *o, struct job *j)
     }
     if (!isfinite(zb)) zb = lo; /* fallbacks when the summary has no base_top / z_surface */
     if (!isfinite(zs)) zs = hi;
-    const char *job_reason = !flag_is(j->steady, 1)    ? "job_not_steady"
+    const char *job_reason = pile                      ? (!flag_is(j->settled, 1) ? "job_not_settled" : NULL)
+                             : !flag_is(j->steady, 1)  ? "job_not_steady"
                              : flag_is(j->arrested, 1) ? "job_arrested"
                                                        : NULL;
     size_t *cand = xcalloc(nz ? nz : 1, sizeof *cand), nc = 0;
@@ -1077,19 +1113,23 @@ static void select_samples(const struct aggregate_opts *o, struct job *j)
     }
     for (size_t c = 0; c < nc; c++)
         if (!is_sample[cand[c]]) p->reason[cand[c]] = "between_samples";
-    size_t edge = o->edge_points > 0 ? (size_t)o->edge_points : 0;
+    int ne = pile ? o->pile_edge_points : o->edge_points;
+    size_t edge = ne > 0 ? (size_t)ne : 0;
     for (size_t k = 0; k < ns; k++) {
         size_t i = smp[k];
         int bad = 0;
-        for (int q = 0; q < NQ; q++)
-            if (q != Q_GD && q != Q_VX && !isfinite(p->q[q][i])) bad = 1;
+        if (pile)
+            bad = !isfinite(phi[i]) || !isfinite(p->q[Q_CEFF][i]) || !isfinite(pile_c(j, i));
+        else
+            for (int q = 0; q < NQ; q++)
+                if (q != Q_GD && q != Q_VX && !isfinite(p->q[q][i])) bad = 1;
         if (job_reason)
             p->reason[i] = job_reason;
         else if (k < edge || k + edge >= ns)
             p->reason[i] = "edge";
         else if (bad)
             p->reason[i] = "undefined";
-        else if (p->q[Q_I][i] < o->i_min)
+        else if (!pile && p->q[Q_I][i] < o->i_min)
             p->reason[i] = "I_below_min";
         else {
             p->used[i] = 1;
@@ -1114,7 +1154,7 @@ static void compute_rheology(struct analysis *a)
 {
     const struct aggregate_opts *o = a->o;
     for (size_t i = 0; i < a->in.nj; i++)
-        if (a->in.j[i].have_prof) select_samples(o, &a->in.j[i]);
+        if (a->in.j[i].have_prof) select_samples(o, &a->in.j[i]); /* incline and pile jobs */
     for (size_t k = 0; k < a->nmodels; k++) {
         const char *model = a->models[k];
         size_t n = 0, cap = 0;
@@ -1122,7 +1162,7 @@ static void compute_rheology(struct analysis *a)
         long *job = NULL;
         for (size_t i = 0; i < a->in.nj; i++) {
             struct job *j = &a->in.j[i];
-            if (!j->have_prof || !j->model || strcmp(j->model, model)) continue;
+            if (!j->have_prof || !is_scene(j, "incline") || !j->model || strcmp(j->model, model)) continue;
             for (size_t z = 0; z < j->prof.nz; z++) {
                 if (!j->prof.used[z]) continue;
                 if (n == cap) {
@@ -1200,6 +1240,76 @@ static void compute_rheology(struct analysis *a)
         free(mu);
         free(phi);
         free(job);
+    }
+}
+
+/* the compaction curves of the settled piles (paper Fig. 6, ACCEPTANCE E9): per model, phi against C_eff and
+ * against C over the used pile samples, one curve per pile (fit_curves_collapse) */
+static void compute_pile(struct analysis *a)
+{
+    const struct aggregate_opts *o = a->o;
+    for (size_t k = 0; k < a->nmodels; k++) {
+        const char *model = a->models[k];
+        size_t n = 0, cap = 0, npiles = 0, nused = 0, nbad = 0, nnoprof = 0;
+        double *ce = NULL, *c = NULL, *phi = NULL;
+        long *g = NULL;
+        for (size_t i = 0; i < a->in.nj; i++) {
+            struct job *j = &a->in.j[i];
+            if (!is_scene(j, "pile") || !j->model || strcmp(j->model, model)) continue;
+            npiles++;
+            if (!j->have_prof) {
+                nnoprof++;
+                continue;
+            }
+            if (!flag_is(j->settled, 1)) nbad++;
+            if (j->rheo_samples) nused++;
+            for (size_t z = 0; z < j->prof.nz; z++) {
+                if (!j->prof.used[z]) continue;
+                if (n == cap) {
+                    cap = cap ? 2 * cap : 256;
+                    ce = xreallocarray(ce, cap, sizeof *ce);
+                    c = xreallocarray(c, cap, sizeof *c);
+                    phi = xreallocarray(phi, cap, sizeof *phi);
+                    g = xreallocarray(g, cap, sizeof *g);
+                }
+                ce[n] = j->prof.q[Q_CEFF][z];
+                c[n] = pile_c(j, z);
+                phi[n] = j->prof.q[Q_PHI][z];
+                g[n++] = (long)i;
+            }
+        }
+        for (int v = 0; npiles && v < 2; v++) {
+            const double *x = v ? c : ce;
+            struct pcollapse *pc = PUSH(a->pc, a->npc);
+            pc->model = model;
+            pc->variable = v ? "C" : "C_eff";
+            pc->n_piles = npiles;
+            pc->n_used_piles = nused;
+            for (size_t i = 0; i < n; i++)
+                pc->n_zero += x[i] == 0;
+            fit_curves_collapse(x, phi, g, n, o->pile_log_width, &pc->c);
+            if (pc->c.max_a >= 0) {
+                pc->max_a = a->in.j[pc->c.max_a].id;
+                pc->max_b = a->in.j[pc->c.max_b].id;
+            }
+            struct sbuf b = {0};
+            sbuf_addf(&b, "%zu sample(s) of %zu pile(s)", n, nused);
+            if (pc->n_zero)
+                sbuf_addf(&b, ", %zu at %s = 0 (N_c = 0: off the log axis)", pc->n_zero, pc->variable);
+            if (pc->c.status == FIT_OK)
+                sbuf_addf(&b, "; %zu of %zu curve pairs overlap; largest offset: job %lld above job %lld",
+                          pc->c.n_pairs, pc->c.n_curves * (pc->c.n_curves - 1) / 2, pc->max_a, pc->max_b);
+            else
+                sbuf_addf(&b, "; no two pile curves overlap in %s (%zu curve(s))", pc->variable,
+                          pc->c.n_curves);
+            if (nbad) sbuf_addf(&b, "; left out: %zu pile(s) not settled", nbad);
+            if (nnoprof) sbuf_addf(&b, "; %zu pile(s) without a readable profile", nnoprof);
+            pc->note = sbuf_take(&b);
+        }
+        free(ce);
+        free(c);
+        free(phi);
+        free(g);
     }
 }
 
@@ -1327,6 +1437,31 @@ static void compute_comparison(struct analysis *a)
         c->note = xstrdup("intercept of mu(I->0) against C_eff over the C_eff bins (ACCEPTANCE E8)");
         c = add_cmp(a, "dmu0/dC_eff", model, s->f.slope, s->f.se_slope, s->f.n, 1.31, NAN);
         c->note = xstrdup("slope of mu(I->0) against C_eff (paper: 1.31, from Eq. 3)");
+        /* compaction of the piles (ACCEPTANCE E9): phi(C_eff) collapses within 0.01, phi(C) differs by
+         * more than 0.02; measured as the largest mean offset between two overlapping pile curves */
+        for (int var = 0; var < 2; var++) {
+            const struct pcollapse *pc = NULL;
+            for (size_t i = 0; i < a->npc; i++)
+                if (!strcmp(a->pc[i].model, model) && !strcmp(a->pc[i].variable, var ? "C" : "C_eff"))
+                    pc = &a->pc[i];
+            int pok = pc && pc->c.status == FIT_OK;
+            c = add_cmp(a, var ? "phi_offset_max(C)" : "phi_offset_max(C_eff)", model,
+                        pok ? pc->c.offset_max : NAN, NAN, pok ? pc->c.n_pairs : 0, var ? 0.02 : 0.0,
+                        var ? NAN : 0.01);
+            c->above = var;
+            if (!pc)
+                c->note = xstrdup("no pile job");
+            else if (!pok)
+                c->note = xasprintf("no two settled pile curves overlap in %s (%zu curve(s))",
+                                    var ? "C" : "C_eff", pc->c.n_curves);
+            else
+                c->note = xasprintf(
+                    "largest mean phi offset between two pile curves over %zu overlapping pairs (rms %.3g): "
+                    "%s (ACCEPTANCE E9)",
+                    pc->c.n_pairs, pc->c.offset_rms,
+                    var ? "phi(C) must not collapse: within = 1 when the offset exceeds 0.02"
+                        : "phi(C_eff) collapses when within 0.01");
+        }
         free(v);
         free(e);
     }
@@ -1434,7 +1569,8 @@ static void write_jobs(struct writer *w, const struct analysis *a)
         bt(st, c++, j->prof_note);
         if (j->have_prof) sqlite3_bind_int64(st, c, (sqlite3_int64)j->prof.nz);
         c++;
-        if (is_scene(j, "incline")) sqlite3_bind_int64(st, c, (sqlite3_int64)j->rheo_samples);
+        if (is_scene(j, "incline") || is_scene(j, "pile"))
+            sqlite3_bind_int64(st, c, (sqlite3_int64)j->rheo_samples); /* pile: its used pile_samples */
         wstep(w, st);
     }
     sqlite3_finalize(st);
@@ -1465,7 +1601,7 @@ static void write_jobs(struct writer *w, const struct analysis *a)
     st = wprep(w, "INSERT INTO profile_samples VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?)");
     for (size_t i = 0; st && i < a->in.nj; i++) {
         const struct job *j = &a->in.j[i];
-        if (!j->have_prof) continue;
+        if (!j->have_prof || !is_scene(j, "incline")) continue;
         const struct profile *p = &j->prof;
         for (size_t z = 0; z < p->nz; z++) {
             if (!p->keep[z]) continue;
@@ -1694,9 +1830,64 @@ static void write_rheology(struct writer *w, const struct analysis *a)
         sqlite3_bind_int64(st, 5, (sqlite3_int64)c->n);
         bd(st, 6, c->paper);
         bd(st, 7, c->tol);
-        if (isfinite(c->value) && isfinite(c->tol))
+        if (c->above && isfinite(c->value))
+            sqlite3_bind_int(st, 8, c->value > c->paper);
+        else if (isfinite(c->value) && isfinite(c->tol))
             sqlite3_bind_int(st, 8, fabs(c->value - c->paper) <= c->tol);
         bt(st, 9, c->note);
+        wstep(w, st);
+    }
+    sqlite3_finalize(st);
+}
+
+static void write_pile(struct writer *w, const struct analysis *a)
+{
+    sqlite3_stmt *st = wprep(w, "INSERT INTO pile_samples VALUES (?,?,?,?,?,?,?,?,?)");
+    for (size_t i = 0; st && i < a->in.nj; i++) {
+        const struct job *j = &a->in.j[i];
+        if (!j->have_prof || !is_scene(j, "pile")) continue;
+        const struct profile *p = &j->prof;
+        for (size_t z = 0; z < p->nz; z++) {
+            if (!p->keep[z]) continue;
+            sqlite3_bind_int64(st, 1, j->id);
+            sqlite3_bind_int64(st, 2, (sqlite3_int64)z);
+            bd(st, 3, p->z[z]);
+            bd(st, 4, p->q[Q_PHI][z]);
+            bd(st, 5, p->q[Q_SZZ][z]);
+            bd(st, 6, p->q[Q_CEFF][z]);
+            bd(st, 7, pile_c(j, z));
+            sqlite3_bind_int(st, 8, p->used[z]);
+            bt(st, 9, p->reason[z]);
+            wstep(w, st);
+        }
+    }
+    sqlite3_finalize(st);
+    st = wprep(w, "INSERT INTO pile_collapse VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+    for (size_t i = 0; st && i < a->npc; i++) {
+        const struct pcollapse *pc = &a->pc[i];
+        const struct fit_curves *c = &pc->c;
+        int k = 1;
+        bt(st, k++, pc->model);
+        bt(st, k++, pc->variable);
+        sqlite3_bind_int64(st, k++, (sqlite3_int64)pc->n_piles);
+        sqlite3_bind_int64(st, k++, (sqlite3_int64)pc->n_used_piles);
+        sqlite3_bind_int64(st, k++, (sqlite3_int64)c->n);
+        sqlite3_bind_int64(st, k++, (sqlite3_int64)pc->n_zero);
+        bd(st, k++, a->o->pile_log_width);
+        sqlite3_bind_int64(st, k++, (sqlite3_int64)c->n_bins);
+        sqlite3_bind_int64(st, k++, (sqlite3_int64)c->n_binned);
+        bd(st, k++, c->scatter);
+        bd(st, k++, c->eta2);
+        sqlite3_bind_int64(st, k++, (sqlite3_int64)c->n_curves);
+        sqlite3_bind_int64(st, k++, (sqlite3_int64)c->n_pairs);
+        bd(st, k++, c->offset_rms);
+        bd(st, k++, c->offset_max);
+        if (pc->max_a) sqlite3_bind_int64(st, k, pc->max_a);
+        k++;
+        if (pc->max_b) sqlite3_bind_int64(st, k, pc->max_b);
+        k++;
+        bt(st, k++, c->status == FIT_OK ? "ok" : "not_enough_data");
+        bt(st, k++, pc->note);
         wstep(w, st);
     }
     sqlite3_finalize(st);
@@ -1714,17 +1905,17 @@ static char *options_json(const struct aggregate_opts *o)
               ",\"sample_dz\":%.17g,\"edge_points\":%d,\"i_min\":%.17g,\"c_width\":%.17g,\"i_width\":%.17g,"
               "\"i_qs_max\":%.17g,\"trim\":{\"min_points\":%zu,\"k_sigma\":%.17g,\"rel_floor\":%.17g},"
               "\"sigma_min_stat\":%.17g,\"grid\":{\"a\":[%.17g,%.17g,%d],\"b\":[%.17g,%.17g,%d]},\"lr_crit\":"
-              "%.17g}",
+              "%.17g,\"pile_edge_points\":%d,\"pile_log_width\":%.17g}",
               o->sample_dz, o->edge_points, o->i_min, o->c_width, o->i_width, o->i_qs_max, o->trim.min_points,
               o->trim.k_sigma, o->trim.rel_floor, o->sigma_min_stat, o->grid.a_min, o->grid.a_max, o->grid.na,
-              o->grid.b_min, o->grid.b_max, o->grid.nb, o->lr_crit);
+              o->grid.b_min, o->grid.b_max, o->grid.nb, o->lr_crit, o->pile_edge_points, o->pile_log_width);
     return sbuf_take(&b);
 }
 
 static const char *const analysis_tables[] = {
-    "job_analysis",    "locus_points",  "material_fits",   "static_fits",
-    "scaling_fits",    "plug_onset",    "exponent_search", "exponent_surface",
-    "profile_samples", "rheology_bins", "rheology_cbins",  "paper_comparison",
+    "job_analysis",   "locus_points",     "material_fits",    "static_fits",     "scaling_fits",
+    "plug_onset",     "exponent_search",  "exponent_surface", "profile_samples", "rheology_bins",
+    "rheology_cbins", "paper_comparison", "pile_samples",     "pile_collapse",
 };
 
 int aggregate_run(struct db *db, const struct aggregate_opts *opts, struct aggregate_counts *counts,
@@ -1735,7 +1926,8 @@ int aggregate_run(struct db *db, const struct aggregate_opts *opts, struct aggre
         aggregate_opts_default(&def);
         opts = &def;
     }
-    if (!(opts->c_width > 0) || !(opts->i_width > 0) || opts->grid.na < 1 || opts->grid.nb < 1)
+    if (!(opts->c_width > 0) || !(opts->i_width > 0) || !(opts->pile_log_width > 0) || opts->grid.na < 1 ||
+        opts->grid.nb < 1)
         return set_cause(cause, "aggregate: bin widths must be > 0 and the (a, b) grid at least 1 x 1");
     double t0 = now_wall();
     struct analysis a;
@@ -1747,7 +1939,8 @@ int aggregate_run(struct db *db, const struct aggregate_opts *opts, struct aggre
     models_list(&a);
     compute_materials(&a);
     compute_onset_and_search(&a);
-    compute_rheology(&a); /* before the scaling fits: mu0~C_eff uses its C_eff bins */
+    compute_rheology(&a); /* before the scaling fits: mu0~C_eff uses its C_eff bins; selects pile samples */
+    compute_pile(&a);
     compute_scaling(&a);
     compute_comparison(&a);
 
@@ -1774,6 +1967,7 @@ int aggregate_run(struct db *db, const struct aggregate_opts *opts, struct aggre
     write_fits(&w, &a);
     write_search(&w, &a);
     write_rheology(&w, &a);
+    write_pile(&w, &a);
     struct aggregate_counts cn;
     memset(&cn, 0, sizeof cn);
     cn.n_jobs = a.in.nj;
@@ -1784,8 +1978,14 @@ int aggregate_run(struct db *db, const struct aggregate_opts *opts, struct aggre
     }
     cn.n_profiles = a.in.n_profiles;
     cn.n_profiles_missing = a.in.n_missing;
-    for (size_t i = 0; i < a.in.nj; i++)
-        cn.n_samples += a.in.j[i].rheo_samples;
+    for (size_t i = 0; i < a.in.nj; i++) {
+        const struct job *j = &a.in.j[i];
+        if (is_scene(j, "incline")) cn.n_samples += j->rheo_samples;
+        if (is_scene(j, "pile") && j->rheo_samples) {
+            cn.n_piles++;
+            cn.n_pile_samples += j->rheo_samples;
+        }
+    }
     cn.n_bins = a.nrb;
     for (size_t i = 0; i < a.nse; i++)
         cn.n_searches += a.se[i].c.status == FIT_OK;
@@ -2257,6 +2457,123 @@ static void plot_rheology(struct report *r)
     sqlite3_finalize(st);
 }
 
+/* paper Fig. 6 and its inset: phi against C_eff and against C (log x), one curve per settled pile (at most
+ * 20, spread over Nc_eff), and the samples left out next to the base and the surface */
+static void plot_pile(struct report *r)
+{
+    sqlite3_stmt *st = NULL;
+    if (sqlite3_prepare_v2(r->h,
+                           "SELECT DISTINCT model FROM pile_collapse ORDER BY model <> 'hooke_jkr', model",
+                           -1, &st, NULL) != SQLITE_OK) {
+        r->failed = 1;
+        set_cause(r->cause, "report: %s", sqlite3_errmsg(r->h));
+        return;
+    }
+    int first = 1;
+    while (sqlite3_step(st) == SQLITE_ROW && !r->failed) {
+        const char *model = (const char *)sqlite3_column_text(st, 0);
+        for (int v = 0; v < 2 && !r->failed; v++) {
+            struct rows jobs = {0}, pts = {0};
+            const char *jsql =
+                v ? "SELECT job_id, Nc, kn, Q, Nc_eff FROM job_analysis WHERE scene = 'pile' AND "
+                    "model = ?1 AND rheology_samples > 0 AND Nc > 0 ORDER BY Nc_eff, job_id"
+                  : "SELECT job_id, Nc, kn, Q, Nc_eff FROM job_analysis WHERE scene = 'pile' AND "
+                    "model = ?1 AND rheology_samples > 0 AND Nc_eff > 0 ORDER BY Nc_eff, job_id";
+            if (fetch(r->h, jsql, model, NULL, 0, &jobs, r->cause) != 0) {
+                r->failed = 1;
+                break;
+            }
+            char title[160], *lit = plot_literal(model);
+            snprintf(title, sizeof title, "poured piles at {/Symbol q} = 0: {/Symbol f} against %s (%s)",
+                     v ? "C" : "C^{eff}", lit);
+            free(lit);
+            struct plot *p = plot_create(title,
+                                         v ? "C = N_c / ({/Symbol s}_{zz} d^2)"
+                                           : "C^{eff} = N_c^{eff} / ({/Symbol s}_{zz} d^2)",
+                                         "{/Symbol f}");
+            plot_set_log(p, 1, 0);
+            size_t nmax = 20;
+            for (size_t k = 0; k < jobs.n && k < nmax; k++) {
+                size_t i = jobs.n <= nmax
+                               ? k
+                               : (size_t)llround((double)k * (double)(jobs.n - 1) / (double)(nmax - 1));
+                double id = jobs.c[0][i];
+                if (fetch(r->h,
+                          v ? "SELECT C, phi FROM pile_samples WHERE job_id = ?2 AND used = 1 ORDER BY node"
+                            : "SELECT C_eff, phi FROM pile_samples WHERE job_id = ?2 AND used = 1 ORDER BY "
+                              "node",
+                          NULL, &id, 1, &pts, r->cause) != 0) {
+                    r->failed = 1;
+                    break;
+                }
+                char lab[128];
+                snprintf(lab, sizeof lab, "Nc=%g kn=%g Q=%g (Nc_eff=%.3g)", jobs.c[1][i], jobs.c[2][i],
+                         jobs.c[3][i], jobs.c[4][i]);
+                plot_add(p, PLOT_LINESPOINTS, lab, pts.c[0], pts.c[1], NULL, pts.n);
+                rows_free(&pts);
+            }
+            if (!r->failed &&
+                fetch(
+                    r->h,
+                    v ? "SELECT s.C, s.phi FROM pile_samples s JOIN job_analysis j USING (job_id) WHERE "
+                        "j.model = ?1 AND s.reason = 'edge'"
+                      : "SELECT s.C_eff, s.phi FROM pile_samples s JOIN job_analysis j USING (job_id) WHERE "
+                        "j.model = ?1 AND s.reason = 'edge'",
+                    model, NULL, 0, &pts, r->cause) != 0)
+                r->failed = 1;
+            if (jobs.n)
+                plot_add(p, PLOT_POINTS, "next to the base or the surface (left out)", pts.c[0], pts.c[1],
+                         NULL, pts.n);
+            rows_free(&pts);
+            char name[96], cap[192];
+            snprintf(name, sizeof name, "%s%s%s.png", v ? "phi_C" : "phi_C_eff", first ? "" : "_",
+                     first ? "" : model);
+            snprintf(cap, sizeof cap, "phi against %s in the settled piles (%s; %zu pile(s)%s, N_c > 0)",
+                     v ? "C (paper Fig. 6 inset)" : "C^eff (paper Fig. 6)", model, jobs.n,
+                     jobs.n > nmax ? ", 20 shown" : "");
+            emit(r, p, name, cap);
+            rows_free(&jobs);
+        }
+        first = 0;
+    }
+    sqlite3_finalize(st);
+}
+
+/* one sentence per model: does phi collapse better against C_eff than against C (E9)? */
+static int pile_verdict(struct report *r, struct sbuf *md)
+{
+    sqlite3_stmt *st = NULL;
+    if (sqlite3_prepare_v2(
+            r->h,
+            "SELECT e.model, e.offset_max, c.offset_max, e.n_pairs, c.n_pairs FROM pile_collapse e "
+            "JOIN pile_collapse c ON c.model = e.model AND c.variable = 'C' WHERE "
+            "e.variable = 'C_eff' ORDER BY e.model",
+            -1, &st, NULL) != SQLITE_OK)
+        return set_cause(r->cause, "report: %s", sqlite3_errmsg(r->h));
+    while (sqlite3_step(st) == SQLITE_ROW) {
+        const char *model = (const char *)sqlite3_column_text(st, 0);
+        double oe = col_d(st, 1), oc = col_d(st, 2);
+        if (!isfinite(oe) || !isfinite(oc)) {
+            sbuf_addf(
+                md,
+                "- %s: not decidable, too few overlapping pile curves (%lld against C^eff, %lld against "
+                "C).\n",
+                model, (long long)sqlite3_column_int64(st, 3), (long long)sqlite3_column_int64(st, 4));
+            continue;
+        }
+        sbuf_addf(
+            md,
+            "- %s: largest offset between two pile curves %.3g against C^eff, %.3g against C: φ collapses "
+            "%s against C^eff than against C. E9: collapse against C^eff (≤ 0.01) %s, non-collapse "
+            "against C (> 0.02) %s.\n",
+            model, oe, oc, oe < oc ? "better" : "no better", oe <= 0.01 ? "yes" : "NO",
+            oc > 0.02 ? "yes" : "NO");
+    }
+    sqlite3_finalize(st);
+    sbuf_addc(md, '\n');
+    return 0;
+}
+
 /* a Markdown table from a query: every column printed as text, REAL as %.4g, NULL as "—" */
 static int md_table(struct report *r, struct sbuf *md, const char *header, const char *sql)
 {
@@ -2324,7 +2641,8 @@ int aggregate_report(struct db *db, const char *outdir, FILE *log, char **cause)
     const char *camp = (const char *)sqlite3_column_text(st, 3);
     sbuf_addf(&md,
               "Database `%s`, analysis %lld of %s UTC (sweep %s), %s. %lld done flow jobs, %lld materials; "
-              "profiles read for %lld incline jobs, %lld without (see `job_analysis.profile_note`).%s%s\n\n",
+              "profiles read for %lld incline and pile jobs, %lld without (see "
+              "`job_analysis.profile_note`).%s%s\n\n",
               db_path(db), (long long)sqlite3_column_int64(st, 0), sqlite3_column_text(st, 1),
               sqlite3_column_text(st, 2), camp ? "campaign " : "every campaign",
               (long long)sqlite3_column_int64(st, 4), (long long)sqlite3_column_int64(st, 5),
@@ -2402,6 +2720,42 @@ int aggregate_report(struct db *db, const char *outdir, FILE *log, char **cause)
             "rheology_cbins "
             "ORDER BY model, c_bin") != 0)
         goto done;
+    sbuf_add(&md,
+             "## Compaction of poured piles (`pile_collapse`; samples in `pile_samples`, `pile_points`)\n\n");
+    {
+        struct rows opt = {0};
+        double ne = NAN, dz = NAN;
+        if (fetch(r.h,
+                  "SELECT json_extract(options, '$.pile_edge_points'), json_extract(options, '$.sample_dz') "
+                  "FROM analysis_runs ORDER BY id DESC LIMIT 1",
+                  NULL, NULL, 0, &opt, cause) != 0)
+            goto done;
+        if (opt.n) ne = opt.c[0][0], dz = opt.c[1][0];
+        rows_free(&opt);
+        char nes[32] = "pile_edge_points", dzs[32] = "sample_dz";
+        if (isfinite(ne)) snprintf(nes, sizeof nes, "%g", ne);
+        if (isfinite(dz)) snprintf(dzs, sizeof dzs, "%g d", dz);
+        sbuf_addf(
+            &md,
+            "Paper Fig. 6: in piles poured at θ = 0, φ(z) against C^eff(z) = N_c^eff/(σ_zz d²) falls on one "
+            "master curve for all piles, φ against C = N_c/(σ_zz d²) does not (inset). Here each settled "
+            "pile gives one curve: one sample every %s above the base, the %s samples next to the rough "
+            "base and the %s next to the free surface left out. `offset max` is the largest mean φ "
+            "difference between two pile curves where they overlap (`above`/`below`: the two jobs); "
+            "ACCEPTANCE E9 asks ≤ 0.01 against C^eff and > 0.02 against C. `scatter` and η² are the "
+            "pooled sd of φ and the share of its variance explained in bins of log10 of the variable. "
+            "Piles with N_c = 0 sit at C^eff = C = 0, off the log axis (`at 0`).\n\n",
+            dzs, nes, nes);
+    }
+    if (md_table(
+            &r, &md,
+            "model | against | piles | used | samples | at 0 | curves | pairs | offset max | above | below | "
+            "offset rms | scatter | η² | status",
+            "SELECT model, variable, n_piles, n_piles_used, n, n_zero, n_curves, n_pairs, offset_max, "
+            "max_job_above, max_job_below, offset_rms, scatter, eta2, status FROM pile_collapse "
+            "ORDER BY model, variable DESC") != 0)
+        goto done;
+    if (pile_verdict(&r, &md) != 0) goto done;
     sbuf_add(&md, "## What was left out, and why (`analysis_exclusions`)\n\n");
     if (md_table(&r, &md, "kind | reason | n",
                  "SELECT kind, reason, n FROM analysis_exclusions ORDER BY kind, n DESC") != 0)
@@ -2415,6 +2769,7 @@ int aggregate_report(struct db *db, const char *outdir, FILE *log, char **cause)
         plot_tau_c(&r, 1);
         plot_surfaces(&r);
         plot_rheology(&r);
+        plot_pile(&r);
         plot_profiles(&r);
         if (r.failed) goto done;
         sbuf_add(&md, "## Plots\n\nEach PNG has its gnuplot script beside it (`NAME.gp`, data inline).\n\n");

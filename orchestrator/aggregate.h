@@ -1,7 +1,8 @@
 /* aggregate.h: the analysis layer of sweep (`sweep aggregate`, `sweep report`). Reads the job tables
  * (jobs, results, result_scalars, job_profiles: schema/002-results.sql) and the run directories' result.h5
  * (schema/result-h5.md), and writes the derived tables of schema/010-analysis.sql: per job, per material
- * (model, N_c, k_n, Q), across materials, the (a, b) exponent search and the binned rheology.
+ * (model, N_c, k_n, Q), across materials, the (a, b) exponent search, the binned rheology and the
+ * compaction of poured piles (phi against C^eff, paper Fig. 6).
  * Functions over a struct db handle; errors as -1 with the message in *cause (never on stderr).
  * Definitions of every number: docs/analysis.md. */
 #ifndef SWEEP_AGGREGATE_H
@@ -25,6 +26,10 @@ struct aggregate_opts {
     double sigma_min_stat;     /* > 0: fit the static loci on sigma >= this instead of the rule; default 0 */
     struct fit_grid grid;      /* (a, b) grid: a 0..1, b 0..1, 41 x 41 (step 0.025) */
     double lr_crit;            /* 5.991: chi2(2 dof) at 95 % for the region */
+    int pile_edge_points;      /* 3: pile samples (one every sample_dz) dropped next to the base and next to
+                                  the free surface (paper Fig. 6: "neglecting the data points adjacent to the
+                                  rough base and the free surface") */
+    double pile_log_width;     /* 0.1: bin width in log10 C^eff and log10 C of the binned collapse measure */
 };
 void aggregate_opts_default(struct aggregate_opts *o);
 
@@ -34,7 +39,8 @@ struct aggregate_counts {
     size_t n_dyn_ok, n_stat_ok; /* material fits with status ok */
     size_t n_profiles, n_profiles_missing;
     size_t n_samples, n_bins;
-    size_t n_searches; /* exponent searches with status ok */
+    size_t n_searches;              /* exponent searches with status ok */
+    size_t n_piles, n_pile_samples; /* settled pile jobs with used samples; their samples (pile_samples) */
 };
 
 /* aggregate_run: recompute every analysis table. The inputs are read in one read transaction (a consistent

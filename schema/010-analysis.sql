@@ -18,8 +18,8 @@ CREATE TABLE IF NOT EXISTS analysis_runs(
   options            TEXT NOT NULL,         -- JSON: the aggregate options used
   n_jobs             INTEGER NOT NULL,      -- done flow jobs (incline, ramp, pile) analysed
   n_materials        INTEGER NOT NULL,
-  n_profiles         INTEGER NOT NULL,      -- incline jobs whose profiles were read
-  n_profiles_missing INTEGER NOT NULL,      -- incline jobs with no readable profile (see job_analysis)
+  n_profiles         INTEGER NOT NULL,      -- incline and pile jobs whose profiles were read
+  n_profiles_missing INTEGER NOT NULL,      -- incline and pile jobs with no readable profile (job_analysis)
   notes              TEXT
 ) STRICT;
 
@@ -63,7 +63,7 @@ CREATE TABLE IF NOT EXISTS job_analysis(
   profile_source       TEXT,                -- 'job_profiles', 'result.h5', NULL (none read)
   profile_note         TEXT,                -- why no profile, when none
   profile_nodes        INTEGER,
-  rheology_samples     INTEGER              -- samples of this job in the rheology pool
+  rheology_samples     INTEGER              -- incline: samples in the rheology pool; pile: used pile_samples
 ) STRICT;
 
 -- Every candidate yield point, used or not, and why not.
@@ -297,10 +297,65 @@ CREATE TABLE IF NOT EXISTS paper_comparison(
   n           INTEGER,
   paper_value REAL,
   tolerance   REAL,                         -- ACCEPTANCE.md tolerance, NULL when none is set
-  within      INTEGER,                      -- |value - paper_value| <= tolerance; NULL when undecidable
+  within      INTEGER,                      -- |value - paper_value| <= tolerance; NULL when undecidable;
+                                            -- phi_offset_max(C) (a lower bound): value > paper_value
   note        TEXT,
   PRIMARY KEY(quantity, model)
 ) STRICT;
+
+-- Depth profiles of the analysed pile jobs (granular nodes only), with the compaction selection (paper
+-- Fig. 6): one sample every sample_dz from the base, pile_edge_points dropped next to the base and next to
+-- the free surface, only settled piles. C_eff = Nc_eff/(sigma_zz d^2) as the solver stored it, C =
+-- Nc/(sigma_zz d^2) (d = 1).
+CREATE TABLE IF NOT EXISTS pile_samples(
+  job_id    INTEGER NOT NULL,
+  node      INTEGER NOT NULL,               -- node index in the job's profile
+  z         REAL NOT NULL,
+  phi       REAL,
+  sigma_zz  REAL,
+  C_eff     REAL,
+  C         REAL,
+  used      INTEGER NOT NULL,               -- 1: on the job's compaction curve
+  reason    TEXT,                           -- why not: below_base, above_surface, between_samples, edge,
+                                            -- job_not_settled, undefined
+  PRIMARY KEY(job_id, node)
+) STRICT, WITHOUT ROWID;
+
+-- Per model and variable ('C_eff' or 'C'): how well phi of the used pile samples collapses on one curve
+-- against log10 of the variable (ACCEPTANCE E9). Samples at variable = 0 (N_c = 0) are off the log axis.
+-- Binned: bins of width log_width shared by >= 2 piles; scatter = pooled sd of phi about the bin means,
+-- eta2 = 1 - SS_within/SS_total. Pairwise: each pile is a curve phi(log10 x), linear between its samples;
+-- a pair of piles overlaps when >= 2 samples of one lie in the other's range; its offset is the mean
+-- difference there. offset_max = the largest |offset| (max_job_above lies above max_job_below),
+-- offset_rms = rms of every difference. status: ok | not_enough_data (no overlapping pair).
+CREATE TABLE IF NOT EXISTS pile_collapse(
+  model         TEXT NOT NULL,
+  variable      TEXT NOT NULL CHECK (variable IN ('C_eff', 'C')),
+  n_piles       INTEGER NOT NULL,           -- pile jobs of the model
+  n_piles_used  INTEGER NOT NULL,           -- with used samples
+  n             INTEGER NOT NULL,           -- used samples with variable > 0
+  n_zero        INTEGER NOT NULL,           -- used samples with variable = 0
+  log_width     REAL NOT NULL,
+  n_bins        INTEGER NOT NULL,
+  n_binned      INTEGER NOT NULL,           -- samples in those bins
+  scatter       REAL,
+  eta2          REAL,
+  n_curves      INTEGER NOT NULL,           -- piles with >= 2 distinct values of the variable
+  n_pairs       INTEGER NOT NULL,
+  offset_rms    REAL,
+  offset_max    REAL,
+  max_job_above INTEGER,
+  max_job_below INTEGER,
+  status        TEXT NOT NULL,
+  note          TEXT,
+  PRIMARY KEY(model, variable)
+) STRICT;
+
+-- The used pile samples with their job's material (one SELECT for Fig. 6 and its inset).
+CREATE VIEW IF NOT EXISTS pile_points AS
+SELECT s.job_id, j.model, j.Nc, j.kn, j.Q, j.Nc_eff, s.z, s.phi, s.sigma_zz, s.C_eff, s.C
+FROM pile_samples s JOIN job_analysis j USING (job_id)
+WHERE s.used = 1;
 
 -- The dynamic yield loci with the material's fit beside each point (one SELECT for Fig. 4A inset).
 CREATE VIEW IF NOT EXISTS dyn_locus AS
@@ -316,8 +371,12 @@ SELECT p.model, p.Nc, p.kn, p.Q, p.H, p.job_id, p.sigma, p.tau, p.used, p.reason
 FROM locus_points p LEFT JOIN static_fits s USING (model, Nc)
 WHERE p.kind = 'stat';
 
--- What was left out of the fits, and why, counted.
-CREATE VIEW IF NOT EXISTS analysis_exclusions AS
+-- What was left out of the fits, and why, counted. Dropped and re-created (still idempotent) so that a
+-- database analysed by an older sweep gets the 'pile' rows too.
+DROP VIEW IF EXISTS analysis_exclusions;
+CREATE VIEW analysis_exclusions AS
 SELECT kind, reason, count(*) AS n FROM locus_points WHERE used = 0 GROUP BY kind, reason
 UNION ALL
-SELECT 'rheology', reason, count(*) FROM profile_samples WHERE used = 0 GROUP BY reason;
+SELECT 'rheology', reason, count(*) FROM profile_samples WHERE used = 0 GROUP BY reason
+UNION ALL
+SELECT 'pile', reason, count(*) FROM pile_samples WHERE used = 0 GROUP BY reason;

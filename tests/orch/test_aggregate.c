@@ -8,7 +8,10 @@
  *     result.h5 written here (one more with a bad checksum, one missing).
  * Checks that the fits recover the parameters within their stated errors, the exclusions and their reasons,
  * the rheology selection counts, idempotency, no NaN/Inf stored, the campaign filter, a locked database,
- * the degenerate databases (empty; no plug at all), and the report's files. Scratch: /tmp/sweep-test-agg-PID.
+ * the degenerate databases (empty; no plug at all), and the report's files. Poured piles (Fig. 6, E9): six
+ * pile jobs on one known master curve phi(C_eff), with edge layers that must be dropped, a pile that did
+ * not settle, one without a profile; the samples, C and C_eff, the collapse against C_eff and the known
+ * non-collapse against C. Scratch: /tmp/sweep-test-agg-PID.
  */
 #include <hdf5.h>
 #include <math.h>
@@ -442,7 +445,8 @@ static long long count_nonfinite(struct db *db)
 {
     const char *tables[] = {"job_analysis",    "locus_points",  "material_fits",   "static_fits",
                             "scaling_fits",    "plug_onset",    "exponent_search", "exponent_surface",
-                            "profile_samples", "rheology_bins", "rheology_cbins",  "paper_comparison"};
+                            "profile_samples", "rheology_bins", "rheology_cbins",  "paper_comparison",
+                            "pile_samples",    "pile_collapse"};
     long long bad = 0;
     for (size_t t = 0; t < sizeof tables / sizeof *tables; t++) {
         char *sql = xasprintf("SELECT * FROM %s", tables[t]);
@@ -463,7 +467,8 @@ static char *dump(struct db *db)
 {
     const char *tables[] = {"job_analysis",    "locus_points",  "material_fits",   "static_fits",
                             "scaling_fits",    "plug_onset",    "exponent_search", "exponent_surface",
-                            "profile_samples", "rheology_bins", "rheology_cbins",  "paper_comparison"};
+                            "profile_samples", "rheology_bins", "rheology_cbins",  "paper_comparison",
+                            "pile_samples",    "pile_collapse"};
     struct sbuf b = {0};
     for (size_t t = 0; t < sizeof tables / sizeof *tables; t++) {
         char *sql = xasprintf("SELECT * FROM %s ORDER BY 1, 2, 3, 4", tables[t]);
@@ -775,6 +780,300 @@ static void test_full(void)
     free(path);
 }
 
+/* ---- poured piles (paper Fig. 6, ACCEPTANCE E9) ----
+ * Every settled pile follows one master curve phi = 0.6 - 0.3 C_eff/(1 + C_eff) between base_top 2.02 and
+ * z_surface 20.02, with sigma_zz = 0.6 (20.02 - z) + 0.05, except within 3 d of the base and of the surface,
+ * where phi is 0.05 lower (the layers that the edge rule must drop). Nodes at 0.05 + 0.1 i. */
+#define NZP 260
+static const double pzb = 2.02, pzs = 20.02;
+static double pile_phi(double ceff)
+{
+    return 0.6 - 0.3 * ceff / (1 + ceff);
+}
+static double pile_szz(double z)
+{
+    return z <= pzs ? 0.6 * (pzs - z) + 0.05 : 0.05;
+}
+/* q[0] phi, q[1] sigma_zz, q[2] C_eff; phi_off shifts the whole layer */
+static void make_pile(double nc_eff, double phi_off, double z[NZP], double q[3][NZP])
+{
+    for (int i = 0; i < NZP; i++) {
+        double zz = 0.05 + 0.1 * i, szz = pile_szz(zz), phi;
+        if (zz < pzb)
+            phi = 0.6;
+        else if (zz <= pzs)
+            phi = pile_phi(nc_eff / szz) + phi_off - (zz < pzb + 3 || zz > pzs - 3 ? 0.05 : 0);
+        else
+            phi = fmax(0.0, 0.6 * (1 - (zz - pzs)));
+        z[i] = zz;
+        q[0][i] = phi;
+        q[1][i] = szz;
+        q[2][i] = nc_eff / szz;
+    }
+}
+static const char *const pileq[3] = {"phi", "sigma_zz", "C_eff"};
+
+/* a pile job: settled (1, 0, NaN: not stored), its profile in job_profiles (src 0), in a result.h5 with
+ * only z, phi, sigma_zz and C_eff (src 1), or nowhere (src 2) */
+static long long add_pile(struct db *db, double Nc, double kn, double settled, double phi_off, int src)
+{
+    struct jspec s = {"pile", "hooke_jkr", Nc,  kn,  8.7, NAN, 20,  0,   NAN, NAN,
+                      NAN,    NAN,         NAN, NAN, NAN, NAN, NAN, NAN, NAN, 0};
+    long long id = add_job(db, &s);
+    const char *keys[] = {"settled", "z_surface", "base_top"};
+    const double vals[] = {settled, pzs, pzb};
+    for (int k = 0; k < 3; k++) {
+        if (!isfinite(vals[k])) continue;
+        sqlite3_reset(ins_sc);
+        sqlite3_bind_int64(ins_sc, 1, id);
+        sqlite3_bind_text(ins_sc, 2, keys[k], -1, SQLITE_STATIC);
+        sqlite3_bind_double(ins_sc, 3, vals[k]);
+        sqlite3_step(ins_sc);
+    }
+    double nce = NAN, z[NZP], q[3][NZP];
+    nc_eff("hooke_jkr", Nc, kn, 8.7, &nce);
+    make_pile(nce, phi_off, z, q);
+    if (src == 0) {
+        for (int k = 0; k < 3; k++)
+            for (int i = 0; i < NZP; i++) {
+                sqlite3_reset(ins_prof);
+                sqlite3_bind_int64(ins_prof, 1, id);
+                sqlite3_bind_text(ins_prof, 2, pileq[k], -1, SQLITE_STATIC);
+                sqlite3_bind_int(ins_prof, 3, i);
+                sqlite3_bind_double(ins_prof, 4, z[i]);
+                sqlite3_bind_double(ins_prof, 5, q[k][i]);
+                sqlite3_step(ins_prof);
+            }
+    } else if (src == 1) {
+        char *dir = xasprintf("%s/runs/%d", tmp, njobs), *path = xasprintf("%s/result.h5", dir);
+        mkdir_p(dir);
+        hid_t f = H5Fcreate(path, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+        h5_str_attr(f, "layout", "cohesim-result");
+        long long one = 1;
+        h5_num_attr(f, "layout_version", H5T_STD_I64LE, H5T_NATIVE_LLONG, &one);
+        hid_t g = H5Gcreate2(f, "/profiles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+        hsize_t dims[1] = {NZP};
+        for (int k = -1; k < 3; k++) {
+            const double *v = k < 0 ? z : q[k];
+            hid_t sp = H5Screate_simple(1, dims, NULL);
+            hid_t d = H5Dcreate2(g, k < 0 ? "z" : pileq[k], H5T_IEEE_F64LE, sp, H5P_DEFAULT, H5P_DEFAULT,
+                                 H5P_DEFAULT);
+            H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v);
+            uint64_t sum = fnv(v, NZP);
+            h5_num_attr(d, "fnv1a64", H5T_STD_U64LE, H5T_NATIVE_UINT64, &sum);
+            H5Dclose(d);
+            H5Sclose(sp);
+        }
+        H5Gclose(g);
+        h5_num_attr(f, "complete", H5T_STD_I64LE, H5T_NATIVE_LLONG, &one);
+        H5Fclose(f);
+        free(dir);
+        free(path);
+    }
+    return id;
+}
+
+/* the z of the used samples of a settled pile: one every d from 2.52, the 3 next to each boundary dropped */
+#define NUSED 12
+static double used_z(int k)
+{
+    return 5.55 + k;
+}
+
+/* the offset of pile curve P from Q against C = Nc/sigma_zz, from the exact master curve (no
+ * interpolation): the points of each inside the other's C range, signed P - Q; r = Nc_eff/Nc */
+static double exact_c_offset(double ncp, double rp, double ncq, double rq)
+{
+    double lop = ncp / pile_szz(used_z(0)), hip = ncp / pile_szz(used_z(NUSED - 1));
+    double loq = ncq / pile_szz(used_z(0)), hiq = ncq / pile_szz(used_z(NUSED - 1));
+    double sum = 0;
+    int m = 0;
+    for (int k = 0; k < NUSED; k++) {
+        double cp = ncp / pile_szz(used_z(k)), cq = ncq / pile_szz(used_z(k));
+        if (cp >= loq && cp <= hiq) {
+            sum += pile_phi(rp * cp) - pile_phi(rq * cp);
+            m++;
+        }
+        if (cq >= lop && cq <= hip) {
+            sum += pile_phi(rp * cq) - pile_phi(rq * cq);
+            m++;
+        }
+    }
+    return m ? sum / m : NAN;
+}
+
+static void test_pile(void)
+{
+    char *path = xasprintf("%s/pile.db", tmp), *cause = NULL;
+    struct db *db = NULL;
+    CHECK(db_open(path, DB_CREATE, &db, &cause) == 0, "open pile db: %s", cause ? cause : "");
+    if (!db) return;
+    prepare(db);
+    exec_ok(db, "BEGIN");
+    /* A and B: equal Nc_eff (1.302), Nc 100 and 200; C: equal Nc with A, kn 10x (Nc_eff 0.412), read from
+     * result.h5; D: cohesionless; E: not settled, phi 0.2 lower (would break any collapse); F: no profile */
+    long long A = add_pile(db, 100, 2e5, 1, 0, 0), B = add_pile(db, 200, 1.6e6, 1, 0, 0);
+    long long C = add_pile(db, 100, 2e6, 1, 0, 1), D = add_pile(db, 0, 2e5, 1, 0, 0);
+    long long E = add_pile(db, 100, 2e5, 0, -0.2, 0), F = add_pile(db, 400, 2e5, 1, 0, 2);
+    exec_ok(db, "COMMIT");
+    finish_prepare();
+    struct aggregate_counts cn;
+    memset(&cn, 0, sizeof cn);
+    CHECK(aggregate_run(db, NULL, &cn, &cause) == 0, "aggregate piles: %s", cause ? cause : "");
+    CHECK(cn.n_jobs == 6 && cn.n_piles == 4 && cn.n_pile_samples == 4 * NUSED && cn.n_samples == 0,
+          "counts: %zu jobs, %zu piles, %zu pile samples, %zu rheology samples", cn.n_jobs, cn.n_piles,
+          cn.n_pile_samples, cn.n_samples);
+    CHECK(cn.n_profiles == 5 && cn.n_profiles_missing == 1, "pile profiles read: %zu (%zu missing)",
+          cn.n_profiles, cn.n_profiles_missing);
+    /* the selection of one pile: 20 base nodes, 180 layer nodes (18 samples), 10 above the surface */
+    const long long settled[4] = {A, B, C, D};
+    for (int k = 0; k < 4; k++) {
+        long long id = settled[k];
+        CHECK(qd(db, "SELECT count(*) FROM pile_samples WHERE job_id = %lld", id) == 210, "210 nodes stored");
+        CHECK(qd(db, "SELECT count(*) FROM pile_samples WHERE job_id = %lld AND used = 1", id) == NUSED &&
+                  qd(db, "SELECT rheology_samples FROM job_analysis WHERE job_id = %lld", id) == NUSED,
+              "job %lld: 12 samples used", id);
+        CHECK(qd(db, "SELECT count(*) FROM pile_samples WHERE job_id = %lld AND reason = 'edge'", id) == 6 &&
+                  qd(db,
+                     "SELECT count(*) FROM pile_samples WHERE job_id = %lld AND reason = 'edge' AND "
+                     "z < 5.02",
+                     id) == 3,
+              "job %lld: 3 + 3 edge samples", id);
+        CHECK(qd(db, "SELECT count(*) FROM pile_samples WHERE job_id = %lld AND reason = 'between_samples'",
+                 id) == 162 &&
+                  qd(db, "SELECT count(*) FROM pile_samples WHERE job_id = %lld AND reason = 'below_base'",
+                     id) == 20 &&
+                  qd(db, "SELECT count(*) FROM pile_samples WHERE job_id = %lld AND reason = 'above_surface'",
+                     id) == 10,
+              "job %lld: between, below, above", id);
+        CHECK(qd(db, "SELECT min(z) FROM pile_samples WHERE job_id = %lld AND used = 1", id) == used_z(0) &&
+                  qd(db, "SELECT max(z) FROM pile_samples WHERE job_id = %lld AND used = 1", id) ==
+                      used_z(NUSED - 1),
+              "job %lld: used samples span z 5.55..16.55", id);
+    }
+    CHECK(
+        qd(db, "SELECT max(abs(phi - (0.6 - 0.3 * C_eff / (1 + C_eff)))) FROM pile_samples WHERE used = 1") <
+            1e-12,
+        "the used samples lie on the master curve (none from the edge layers)");
+    CHECK(qd(db, "SELECT max(abs(s.C - j.Nc / s.sigma_zz)) + max(abs(s.C_eff - j.Nc_eff / s.sigma_zz)) FROM "
+                 "pile_samples s JOIN job_analysis j USING (job_id) WHERE s.used = 1") < 1e-12,
+          "C = Nc/sigma_zz and C_eff = Nc_eff/sigma_zz");
+    CHECK(qd(db, "SELECT count(*) FROM pile_samples WHERE job_id = %lld AND C = 0 AND C_eff = 0 AND used = 1",
+             D) == NUSED,
+          "cohesionless pile at C = C_eff = 0");
+    CHECK(qd(db, "SELECT count(*) FROM pile_samples WHERE job_id = %lld AND used = 1", E) == 0 &&
+              qd(db, "SELECT count(*) FROM pile_samples WHERE job_id = %lld AND reason = 'job_not_settled'",
+                 E) == 180,
+          "the pile that did not settle is left out");
+    char *s = qs(db, "SELECT profile_source FROM job_analysis WHERE job_id = %lld", C);
+    CHECK(!strcmp(s, "result.h5"), "pile C's profile from %s (no I, mu or v_x in the file)", s);
+    free(s);
+    s = qs(db, "SELECT profile_source FROM job_analysis WHERE job_id = %lld", A);
+    CHECK(!strcmp(s, "job_profiles"), "pile A's profile from %s", s);
+    free(s);
+    s = qs(db, "SELECT profile_note FROM job_analysis WHERE job_id = %lld", F);
+    CHECK(strstr(s, "result.h5") != NULL, "pile without profile: %s", s);
+    free(s);
+    CHECK(qd(db, "SELECT count(*) FROM profile_samples") == 0, "pile nodes stay out of the rheology");
+    CHECK(qd(db, "SELECT count(*) FROM pile_points") == 4 * NUSED, "pile_points view");
+    CHECK(qd(db, "SELECT n FROM analysis_exclusions WHERE kind = 'pile' AND reason = 'edge'") == 24,
+          "exclusions view counts the pile edges");
+
+    /* the collapse: exact against C_eff (A and B coincide; C only by interpolation), not against C */
+    const char *ce = "FROM pile_collapse WHERE variable = 'C_eff'",
+               *cc = "FROM pile_collapse WHERE variable = 'C'";
+    double oe = qd(db, "SELECT offset_max %s", ce), oc = qd(db, "SELECT offset_max %s", cc);
+    double rnce[3];
+    const double pnc[3] = {100, 200, 100}, pkn[3] = {2e5, 1.6e6, 2e6};
+    for (int k = 0; k < 3; k++) {
+        nc_eff("hooke_jkr", pnc[k], pkn[k], 8.7, &rnce[k]);
+        rnce[k] /= pnc[k];
+    }
+    double best = 0;
+    int bp = -1, bq = -1;
+    for (int p = 0; p < 3; p++)
+        for (int q = p + 1; q < 3; q++) {
+            double off = exact_c_offset(pnc[p], rnce[p], pnc[q], rnce[q]);
+            if (fabs(off) > best) {
+                best = fabs(off);
+                bp = off > 0 ? p : q;
+                bq = off > 0 ? q : p;
+            }
+        }
+    printf("pile collapse: offset_max %.3g against C_eff, %.4f against C (exact curves: %.4f, job %lld above "
+           "%lld)\n",
+           oe, oc, best, settled[bp], settled[bq]);
+    CHECK(oe < 1e-3, "phi(C_eff) collapses: largest offset %g", oe);
+    CHECK(fabs(oc - best) < 1e-3 && best > 0.03, "phi(C) offset %g, exact %g", oc, best);
+    CHECK(qd(db, "SELECT max_job_above %s", cc) == settled[bp] &&
+              qd(db, "SELECT max_job_below %s", cc) == settled[bq],
+          "the worst pair against C");
+    CHECK(qd(db, "SELECT n %s", ce) == 3 * NUSED && qd(db, "SELECT n_zero %s", ce) == NUSED &&
+              qd(db, "SELECT n_zero %s", cc) == NUSED && qd(db, "SELECT n_curves %s", cc) == 3 &&
+              qd(db, "SELECT n_pairs %s", ce) == 3 && qd(db, "SELECT n_pairs %s", cc) == 3,
+          "collapse counts");
+    CHECK(qd(db, "SELECT n_piles %s", ce) == 6 && qd(db, "SELECT n_piles_used %s", ce) == 4, "pile counts");
+    CHECK(qd(db, "SELECT eta2 %s", ce) > qd(db, "SELECT eta2 %s", cc) &&
+              qd(db, "SELECT scatter %s", ce) < qd(db, "SELECT scatter %s", cc),
+          "the binned measures agree: eta2 %g vs %g, scatter %g vs %g", qd(db, "SELECT eta2 %s", ce),
+          qd(db, "SELECT eta2 %s", cc), qd(db, "SELECT scatter %s", ce), qd(db, "SELECT scatter %s", cc));
+    s = qs(db, "SELECT note %s", ce);
+    CHECK(strstr(s, "1 pile(s) not settled") && strstr(s, "1 pile(s) without a readable profile") &&
+              strstr(s, "12 at C_eff = 0"),
+          "note: %s", s);
+    free(s);
+    CHECK(qd(db, "SELECT within FROM paper_comparison WHERE quantity = 'phi_offset_max(C_eff)'") == 1,
+          "E9 collapse within 0.01");
+    CHECK(qd(db, "SELECT within FROM paper_comparison WHERE quantity = 'phi_offset_max(C)'") == 1 &&
+              qd(db, "SELECT value FROM paper_comparison WHERE quantity = 'phi_offset_max(C)'") == oc,
+          "E9 non-collapse beyond 0.02");
+    CHECK(count_nonfinite(db) == 0, "no NaN or Inf stored");
+    char *d1 = dump(db);
+    CHECK(aggregate_run(db, NULL, NULL, &cause) == 0, "second pile aggregate: %s", cause ? cause : "");
+    char *d2 = dump(db);
+    CHECK(!strcmp(d1, d2) && strstr(d1, "job_not_settled"), "second run identical (%zu bytes)", strlen(d1));
+    free(d1);
+    free(d2);
+
+    /* the report: table, verdict, figures */
+    char *out = xasprintf("%s/pile-report", tmp), *why = NULL, *md = xasprintf("%s/report.md", out),
+         *text = NULL;
+    CHECK(aggregate_report(db, out, NULL, &cause) == 0, "pile report: %s", cause ? cause : "");
+    size_t len = 0;
+    CHECK(read_file(md, &text, &len) == 0 && text && strstr(text, "phi_offset_max(C_eff)") &&
+              strstr(text, "collapses better against C^eff") && strstr(text, "Compaction of poured piles"),
+          "report.md has the compaction section");
+    free(text);
+    if (plot_available(&why)) {
+        const char *pngs[] = {"phi_C_eff.png", "phi_C.png", "phi_C_eff.gp"};
+        for (size_t i = 0; i < 3; i++) {
+            char *pp = xasprintf("%s/%s", out, pngs[i]);
+            struct stat sb;
+            CHECK(stat(pp, &sb) == 0 && sb.st_size > 100, "%s written", pngs[i]);
+            free(pp);
+        }
+    } else {
+        printf("skipped: pile PNGs (%s)\n", why);
+    }
+    free(why);
+    free(md);
+    free(out);
+
+    /* without the edge rule the distorted layers enter, and the collapse against C_eff is lost */
+    struct aggregate_opts o;
+    aggregate_opts_default(&o);
+    o.pile_edge_points = 0;
+    CHECK(aggregate_run(db, &o, &cn, &cause) == 0 && cn.n_pile_samples == 4 * 18, "no edge rule: %zu samples",
+          cn.n_pile_samples);
+    oe = qd(db, "SELECT offset_max %s", ce);
+    CHECK(oe > 0.01 &&
+              qd(db, "SELECT within FROM paper_comparison WHERE quantity = 'phi_offset_max(C_eff)'") == 0,
+          "edges kept: offset %g against C_eff, not within", oe);
+    db_close(db);
+    free(cause);
+    free(path);
+}
+
 /* an empty database and one where nothing has a plug: clear rows, no crash, no NaN */
 static void test_degenerate(void)
 {
@@ -869,6 +1168,7 @@ int main(void)
     setenv("SWEEP_BUSY_TIMEOUT_MS", "200", 1);
     test_plot();
     test_full();
+    test_pile();
     test_degenerate();
     if (getenv("KEEP")) return test_report();
     char *cmd = xasprintf("rm -rf '%s'", tmp);
