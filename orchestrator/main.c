@@ -650,9 +650,10 @@ int main(int argc, char **argv)
         } else {
             printf(
                 "aggregated %zu jobs, %zu materials (%zu dynamic and %zu static fits ok), %zu with profiles "
-                "(%zu without), %zu rheology samples in %zu bins, %zu exponent searches\n",
+                "(%zu without), %zu rheology samples in %zu bins, %zu exponent searches, %zu settled piles with %zu "
+                "samples\n",
                 ac.n_jobs, ac.n_materials, ac.n_dyn_ok, ac.n_stat_ok, ac.n_profiles, ac.n_profiles_missing,
-                ac.n_samples, ac.n_bins, ac.n_searches);
+                ac.n_samples, ac.n_bins, ac.n_searches, ac.n_piles, ac.n_pile_samples);
             rc = EX_OK;
         }
         db_close(db);

@@ -6,10 +6,11 @@
 # Q = 0.94, 8.7 (N_c^eff from 0.146 to 18.2). Each pile gives phi(z) against C^eff(z) = N_c^eff/(sigma_zz d^2)
 # and C(z) = N_c/(sigma_zz d^2) (points next to the base and the surface dropped, as in the paper).
 # Paper: phi(C^eff) of all piles on one master curve; phi(C) not (inset). ACCEPTANCE E9: collapse within 0.01,
-# non-collapse by more than 0.02. sweep aggregate does not analyse pile profiles yet (docs/analysis.md): read
-# them from job_profiles (second query).
+# non-collapse by more than 0.02. sweep aggregate measures it (pile_samples, pile_collapse, the E9 rows of
+# paper_comparison; docs/analysis.md); the raw points are also in job_profiles (third query).
 #   build/sweep run campaigns/paper/fig6-full.yaml --db paper-full.db --backend slurm --partition P --time 2-00:00:00
 #   build/sweep query --db paper-full.db --header "SELECT Nc, kn, Q, Nc_eff, phi_bulk FROM job_results WHERE campaign = 'fig6-full' ORDER BY Nc, kn, Q"
+#   build/sweep aggregate --db paper-full.db && build/sweep query --db paper-full.db --header "SELECT * FROM pile_collapse"
 #   build/sweep query --db paper-full.db --header "SELECT r.Nc, r.kn, r.Q, a.z, a.value AS phi, r.Nc_eff / b.value AS C_eff, r.Nc / b.value AS C FROM job_results r JOIN job_profiles a ON a.job_id = r.job_id AND a.quantity = 'phi' JOIN job_profiles b ON b.job_id = r.job_id AND b.quantity = 'sigma_zz' AND b.i = a.i WHERE r.campaign = 'fig6-full' AND b.value > 0 ORDER BY r.job_id, a.i"
 # Units: length d, time (d/g)^1/2, force m g, stress m g/d^2 (k_n in m g/d).
 campaign: fig6-full
