@@ -20,6 +20,17 @@ enum ptype { T_DOUBLE, T_INT, T_CHOICE };
 
 static const char *scene_names[SCENE_COUNT] = {"collision", "incline", "ramp", "pile"};
 static const char *model_names[MODEL_COUNT] = {"hooke_jkr", "hertz_dmt", "hooke_dmt_hyst"};
+static const char *prepare_names[PREPARE_COUNT] = {"settle", "flow"};
+
+/* The words of each T_CHOICE parameter, by name; the stored value is the word's index. */
+static const struct {
+    const char *param;
+    const char *const *words;
+    int n;
+} choice_sets[] = {
+    {"model", model_names, MODEL_COUNT},
+    {"prepare", prepare_names, PREPARE_COUNT},
+};
 
 struct pdef {
     const char *name;
@@ -87,10 +98,30 @@ static const struct pdef table[] = {
     {"dtheta", T_DOUBLE, F(dtheta), "deg", 0.2, 0, 10, 1, SC_RAMP, "ramp step of theta"},
     {"ke-threshold", T_DOUBLE, F(ke_threshold), "m g d", 0.1, 0, 1e6, 1, SC_RAMP,
      "ramp: flow starts when the kinetic energy per grain exceeds this"},
-    {"t-step", T_DOUBLE, F(t_step), "(d/g)^1/2", 20, 0, 1e6, 1, SC_RAMP, "ramp: minimum hold per step"},
+    {"t-step", T_DOUBLE, F(t_step), "(d/g)^1/2", 20, 0, 1e6, 1, SC_RAMP,
+     "ramp: minimum hold per step (up, and down with --prepare flow)"},
+    {"prepare", T_CHOICE, F(prepare), "-", PREPARE_SETTLE, 0, PREPARE_COUNT - 1, 0, SC_RAMP,
+     "ramp: how the pile is brought to rest: settle (at --theta) | flow (stop a flow by lowering theta)"},
+    {"theta-flow", T_DOUBLE, F(theta_flow), "deg", 26, 0, 89.99, 0, SC_RAMP,
+     "ramp, --prepare flow: angle of the preparatory flow"},
+    {"t-flow", T_DOUBLE, F(t_flow), "(d/g)^1/2", 100, 0, 1e6, 1, SC_RAMP,
+     "ramp, --prepare flow: duration of the preparatory flow before lowering"},
+    {"dtheta-down", T_DOUBLE, F(dtheta_down), "deg", 0.5, 0, 10, 1, SC_RAMP,
+     "ramp, --prepare flow: lowering step of theta (each held --t-step)"},
 };
 #undef F
 #define NTABLE (sizeof table / sizeof table[0])
+
+/* The words of a T_CHOICE parameter (*n of them); every T_CHOICE row has a set (aborts otherwise). */
+static const char *const *choice_words(const struct pdef *d, int *n)
+{
+    for (size_t k = 0; k < sizeof choice_sets / sizeof choice_sets[0]; k++)
+        if (strcmp(choice_sets[k].param, d->name) == 0) {
+            *n = choice_sets[k].n;
+            return choice_sets[k].words;
+        }
+    die(1, "internal: choice parameter --%s has no word list", d->name);
+}
 
 /* Per-scene defaults that differ from the table's. */
 static const struct {
@@ -109,6 +140,10 @@ static const struct {
 
 const char *params_scene_name(int scene) { return scene >= 0 && scene < SCENE_COUNT ? scene_names[scene] : "?"; }
 const char *params_model_name(int model) { return model >= 0 && model < MODEL_COUNT ? model_names[model] : "?"; }
+const char *params_prepare_name(int prepare)
+{
+    return prepare >= 0 && prepare < PREPARE_COUNT ? prepare_names[prepare] : "?";
+}
 
 int params_scene_from_name(const char *name)
 {
@@ -161,9 +196,11 @@ static const struct pdef *lookup(int scene, const char *name)
 static void range_text(const struct pdef *d, char *buf, size_t n)
 {
     if (d->type == T_CHOICE) {
+        int nw;
+        const char *const *w = choice_words(d, &nw);
         size_t used = 0;
-        for (int m = 0; m < MODEL_COUNT; m++)
-            used += (size_t)snprintf(buf + used, n - used, "%s%s", m ? " | " : "", model_names[m]);
+        for (int m = 0; m < nw && used < n; m++)
+            used += (size_t)snprintf(buf + used, n - used, "%s%s", m ? " | " : "", w[m]);
         return;
     }
     snprintf(buf, n, "%s%g, %g]", d->min_open ? "(" : "[", d->min, d->max);
@@ -235,8 +272,10 @@ int params_set(struct params *p, const char *name, const char *text, char **caus
         return EXIT_BADINPUT;
     }
     if (d->type == T_CHOICE) {
-        for (int m = 0; m < MODEL_COUNT; m++)
-            if (strcmp(text, model_names[m]) == 0) {
+        int nw;
+        const char *const *w = choice_words(d, &nw);
+        for (int m = 0; m < nw; m++)
+            if (strcmp(text, w[m]) == 0) {
                 *cfield(p, d) = m;
                 return 0;
             }
@@ -387,7 +426,10 @@ int params_validate(const struct params *p, char **cause)
 
 static void value_text(const struct params *p, const struct pdef *d, char *buf, size_t n)
 {
-    if (d->type == T_CHOICE) snprintf(buf, n, "%s", model_names[*cfield((struct params *)p, d)]);
+    if (d->type == T_CHOICE) {
+        int nw;
+        snprintf(buf, n, "%s", choice_words(d, &nw)[*cfield((struct params *)p, d)]);
+    }
     else if (d->type == T_INT) snprintf(buf, n, "%lld", (long long)*ifield((struct params *)p, d));
     else snprintf(buf, n, "%.17g", *dfield((struct params *)p, d));
 }
@@ -426,8 +468,10 @@ void params_describe(int scene, FILE *f)
         fprintf(f, "  - name: %s\n    type: %s\n    unit: \"%s\"\n", d->name, tn[d->type], d->unit);
         double def = default_for(d, scene);
         if (d->type == T_CHOICE) {
-            fprintf(f, "    default: %s\n    choices: [", model_names[(int)def]);
-            for (int m = 0; m < MODEL_COUNT; m++) fprintf(f, "%s%s", m ? ", " : "", model_names[m]);
+            int nw;
+            const char *const *w = choice_words(d, &nw);
+            fprintf(f, "    default: %s\n    choices: [", w[(int)def]);
+            for (int m = 0; m < nw; m++) fprintf(f, "%s%s", m ? ", " : "", w[m]);
             fprintf(f, "]\n");
         } else {
             fprintf(f, "    default: %.17g\n    min: %.17g\n", def, d->min);
@@ -449,7 +493,8 @@ void params_help(int scene, FILE *f)
         char r[96], dv[64];
         range_text(d, r, sizeof r);
         double def = default_for(d, scene);
-        if (d->type == T_CHOICE) snprintf(dv, sizeof dv, "%s", model_names[(int)def]);
+        int nw;
+        if (d->type == T_CHOICE) snprintf(dv, sizeof dv, "%s", choice_words(d, &nw)[(int)def]);
         else snprintf(dv, sizeof dv, "%g", def);
         fprintf(f, "  --%-17s %s\n  %-19s default %s, range %s, unit %s\n", d->name, d->help, "", dv, r, d->unit);
     }

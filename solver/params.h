@@ -31,6 +31,8 @@ enum {
 
 enum scene { SCENE_COLLISION, SCENE_INCLINE, SCENE_RAMP, SCENE_PILE, SCENE_COUNT };
 enum model { MODEL_HOOKE_JKR, MODEL_HERTZ_DMT, MODEL_HOOKE_DMT_HYST, MODEL_COUNT };
+/* ramp: how the pile is brought to rest before the upward ramp (scene_flow.h) */
+enum prepare { PREPARE_SETTLE, PREPARE_FLOW, PREPARE_COUNT };
 
 struct params {
     int scene;  /* enum scene */
@@ -65,7 +67,11 @@ struct params {
     double cg_width;    /* coarse-graining kernel width c */
     double dtheta;      /* ramp step (deg) */
     double ke_threshold;/* ramp: flow-start threshold on KE per grain (m g d) */
-    double t_step;      /* ramp: minimum hold time per step */
+    double t_step;      /* ramp: minimum hold time per step (up; and down with prepare = flow) */
+    int prepare;        /* ramp: enum prepare */
+    double theta_flow;  /* ramp, prepare = flow: angle of the preparatory flow (deg) */
+    double t_flow;      /* ramp, prepare = flow: duration of the preparatory flow */
+    double dtheta_down; /* ramp, prepare = flow: lowering step (deg) */
 };
 
 /* Parse argv (after the scene word) into p (defaults first). On error returns EXIT_BADINPUT with a
@@ -82,6 +88,7 @@ void params_help(int scene, FILE *f);
 int params_scene_from_name(const char *name);             /* -1 if unknown */
 const char *params_scene_name(int scene);
 const char *params_model_name(int model);
+const char *params_prepare_name(int prepare);             /* "settle", "flow"; "?" if out of range */
 
 /* Visit every parameter of the scene as (name, value as double, type) for result attributes. */
 typedef void (*params_visit_fn)(void *ctx, const char *name, const char *unit, double value,

@@ -488,6 +488,70 @@ static void named_cases(void)
           nsent);
 }
 
+/* The ramp's preparation parameters (scene_flow.h): defaults keep the settled ramp (prepare = settle, so
+ * runs and campaigns that do not name them are unchanged); --prepare flow and the flow stage's values are
+ * stored; bad values are refused naming the parameter and the range or the words; the other scenes do not
+ * know them; the params file and params_visit give the word back. */
+static void ramp_prepare_cases(void)
+{
+    struct params p;
+    params_defaults(&p, SCENE_RAMP);
+    CHECK(p.prepare == PREPARE_SETTLE && p.theta_flow == 26 && p.t_flow == 100 && p.dtheta_down == 0.5 &&
+              p.t_step == 20,
+          "ramp defaults: prepare %d theta-flow %g t-flow %g dtheta-down %g t-step %g", p.prepare, p.theta_flow,
+          p.t_flow, p.dtheta_down, p.t_step);
+    {
+        char mode = 0, *out = NULL, *cause = NULL;
+        char *argv[] = {"--prepare", "flow", "--theta-flow=30.5", "--t-flow", "40", "--dtheta-down", "0.25"};
+        int rc = params_parse(&p, SCENE_RAMP, 7, argv, &mode, &out, &cause);
+        CHECK(rc == 0 && p.prepare == PREPARE_FLOW && p.theta_flow == 30.5 && p.t_flow == 40 &&
+                  p.dtheta_down == 0.25,
+              "ramp --prepare flow ...: rc %d '%s', prepare %d theta-flow %g t-flow %g dtheta-down %g", rc,
+              cause ? cause : "", p.prepare, p.theta_flow, p.t_flow, p.dtheta_down);
+        free(cause);
+        char *text = NULL;
+        size_t len = 0;
+        FILE *f = open_memstream(&text, &len);
+        params_write(&p, f);
+        fclose(f);
+        CHECK(text && strstr(text, "\nprepare: flow\n") && strstr(text, "\ntheta-flow: 30.5\n") &&
+                  strstr(text, "\ndtheta-down: 0.25\n"),
+              "params file of a flow-prepared ramp names 'prepare: flow' and its values");
+        free(text);
+        CHECK(strcmp(params_prepare_name(PREPARE_FLOW), "flow") == 0 &&
+                  strcmp(params_prepare_name(PREPARE_SETTLE), "settle") == 0 &&
+                  strcmp(params_prepare_name(PREPARE_COUNT), "?") == 0,
+              "params_prepare_name");
+    }
+    static const char *bad[][3] = {
+        {"prepare", "Flow", "settle | flow"},       {"prepare", "flowing", "settle | flow"},
+        {"prepare", "1", "settle | flow"},          {"theta-flow", "90", "[0, 89.99]"},
+        {"theta-flow", "-0.5", "[0, 89.99]"},       {"t-flow", "0", "(0, 1e+06]"},
+        {"t-flow", "-10", "(0, 1e+06]"},            {"dtheta-down", "0", "(0, 10]"},
+        {"dtheta-down", "10.5", "(0, 10]"},         {"dtheta-down", "abc", "(0, 10]"},
+    };
+    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+        struct outcome o = try_value(SCENE_RAMP, bad[k][0], bad[k][1]);
+        char name[80];
+        snprintf(name, sizeof name, "--%s", bad[k][0]);
+        CHECK(o.rc == EXIT_BADINPUT && o.cause && strstr(o.cause, name) && strstr(o.cause, bad[k][2]),
+              "ramp %s '%s': rc %d '%s' (want status 2 naming %s and %s)", name, bad[k][1], o.rc,
+              o.cause ? o.cause : "", name, bad[k][2]);
+        free(o.cause);
+    }
+    static const char *ramp_only[] = {"prepare", "theta-flow", "t-flow", "dtheta-down"};
+    for (int scene = 0; scene < SCENE_COUNT; scene++) {
+        if (scene == SCENE_RAMP) continue;
+        for (size_t k = 0; k < sizeof ramp_only / sizeof ramp_only[0]; k++) {
+            struct outcome o = try_value(scene, ramp_only[k], k ? "1" : "flow");
+            CHECK(o.rc == EXIT_BADINPUT && o.cause && strstr(o.cause, "unknown parameter"),
+                  "%s --%s: rc %d '%s' (a ramp parameter only)", params_scene_name(scene), ramp_only[k], o.rc,
+                  o.cause ? o.cause : "");
+            free(o.cause);
+        }
+    }
+}
+
 int main(void)
 {
     int norange = 0;
@@ -514,5 +578,6 @@ int main(void)
           "%d refusals of malformed values (all scenes) do not state the allowed range (schema/dem-cli.md), e.g. %s",
           norange, list);
     named_cases();
+    ramp_prepare_cases();
     return test_report();
 }
