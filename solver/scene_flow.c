@@ -85,8 +85,9 @@ struct flow *flow_create(const struct params *p, int *rc, char **cause)
     f->s = sim_create(p);
     flow_build(f->s);
     f->s->sort_every = 20;
+    const int flow_prep = p->scene == SCENE_RAMP && p->prepare == PREPARE_FLOW;
     double theta0 = p->scene == SCENE_INCLINE ? (p->t_collapse > 0 ? p->theta0 : p->theta)
-                                              : (p->scene == SCENE_RAMP ? p->theta : 0.0);
+                                              : (p->scene == SCENE_RAMP ? (flow_prep ? p->theta_flow : p->theta) : 0.0);
     set_theta(f, theta0);
     *rc = sim_prepare(f->s, cause);
     if (*rc) {
@@ -98,8 +99,9 @@ struct flow *flow_create(const struct params *p, int *rc, char **cause)
     f->st.base_top = flow_base_top(f->s);
     f->st.theta_start = NAN;
     f->st.base_sigma_meas = f->st.base_tau_meas = NAN;
+    f->st.theta_stop = f->st.ke_flow = NAN;
     if (p->scene == SCENE_INCLINE) f->st.stage = p->t_collapse > 0 ? ST_COLLAPSE : ST_SEEK;
-    else f->st.stage = ST_SETTLE;
+    else f->st.stage = flow_prep ? ST_FLOW : ST_SETTLE;
     if (p->scene == SCENE_INCLINE && f->st.stage == ST_SEEK && (*rc = cg_grid_now(f, cause))) {
         flow_destroy(f);
         return NULL;
@@ -291,6 +293,31 @@ static void ramp_step_up(struct flow *f)
     next_stage(f, ST_HOLD);
 }
 
+/* --prepare flow: the lowered flow is at rest at theta_now; the upward ramp starts from here. */
+static void ramp_stopped(struct flow *f)
+{
+    f->st.theta_stop = f->st.theta_now;
+    f->st.settled = 1;
+    ramp_step_up(f);
+}
+
+/* --prepare flow: lower theta by dtheta-down and hold it (ST_LOWER) for t-step. When that would take theta
+ * below 0 the run ends unsettled with stop_failed = 1 (theta is clamped to 0 against rounding: a step that
+ * lands within 1e-9 deg below 0 goes to 0). */
+static void ramp_lower(struct flow *f)
+{
+    struct flow_scalars *st = &f->st;
+    double next = st->theta_now - f->s->p.dtheta_down;
+    if (next < -1e-9) {
+        st->stop_failed = 1;
+        next_stage(f, ST_DONE);
+        st->done = 1;
+        return;
+    }
+    set_theta(f, fmax(next, 0.0));
+    next_stage(f, ST_LOWER);
+}
+
 static int sample_ramp(struct flow *f, double ke, double bx, double bz)
 {
     const struct params *p = &f->s->p;
@@ -302,6 +329,20 @@ static int sample_ramp(struct flow *f, double ke, double bx, double bz)
             st->settled = 1;
             ramp_step_up(f);
         }
+        return 0;
+    }
+    if (st->stage == ST_FLOW) { /* the preparatory flow at theta-flow; KE averaged over its second half */
+        const int64_t n = samples_of(f, p->t_flow);
+        if (st->stage_samples > n / 2) st->win_ke += ke, st->win_samples++;
+        if (st->stage_samples < n) return 0;
+        st->ke_flow = st->win_ke / (double)st->win_samples;
+        if (st->rest_run >= REST_SAMPLES) ramp_stopped(f); /* it did not flow, or stopped at theta-flow */
+        else ramp_lower(f);
+        return 0;
+    }
+    if (st->stage == ST_LOWER) { /* at rest at any sample: stopped here; else lower after t-step */
+        if (st->rest_run >= REST_SAMPLES) ramp_stopped(f);
+        else if (st->stage_samples >= samples_of(f, p->t_step)) ramp_lower(f);
         return 0;
     }
     /* ST_HOLD */
@@ -406,7 +447,7 @@ void flow_visit_scalars(struct flow *f, flow_scalar_fn fn, void *ctx)
     F64(theta_now), I64(steady), I64(arrested), I64(settled), I64(flow_started), I64(rest_run);
     I64(extensions), F64(theta_start), F64(base_sigma_meas), F64(base_tau_meas), F64(hold_bx), F64(hold_bz);
     I64(hold_n), F64(mass), F64(base_top), F64(cg_z0), F64(cg_dz), I64(cg_nz), I64(timed_out), I64(done);
-    F64(wall_s), I64(snapshots);
+    F64(wall_s), I64(snapshots), F64(theta_stop), F64(ke_flow), I64(stop_failed);
 #undef I64
 #undef F64
 }
@@ -440,6 +481,10 @@ int flow_results(struct flow *f, struct results *res, struct cg_profile **profil
         results_add(res, "base_tau_measured", f->st.base_tau_meas);
         results_add(res, "flow_started", (double)f->st.flow_started);
         results_add(res, "settled", (double)f->st.settled);
+        results_add_text(res, "prepare", params_prepare_name(p->prepare));
+        results_add(res, "theta_stop", f->st.theta_stop);
+        results_add(res, "ke_flow", f->st.ke_flow);
+        results_add(res, "stop_failed", (double)f->st.stop_failed);
         const double pd = p->polydispersity; /* grain volume = mass pi (1 + p^2)/6 */
         results_add(res, "H_pile", f->st.mass * M_PI * (1.0 + pd * pd) / 6.0 / (FLOW_PHI0 * A));
         return 0;

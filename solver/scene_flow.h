@@ -38,8 +38,9 @@ struct results;
 #define FLOW_WIN_COLS 4
 #define FLOW_TS_COLS 6
 
+/* Values are stored in checkpoints (schema/checkpoint-h5.md): new stages are appended, never renumbered. */
 enum flow_stage {
-    ST_COLLAPSE, ST_SEEK, ST_AVERAGE, ST_SETTLE, ST_HOLD, ST_DONE
+    ST_COLLAPSE, ST_SEEK, ST_AVERAGE, ST_SETTLE, ST_HOLD, ST_DONE, ST_FLOW, ST_LOWER
 };
 
 /* Scalar state, all saved in the checkpoint (table in scene_flow.c). */
@@ -60,6 +61,10 @@ struct flow_scalars {
     int64_t done;
     double wall_s;          /* wall time of all invocations so far (s) */
     int64_t snapshots;      /* ParaView snapshots written (snap/NNNNNN.h5) */
+    /* ramp, --prepare flow */
+    double theta_stop;      /* angle at which the lowered flow came to rest (deg; NaN until then) */
+    double ke_flow;         /* mean KE per grain over the second half of FLOW (m g d; NaN until then) */
+    int64_t stop_failed;    /* 1: theta could not be lowered further (below 0) and the pile still moved */
 };
 
 struct flow {

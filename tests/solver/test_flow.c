@@ -18,6 +18,10 @@
  *   ramp  a thin pile ramped in 2 deg steps: flow starts between 15 and 35 deg, base stresses from the pile
  *       weight (base_tau/base_sigma = tan theta_start), measured static-hold stresses near the weight, and
  *       H_pile = grain volume / (0.6 A).
+ *   ramp-flow  the same pile prepared by stopping a flow (--prepare flow): the stage sequence FLOW, LOWER,
+ *       HOLD read from the sample series (theta_stop < theta-flow, at rest there, theta_start > theta_stop),
+ *       ke_flow; a flow that cannot be stopped before theta would go below 0 (stop_failed = 1); t-max while
+ *       lowering.
  *   flags  a strongly cohesive incline (N_c = 200, k_n = 2e5, Q = 8.7, theta = 29 deg): arrested or a plug,
  *       and every summary key coherent with the others; the layer does not flow.
  *
@@ -536,6 +540,152 @@ static void test_ramp(void)
     run_free(&r);
 }
 
+/* ---- ramp prepared by stopping a flow (--prepare flow) ------------------------------------------------------ */
+
+static const char *text_key(const struct run *r, const char *k)
+{
+    for (int i = 0; i < r->res.n; i++)
+        if (r->res.kv[i].is_text && strcmp(r->res.kv[i].key, k) == 0) return r->res.kv[i].text;
+    return "";
+}
+
+/* Flow-prepared ramp on the test pile of test_ramp: FLOW at theta-flow = 36 deg for t-flow = 20, LOWER by
+ * 2 deg every t-step = 5 until at rest (KE per grain < 1e-3 ke-threshold for 4 samples), then the HOLD ramp
+ * up by 2 deg. Checked from the scene's own sample series (t, theta, KE), not from its flags alone:
+ *   - theta = theta-flow for every sample of the first t-flow; ke_flow = the mean KE per grain of the samples
+ *     of its second half (recomputed, 1e-12), above ke-threshold (the pile flowed);
+ *   - then theta falls in steps of exactly dtheta-down, each held t-step (all but the last), to its minimum
+ *     theta_stop < theta-flow, where the last 4 samples are at rest; then rises in steps of dtheta only, to
+ *     theta_start > theta_stop, on the grid theta_stop + k dtheta;
+ *   - flags: settled = 1 (came to rest), flow_started = 1, stop_failed = 0, timed_out = 0, prepare "flow";
+ *     base_tau / base_sigma = tan(theta_start). */
+static void test_ramp_flow(void)
+{
+    const char *label = "ramp-flow";
+    struct params p;
+    params_defaults(&p, SCENE_RAMP);
+    p.Lx = p.Ly = 5, p.H = 4, p.dtheta = 2, p.t_step = 5, p.kn = 2e4, p.dt_factor = 10, p.t_max = 400;
+    p.prepare = PREPARE_FLOW, p.theta_flow = 36, p.t_flow = 20, p.dtheta_down = 2;
+    printf("--- %s: ramp Lx = Ly = %g, H = %g, N_c = 0, flow at %g for %g, lowered by %g every %g, up by %g\n", label,
+           p.Lx, p.H, p.theta_flow, p.t_flow, p.dtheta_down, p.t_step, p.dtheta);
+    struct run r;
+    if (run_scene(&p, &r, label)) {
+        CHECK(0, "%s: the scene did not run", label);
+        run_free(&r);
+        return;
+    }
+    const struct flow *f = r.f;
+    const double ts = f->st.n_sample * f->s->dt; /* time between samples */
+    const int64_t nflow = llround(p.t_flow / ts), nstep = llround(p.t_step / ts), n = f->nts;
+    const double *T = f->ts;
+#define TH(k) T[FLOW_TS_COLS * (k) + 1]
+#define KE(k) T[FLOW_TS_COLS * (k) + 2]
+    const double th_stop = key(&r, "theta_stop"), th_start = key(&r, "theta_start");
+    printf("%s: theta_stop %g theta_start %g ke_flow %g settled %g flow_started %g stop_failed %g timed_out %g "
+           "prepare %s, %lld samples\n",
+           label, th_stop, th_start, key(&r, "ke_flow"), key(&r, "settled"), key(&r, "flow_started"),
+           key(&r, "stop_failed"), key(&r, "timed_out"), text_key(&r, "prepare"), (long long)n);
+    CHECK(key(&r, "settled") == 1 && key(&r, "flow_started") == 1 && key(&r, "stop_failed") == 0 &&
+              key(&r, "timed_out") == 0,
+          "%s: settled %g flow_started %g stop_failed %g timed_out %g", label, key(&r, "settled"),
+          key(&r, "flow_started"), key(&r, "stop_failed"), key(&r, "timed_out"));
+    CHECK(strcmp(text_key(&r, "prepare"), "flow") == 0, "%s: prepare = '%s'", label, text_key(&r, "prepare"));
+    /* FLOW */
+    int64_t bad = -1;
+    for (int64_t k = 0; k < nflow && k < n && bad < 0; k++)
+        if (TH(k) != p.theta_flow) bad = k;
+    CHECK(n > nflow && bad < 0, "%s: theta = theta-flow for the first %lld samples (first off: %lld)", label,
+          (long long)nflow, (long long)bad);
+    double ke_sum = 0;
+    int64_t ke_n = 0;
+    for (int64_t k = nflow / 2; k < nflow && k < n; k++) ke_sum += KE(k), ke_n++;
+    CHECK_REL(key(&r, "ke_flow"), ke_sum / (double)ke_n, 1e-12, "ramp-flow: ke_flow = mean KE of FLOW's 2nd half");
+    CHECK(key(&r, "ke_flow") > p.ke_threshold, "%s: ke_flow %g <= ke-threshold %g: the pile did not flow", label,
+          key(&r, "ke_flow"), p.ke_threshold);
+    /* LOWER: steps down, each held nstep samples, to the minimum */
+    int64_t k = nflow, kmin = nflow, down = 0, held_bad = 0, last_change = nflow;
+    while (k + 1 < n && TH(k + 1) <= TH(k)) {
+        if (TH(k + 1) < TH(k)) {
+            if (fabs(TH(k) - TH(k + 1) - p.dtheta_down) > 1e-9) held_bad++;
+            if (k + 1 - last_change != nstep) held_bad++;
+            last_change = k + 1, down++;
+        }
+        k++;
+    }
+    kmin = k;
+    CHECK(down >= 1 && held_bad == 0, "%s: %lld lowering steps, %lld not of dtheta-down %g held t-step", label,
+          (long long)down, (long long)held_bad, p.dtheta_down);
+    CHECK(TH(kmin) == th_stop && th_stop < p.theta_flow,
+          "%s: lowest theta %g = theta_stop %g < theta-flow %g", label, TH(kmin), th_stop, p.theta_flow);
+    CHECK(kmin - last_change + 1 <= nstep, "%s: stopped within its hold (%lld samples)", label,
+          (long long)(kmin - last_change + 1));
+    int rest = kmin >= 3;
+    for (int64_t j = kmin - 3; rest && j <= kmin; j++) rest = KE(j) < 1e-3 * p.ke_threshold;
+    CHECK(rest, "%s: the 4 samples before the ramp up (KE %g ... %g) are at rest", label, KE(kmin - 3), KE(kmin));
+    /* HOLD: only up, in steps of dtheta, to theta_start */
+    int64_t up = 0, up_bad = 0;
+    for (k = kmin; k + 1 < n; k++)
+        if (TH(k + 1) != TH(k)) {
+            if (fabs(TH(k + 1) - TH(k) - p.dtheta) > 1e-9) up_bad++;
+            up++;
+        }
+    CHECK(up >= 1 && up_bad == 0 && TH(n - 1) == th_start, "%s: %lld steps up, %lld not +dtheta, last theta %g",
+          label, (long long)up, (long long)up_bad, TH(n - 1));
+    CHECK(th_start > th_stop && fabs(remainder(th_start - th_stop, p.dtheta)) < 1e-9,
+          "%s: theta_start %g > theta_stop %g on the grid theta_stop + k dtheta", label, th_start, th_stop);
+    const double t = th_start * M_PI / 180.0;
+    CHECK_REL(key(&r, "base_tau") / key(&r, "base_sigma"), tan(t), 1e-12, "ramp-flow: base_tau / base_sigma");
+#undef TH
+#undef KE
+    run_free(&r);
+}
+
+/* The lowered flow cannot stop: lowering steps of 10 deg held 0.5 from 36 deg reach 6 deg with the pile still
+ * moving; the next step would go below 0, so the run ends (not timed out) with stop_failed = 1, settled = 0,
+ * no start angle and no stop angle, theta never below 0. And the same run cut by t-max while lowering:
+ * timed_out = 1, stop_failed = 0, settled = 0, left in ST_LOWER. */
+static void test_ramp_flow_unstopped(void)
+{
+    const char *label = "ramp-flow-unstopped";
+    struct params p;
+    params_defaults(&p, SCENE_RAMP);
+    p.Lx = p.Ly = 5, p.H = 4, p.kn = 2e4, p.dt_factor = 10, p.t_max = 100;
+    p.prepare = PREPARE_FLOW, p.theta_flow = 36, p.t_flow = 5, p.dtheta_down = 10, p.t_step = 0.5;
+    struct run r;
+    if (run_scene(&p, &r, label)) {
+        CHECK(0, "%s: the scene did not run", label);
+        run_free(&r);
+        return;
+    }
+    double thmin = INFINITY;
+    for (int64_t k = 0; k < r.f->nts; k++) thmin = fmin(thmin, r.f->ts[FLOW_TS_COLS * k + 1]);
+    printf("%s: stop_failed %g settled %g timed_out %g flow_started %g theta_stop %g theta_start %g, lowest "
+           "theta %g, t = %g\n",
+           label, key(&r, "stop_failed"), key(&r, "settled"), key(&r, "timed_out"), key(&r, "flow_started"),
+           key(&r, "theta_stop"), key(&r, "theta_start"), thmin, r.f->s->time);
+    CHECK(key(&r, "stop_failed") == 1 && key(&r, "settled") == 0 && key(&r, "timed_out") == 0 &&
+              key(&r, "flow_started") == 0 && r.f->st.stage == ST_DONE,
+          "%s: stop_failed %g settled %g timed_out %g flow_started %g stage %lld", label, key(&r, "stop_failed"),
+          key(&r, "settled"), key(&r, "timed_out"), key(&r, "flow_started"), (long long)r.f->st.stage);
+    CHECK(isnan(key(&r, "theta_stop")) && isnan(key(&r, "theta_start")), "%s: theta_stop %g theta_start %g", label,
+          key(&r, "theta_stop"), key(&r, "theta_start"));
+    CHECK(fabs(thmin - 6) < 1e-9, "%s: lowest theta %g (want 6: 36 - 3 x 10)", label, thmin);
+    run_free(&r);
+
+    label = "ramp-flow-tmax";
+    p.t_max = 6;
+    if (run_scene(&p, &r, label)) {
+        CHECK(0, "%s: the scene did not run", label);
+        run_free(&r);
+        return;
+    }
+    CHECK(key(&r, "timed_out") == 1 && key(&r, "stop_failed") == 0 && key(&r, "settled") == 0 &&
+              r.f->st.stage == ST_LOWER && isnan(key(&r, "theta_stop")),
+          "%s: timed_out %g stop_failed %g settled %g stage %lld theta_stop %g", label, key(&r, "timed_out"),
+          key(&r, "stop_failed"), key(&r, "settled"), (long long)r.f->st.stage, key(&r, "theta_stop"));
+    run_free(&r);
+}
+
 /* ---- C1 with a wide kernel: the scene's grid must hold every support --------------------------------------- */
 
 /* An incline's first window (t-collapse 0, window 2) with c = 1 d: the grid starts at z = 0 (cg_grid_now),
@@ -634,6 +784,8 @@ int main(void)
     test_pile(0, 8.7, 150, "pile-Nc0");
     test_pile(100, 1.0, 200, "pile-Nc100");
     test_ramp();
+    test_ramp_flow();
+    test_ramp_flow_unstopped();
     test_c1_wide_kernel();
     test_incline_cohesive();
     test_incline_steady();
