@@ -10,7 +10,8 @@
 # Cases: every flow scene (incline, ramp, pile) x every contact model (hooke_jkr, hertz_dmt,
 # hooke_dmt_hyst) with N_c = 5, B stopped between two samples; an incline stopped in its averaging stage
 # (stage read from B's half-way checkpoint, enum flow_stage of solver/scene_flow.h); a ramp stopped in a hold
-# above its start angle; a pile that settles and averages across a chain of two resumes; a stop exactly on
+# above its start angle; a flow-prepared ramp (--prepare flow) stopped in its FLOW, LOWER and HOLD stages; a
+# pile that settles and averages across a chain of two resumes; a stop exactly on
 # a sample step; a run stopped by SIGTERM (exit 75) and one by SIGINT, resumed to the end; SIGTERM while a
 # 10,805-grain run is still being set up (fresh start, resume); --threads 2;
 # ParaView snapshots (--snapshot-every) across a resume; a finished run resumed with a larger --t-max (a
@@ -24,7 +25,7 @@ TMP=$(mktemp -d "${TMPDIR:-/tmp}/cohesim-restart.XXXXXX")
 trap 'rm -rf "$TMP"' EXIT
 
 # enum flow_stage (solver/scene_flow.h)
-ST_SEEK=1 ST_AVERAGE=2 ST_SETTLE=3 ST_HOLD=4 ST_DONE=5
+ST_SEEK=1 ST_AVERAGE=2 ST_SETTLE=3 ST_HOLD=4 ST_DONE=5 ST_FLOW=6 ST_LOWER=7
 
 SMALL=(--Lx 5 --Ly 5 --H 4 --sample-every 0.05 --Nc 5)
 INCLINE0=(incline "${SMALL[@]}" --t-collapse 0.2 --window 0.2 --steady-tol 1) # dem refuses a repeated --key
@@ -145,6 +146,33 @@ check "ramp-hold: half-way checkpoint (t = $th) in ST_HOLD with theta_now $(attr
     awk -v s="$(attr "$H" /scene/stage)" -v th="$(attr "$H" /scene/theta_now)" -v st="$ST_HOLD" \
     'BEGIN { exit !(s == st && th > 15) }'
 resume_compare ramp-hold 2
+
+# --- ramp prepared by stopping a flow (--prepare flow): a stop in each of its stages ---------------------------
+# FLOW at 32 deg for 2, lowered by 6 deg every 3 until at rest (at 14 deg, t ~ 10.9 with these values), then
+# the HOLD ramp up by 4 deg (heavily damped, Q = 0.5, so the thin pile stops within a few time units). The
+# straight run A goes to t = 12.5; B stops in FLOW, in LOWER (theta below 32), and in HOLD after the stop
+# (theta above theta_stop), each read from B's half-way checkpoint; each resumed B equals A bit for bit.
+RAMPF=(ramp "${SMALL[@]}" --Q 0.5 --dt-factor 20 --ke-threshold 40 --dtheta 4 --t-step 3 --prepare flow
+       --theta-flow 32 --t-flow 2 --dtheta-down 6)
+straight ramp-flow 12.5 "${RAMPF[@]}"
+A="$TMP/ramp-flow.a/checkpoint.h5"
+ts_stop=$(attr "$A" /scene/theta_stop)
+check "ramp-flow: the straight run stopped its flow (theta_stop $ts_stop < 32, settled) and ramps up (stage $(attr "$A" /scene/stage))" \
+    awk -v t="$ts_stop" -v s="$(attr "$A" /scene/stage)" -v z="$(attr "$A" /scene/settled)" -v h="$ST_HOLD" \
+    'BEGIN { exit !(t < 32 && z == 1 && s == h) }'
+# the time of the first sample of the ramp up (theta above theta_stop after the lowest theta)
+t_up=$(paste <(series_col "$A" 0) <(series_col "$A" 1) |
+    awk -v ts="${ts_stop:-0}" '$2 == ts { low = 1 } low && $2 > ts { print $1; exit }')
+for stop in flow:1.23:$ST_FLOW lower:6.53:$ST_LOWER hold:$(awk -v t="${t_up:-11}" 'BEGIN { printf "%.4f", t + 0.63 }'):$ST_HOLD; do
+    IFS=: read -r what th want <<<"$stop"
+    cp -r "$TMP/ramp-flow.a" "$TMP/ramp-flow-$what.a"
+    halfway "ramp-flow-$what" "$th" "${RAMPF[@]}"
+    mid_sample "ramp-flow-$what"
+    H="$TMP/ramp-flow-$what.half.h5"
+    check "ramp-flow-$what: half-way checkpoint (t = $th) in stage $want (got $(attr "$H" /scene/stage), theta_now $(attr "$H" /scene/theta_now))" \
+        test "$(attr "$H" /scene/stage)" = "$want"
+    resume_compare "ramp-flow-$what" 12.5
+done
 
 # --- pile: settles, averages, done; two resumes in a chain ---------------------------------------------------
 PILE2=(pile --Lx 5 --Ly 5 --H 2 --Q 0.5 --dt-factor 20 --sample-every 0.05 --Nc 5 --t-avg 1)
