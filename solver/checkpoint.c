@@ -41,9 +41,10 @@ static void put_param(void *ctx, const char *name, const char *unit, double valu
     h5io_set_str(c->h, c->obj, name, text);
 }
 
-static void put_scalar(void *ctx, const char *name, void *ptr, int is_double)
+static void put_scalar(void *ctx, const char *name, void *ptr, int is_double, int optional)
 {
     struct attr_ctx *c = ctx;
+    (void)optional;
     if (is_double) h5io_set_f64(c->h, c->obj, name, *(double *)ptr);
     else h5io_set_i64(c->h, c->obj, name, *(int64_t *)ptr);
 }
@@ -134,10 +135,12 @@ struct read_ctx {
     int failed;
 };
 
-static void get_scalar(void *ctx, const char *name, void *ptr, int is_double)
+/* An optional scalar absent from the file (written before it existed) keeps the value already in *ptr. */
+static void get_scalar(void *ctx, const char *name, void *ptr, int is_double, int optional)
 {
     struct read_ctx *c = ctx;
     if (c->failed) return;
+    if (optional && !h5io_has_attr(c->h, "/scene", name)) return;
     int rc = is_double ? h5io_get_f64(c->h, "/scene", name, ptr) : h5io_get_i64(c->h, "/scene", name, ptr);
     if (rc) c->failed = 1;
 }
@@ -265,6 +268,8 @@ struct flow *checkpoint_read(const char *path, char **cause)
     }
     {
         struct read_ctx rc = {h, 0};
+        /* the values of a settle-prepared ramp, for checkpoints written before --prepare existed */
+        f->st.theta_stop = f->st.ke_flow = NAN, f->st.stop_failed = 0;
         flow_visit_scalars(f, get_scalar, &rc);
         if (rc.failed) goto fail_h5;
         sim_set_theta(s, f->st.theta_now);

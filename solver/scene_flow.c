@@ -441,15 +441,20 @@ int flow_advance(struct flow *f, double checkpoint_due_time, double wall_deadlin
 void flow_visit_scalars(struct flow *f, flow_scalar_fn fn, void *ctx)
 {
     struct flow_scalars *st = &f->st;
-#define I64(x) fn(ctx, #x, &st->x, 0)
-#define F64(x) fn(ctx, #x, &st->x, 1)
+#define I64(x) fn(ctx, #x, &st->x, 0, 0)
+#define F64(x) fn(ctx, #x, &st->x, 1, 0)
+#define I64_OPT(x) fn(ctx, #x, &st->x, 0, 1)
+#define F64_OPT(x) fn(ctx, #x, &st->x, 1, 1)
     I64(stage), I64(stage_samples), I64(n_sample), I64(win_samples), F64(win_ke), F64(win_bx), F64(win_bz), F64(win_u);
     F64(theta_now), I64(steady), I64(arrested), I64(settled), I64(flow_started), I64(rest_run);
     I64(extensions), F64(theta_start), F64(base_sigma_meas), F64(base_tau_meas), F64(hold_bx), F64(hold_bz);
     I64(hold_n), F64(mass), F64(base_top), F64(cg_z0), F64(cg_dz), I64(cg_nz), I64(timed_out), I64(done);
-    F64(wall_s), I64(snapshots), F64(theta_stop), F64(ke_flow), I64(stop_failed);
+    F64(wall_s), I64(snapshots);
+    F64_OPT(theta_stop), F64_OPT(ke_flow), I64_OPT(stop_failed);
 #undef I64
 #undef F64
+#undef I64_OPT
+#undef F64_OPT
 }
 
 static void add_common(struct flow *f, struct results *res)

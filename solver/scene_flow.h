@@ -12,12 +12,22 @@
  *   window-mean KE per grain below 1e-3 m g d (a cohesive pile at rest keeps ringing at ~1e-4 for long). Then AVERAGE for t-avg (CG snapshots
  *   every sample) and DONE. If t-max comes first: steady = 0 and the profiles are those of the last
  *   complete window (reported, flagged unsteady).
- * ramp: SETTLE at theta until KE per grain < 1e-3 ke-threshold for 4 consecutive samples; then HOLD steps
- *   of dtheta: each held at least t-step; flow starts (theta_start) when KE per grain exceeds ke-threshold
- *   at any sample of a hold; a hold that ends with the pile still moving (KE per grain above the rest
- *   level) is extended by t-step, at most 10 times. base_sigma = M g cos(theta_start)/A and
- *   base_tau = M g sin(theta_start)/A (M the mass of the pile: exact for the static pile at the angle
- *   where it yields), with the measured base traction of the last static hold beside them.
+ * ramp: the pile is first brought to rest, in one of two ways (--prepare):
+ *   settle (default): SETTLE at theta until KE per grain < 1e-3 ke-threshold (the rest level) for 4
+ *     consecutive samples (a freshly placed pile: dense);
+ *   flow (the paper's protocol, "we initially bring a steady flow of a given pile thickness H to a halt by
+ *     gradually lowering the inclination angle"): FLOW at theta-flow for t-flow (ke_flow: the mean KE per
+ *     grain over its second half; above ke-threshold when the pile did flow), then LOWER: theta decreased
+ *     by dtheta-down, each angle held t-step, until the pile is at rest by the SETTLE criterion at any sample
+ *     (also already at the end of FLOW): theta_stop = that angle, settled = 1. A lowering step that would
+ *     take theta below 0 ends the run instead (DONE, stop_failed = 1, settled = 0, no theta_stop); --theta
+ *     is not used.
+ *   Then HOLD steps of dtheta up from the rest angle: each held at least t-step; flow starts (theta_start)
+ *   when KE per grain exceeds ke-threshold at any sample of a hold; a hold that ends with the pile still
+ *   moving (KE per grain above the rest level) is extended by t-step, at most 10 times. base_sigma =
+ *   M g cos(theta_start)/A and base_tau = M g sin(theta_start)/A (M the mass of the pile: exact for the
+ *   static pile at the angle where it yields), with the measured base traction of the last static hold
+ *   beside them. t-max may end any stage (timed_out = 1).
  * pile: SETTLE at theta = 0 until KE per grain < 1e-8 m g d (ACCEPTANCE C3) for 4 samples, then AVERAGE
  *   for t-avg and DONE. */
 #ifndef COHESIM_SCENE_FLOW_H
@@ -99,8 +109,10 @@ int flow_results(struct flow *f, struct results *res, struct cg_profile **profil
 /* Open RUN_DIR/snapshots.xmf and list the snapshots already written (after a resume). No-op when
  * --snapshot-every is 0. */
 int flow_snapshots_open(struct flow *f, const char *dir, char **cause);
-/* Scalar-state table for checkpoints: visit name, pointer, is_double. */
-typedef void (*flow_scalar_fn)(void *ctx, const char *name, void *ptr, int is_double);
+/* Scalar-state table for checkpoints: visit name, pointer, is_double, optional. optional = 1: added after
+ * checkpoint layout version 2 was fixed (theta_stop, ke_flow, stop_failed: --prepare flow); a checkpoint
+ * without it is read with the value a settle-prepared ramp has (checkpoint_read), so older runs resume. */
+typedef void (*flow_scalar_fn)(void *ctx, const char *name, void *ptr, int is_double, int optional);
 void flow_visit_scalars(struct flow *f, flow_scalar_fn fn, void *ctx);
 
 #endif

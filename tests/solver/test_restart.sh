@@ -10,7 +10,8 @@
 # Cases: every flow scene (incline, ramp, pile) x every contact model (hooke_jkr, hertz_dmt,
 # hooke_dmt_hyst) with N_c = 5, B stopped between two samples; an incline stopped in its averaging stage
 # (stage read from B's half-way checkpoint, enum flow_stage of solver/scene_flow.h); a ramp stopped in a hold
-# above its start angle; a flow-prepared ramp (--prepare flow) stopped in its FLOW, LOWER and HOLD stages; a
+# above its start angle; the same ramp resumed from a checkpoint without the --prepare attributes (written
+# before they existed); a flow-prepared ramp (--prepare flow) stopped in its FLOW, LOWER and HOLD stages; a
 # pile that settles and averages across a chain of two resumes; a stop exactly on
 # a sample step; a run stopped by SIGTERM (exit 75) and one by SIGINT, resumed to the end; SIGTERM while a
 # 10,805-grain run is still being set up (fresh start, resume); --threads 2;
@@ -146,6 +147,23 @@ check "ramp-hold: half-way checkpoint (t = $th) in ST_HOLD with theta_now $(attr
     awk -v s="$(attr "$H" /scene/stage)" -v th="$(attr "$H" /scene/theta_now)" -v st="$ST_HOLD" \
     'BEGIN { exit !(s == st && th > 15) }'
 resume_compare ramp-hold 2
+
+# --- a ramp checkpoint written before --prepare existed still resumes ---------------------------------------
+# Such a file lacks /params prepare, theta-flow, t-flow, dtheta-down and /scene theta_stop, ke_flow,
+# stop_failed: ramp-hold's half-way checkpoint with those deleted must resume to the same final files (the
+# reader takes the defaults: a settle-prepared ramp).
+cp -r "$TMP/ramp-hold.a" "$TMP/ramp-old.a"
+mkdir -p "$TMP/ramp-old.b"
+cp "$TMP/ramp-hold.half.h5" "$TMP/ramp-old.b/checkpoint.h5"
+cp "$TMP/ramp-hold.b/params" "$TMP/ramp-old.b/params" 2>/dev/null
+del_ok=1
+for a in /params/prepare /params/theta-flow /params/t-flow /params/dtheta-down /scene/theta_stop /scene/ke_flow \
+    /scene/stop_failed; do
+    "$CK" delattr "$TMP/ramp-old.b/checkpoint.h5" "$a" >/dev/null 2>&1 || del_ok=0
+done
+check "ramp-old: the --prepare attributes deleted from a half-way checkpoint (as an older dem wrote it)" \
+    test "$del_ok" = 1 -a -z "$(attr "$TMP/ramp-old.b/checkpoint.h5" /scene/theta_stop)"
+resume_compare ramp-old 2
 
 # --- ramp prepared by stopping a flow (--prepare flow): a stop in each of its stages ---------------------------
 # FLOW at 32 deg for 2, lowered by 6 deg every 3 until at rest (at 14 deg, t ~ 10.9 with these values), then
