@@ -128,7 +128,8 @@ static void param_attr(void *ctx, const char *name, const char *unit, double val
 {
     (void)unit;
     h5io *h = ((struct pctx *)ctx)->h;
-    if (strcmp(name, "model") == 0) h5io_set_str(h, "/params", name, text);
+    if (strcmp(name, "model") == 0 || strcmp(name, "prepare") == 0) /* the choices: their words */
+        h5io_set_str(h, "/params", name, text);
     else if (strcmp(name, "seed") == 0 || strcmp(name, "threads") == 0)
         h5io_set_i64(h, "/params", name, (int64_t)strtoll(text, NULL, 10)); /* exact beyond 2^53 */
     else h5io_set_f64(h, "/params", name, value);
