@@ -87,7 +87,8 @@ struct flow *flow_create(const struct params *p, int *rc, char **cause)
     f->s->sort_every = 20;
     const int flow_prep = p->scene == SCENE_RAMP && p->prepare == PREPARE_FLOW;
     double theta0 = p->scene == SCENE_INCLINE ? (p->t_collapse > 0 ? p->theta0 : p->theta)
-                                              : (p->scene == SCENE_RAMP ? (flow_prep ? p->theta_flow : p->theta) : 0.0);
+                    : p->scene == SCENE_RAMP   ? (flow_prep ? p->theta_flow : p->theta)
+                                               : 0.0;
     set_theta(f, theta0);
     *rc = sim_prepare(f->s, cause);
     if (*rc) {

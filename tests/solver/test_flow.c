@@ -540,7 +540,7 @@ static void test_ramp(void)
     run_free(&r);
 }
 
-/* ---- ramp prepared by stopping a flow (--prepare flow) ------------------------------------------------------ */
+/* ---- ramp prepared by stopping a flow (--prepare flow) ------------------------------------------------ */
 
 static const char *text_key(const struct run *r, const char *k)
 {
@@ -566,8 +566,8 @@ static void test_ramp_flow(void)
     params_defaults(&p, SCENE_RAMP);
     p.Lx = p.Ly = 5, p.H = 4, p.dtheta = 2, p.t_step = 5, p.kn = 2e4, p.dt_factor = 10, p.t_max = 400;
     p.prepare = PREPARE_FLOW, p.theta_flow = 36, p.t_flow = 20, p.dtheta_down = 2;
-    printf("--- %s: ramp Lx = Ly = %g, H = %g, N_c = 0, flow at %g for %g, lowered by %g every %g, up by %g\n", label,
-           p.Lx, p.H, p.theta_flow, p.t_flow, p.dtheta_down, p.t_step, p.dtheta);
+    printf("--- %s: ramp Lx = Ly = %g, H = %g, N_c = 0, flow at %g for %g, lowered by %g every %g, up by %g\n",
+           label, p.Lx, p.H, p.theta_flow, p.t_flow, p.dtheta_down, p.t_step, p.dtheta);
     struct run r;
     if (run_scene(&p, &r, label)) {
         CHECK(0, "%s: the scene did not run", label);
@@ -599,7 +599,7 @@ static void test_ramp_flow(void)
     double ke_sum = 0;
     int64_t ke_n = 0;
     for (int64_t k = nflow / 2; k < nflow && k < n; k++) ke_sum += KE(k), ke_n++;
-    CHECK_REL(key(&r, "ke_flow"), ke_sum / (double)ke_n, 1e-12, "ramp-flow: ke_flow = mean KE of FLOW's 2nd half");
+    CHECK_REL(key(&r, "ke_flow"), ke_sum / (double)ke_n, 1e-12, "ramp-flow: ke_flow = mean KE, FLOW's 2nd half");
     CHECK(key(&r, "ke_flow") > p.ke_threshold, "%s: ke_flow %g <= ke-threshold %g: the pile did not flow", label,
           key(&r, "ke_flow"), p.ke_threshold);
     /* LOWER: steps down, each held nstep samples, to the minimum */
@@ -621,7 +621,7 @@ static void test_ramp_flow(void)
           (long long)(kmin - last_change + 1));
     int rest = kmin >= 3;
     for (int64_t j = kmin - 3; rest && j <= kmin; j++) rest = KE(j) < 1e-3 * p.ke_threshold;
-    CHECK(rest, "%s: the 4 samples before the ramp up (KE %g ... %g) are at rest", label, KE(kmin - 3), KE(kmin));
+    CHECK(rest, "%s: the 4 samples before the ramp up (KE %g ... %g) rest", label, KE(kmin - 3), KE(kmin));
     /* HOLD: only up, in steps of dtheta, to theta_start */
     int64_t up = 0, up_bad = 0;
     for (k = kmin; k + 1 < n; k++)
