@@ -8,8 +8,11 @@
 # mu_p = 0.5, polydispersity 0.2; N_c = 0, 50, 100, 200, each with three materials: (k_n, Q) = (2e5, 8.7),
 # (2e6, 8.7) (the two k_n) and (2e5, 0.94) (the second Q; (2e6, 0.94) is excluded: the paper compares two
 # Q at one k_n).
-# Protocol difference: the paper prepares each pile by stopping a steady flow (lowering theta); dem's ramp
-# pours the pile and lets it settle at the start angle. This cannot be set from a campaign.
+# Protocol difference: the paper prepares each pile by stopping a steady flow (lowering theta); these jobs
+# pour the pile and let it settle at the start angle (`prepare: settle`, the default). `prepare: flow` (with
+# theta-flow, t-flow, dtheta-down) is the paper's protocol; at N_c = 0 it moves mu_s^stat from 0.466 to
+# 0.384-0.416 depending on how slowly the flow is stopped (docs/validation.md, D8-flow). It is not used here
+# yet: a cohesive pile needs a theta-flow above its own stopping angle, which has not been measured.
 # Paper: mu_s^stat ~ 0.38 (N_c = 0), ~ 0.48 (N_c > 0) on the linear thick-pile part; tau_c^stat ~ 0.07 N_c/d^2
 # (Eq. 4) whatever k_n and Q (the loci coincide). ACCEPTANCE E7: mu +- 0.04, 0.07 +- 0.015, loci within 10 %.
 # With M/A = 1.10 H the paper's locus predicts theta_start = 20.8 deg (N_c = 0) and, for H = 10, 15, 20, 30,
