@@ -738,9 +738,14 @@ static int claim_jobs(struct runner *r, int want, int threads_free, int idle, st
         int resumed = !finished && file_exists(c->run_dir, "checkpoint.h5");
         int na = 0;
         argv_push(&c->argv, &na, r->o->dem);
-        if (resumed) {
+        char threads_text[16];
+        snprintf(threads_text, sizeof threads_text, "%d", c->threads);
+        if (resumed) { /* the thread count is this attempt's slot, not the first attempt's (kept in the
+                        * checkpoint): otherwise a job started alone on 2 threads resumes on 2 beside others */
             argv_push(&c->argv, &na, "resume");
             argv_push(&c->argv, &na, c->run_dir);
+            argv_push(&c->argv, &na, "--threads");
+            argv_push(&c->argv, &na, threads_text);
         } else {
             argv_push(&c->argv, &na, scene);
             argv_push(&c->argv, &na, "--out");
@@ -757,10 +762,8 @@ static int claim_jobs(struct runner *r, int want, int threads_free, int idle, st
                 argv_push(&c->argv, &na, "--seed");
                 argv_push(&c->argv, &na, s);
             }
-            char t[16];
-            snprintf(t, sizeof t, "%d", c->threads);
             argv_push(&c->argv, &na, "--threads");
-            argv_push(&c->argv, &na, t);
+            argv_push(&c->argv, &na, threads_text);
         }
         char *cmd = argv_text(c->argv);
         char host[256];

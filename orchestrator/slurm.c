@@ -657,9 +657,10 @@ static char *dem_command(struct srun *s, const char *scene, const char *params, 
     struct stat sb;
     *resumed = stat(ck, &sb) == 0;
     free(ck);
-    if (*resumed) {
+    if (*resumed) { /* the thread count is this attempt's allocation, not the first attempt's */
         sbuf_add(&b, " resume ");
         sbuf_add_shell_word(&b, run_dir);
+        sbuf_addf(&b, " --threads %d", threads);
         return sbuf_take(&b);
     }
     sbuf_addc(&b, ' ');

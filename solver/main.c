@@ -15,7 +15,7 @@
 static void usage(FILE *f)
 {
     fprintf(f, "usage: dem SCENE --out RUN_DIR [--key value ...]   (SCENE: collision incline ramp pile)\n"
-               "       dem resume RUN_DIR [--t-max T]\n"
+               "       dem resume RUN_DIR [--t-max T] [--threads N]\n"
                "       dem SCENE --help | --describe | --check [--key value ...]\n"
                "       dem --version | --help\n"
                "units: length d (mean diameter), time (d/g)^1/2, force m g (m: mean grain mass)\n"

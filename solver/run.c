@@ -329,16 +329,26 @@ int run_resume(const char *out_dir, int argc, char **argv)
         free(cause);
         return EXIT_BADINPUT;
     }
-    const char *given = NULL;
-    for (int k = 0; k < argc; k++) { /* only --t-max may change on resume, and only once */
+    /* Only --t-max (how long: physics unchanged until then) and --threads (a resource: the forces of any thread
+     * count agree to rounding, tests/solver/test_contact.c, so a resume on another count continues the same
+     * physics but is bit-identical only on the same count) may change on resume, each at most once. */
+    static const char *const resumable[] = {"t-max", "threads"};
+    const char *given[2] = {NULL, NULL};
+    for (int k = 0; k < argc; k++) {
         const char *a = argv[k], *val = NULL;
-        if (strncmp(a, "--t-max=", 8) == 0) val = a + 8;
-        else if (strcmp(a, "--t-max") == 0 && k + 1 < argc) val = argv[++k];
+        int which = -1;
+        for (int w = 0; w < 2 && which < 0; w++) {
+            size_t n = strlen(resumable[w]);
+            if (strncmp(a, "--", 2) || strncmp(a + 2, resumable[w], n)) continue;
+            if (a[2 + n] == '=') val = a + 3 + n, which = w;
+            else if (a[2 + n] == '\0' && k + 1 < argc) val = argv[++k], which = w;
+        }
         int rc = EXIT_BADINPUT;
-        if (!val) cause = xasprintf("resume accepts only --t-max T, not '%s'", a);
-        else if (given) cause = xasprintf("--t-max given twice ('%s', then '%s'); give it once", given, val);
-        else rc = params_set(&f->s->p, "t-max", val, &cause);
-        given = val;
+        if (which < 0) cause = xasprintf("resume accepts only --t-max T and --threads N, not '%s'", a);
+        else if (given[which])
+            cause = xasprintf("--%s given twice ('%s', then '%s'); give it once", resumable[which], given[which], val);
+        else rc = params_set(&f->s->p, resumable[which], val, &cause);
+        if (which >= 0) given[which] = val;
         if (rc) {
             fprintf(stderr, "dem: %s\n", cause);
             free(cause);
@@ -346,7 +356,8 @@ int run_resume(const char *out_dir, int argc, char **argv)
             return EXIT_BADINPUT;
         }
     }
-    logf_(out_dir, "resumed at t = %.6g (step %lld), t-max %g", f->s->time, (long long)f->s->step, f->s->p.t_max);
+    logf_(out_dir, "resumed at t = %.6g (step %lld), t-max %g, threads %lld", f->s->time, (long long)f->s->step,
+          f->s->p.t_max, (long long)f->s->p.threads);
     int rc = run_flow(f, out_dir);
     flow_destroy(f);
     return rc;

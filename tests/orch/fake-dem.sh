@@ -8,7 +8,7 @@
 #   fake-dem.sh --version | --help
 #   fake-dem.sh SCENE --describe | --check [--key value ...]
 #   fake-dem.sh SCENE --out DIR [--key value ...]
-#   fake-dem.sh resume DIR [--t-max T]
+#   fake-dem.sh resume DIR [--t-max T] [--threads N]
 #
 # Behaviour per job (a parameter, so a campaign can ask for it): --fake-mode
 #   ok           finish normally
@@ -236,7 +236,7 @@ case "$1" in
     --help|-h) echo "usage: dem SCENE --out RUN_DIR [--key value ...]  (fake solver for tests)"; exit 0 ;;
 esac
 if [ "$1" = resume ]; then
-    [ $# -ge 2 ] || die 2 "usage: dem resume RUN_DIR [--t-max T]"
+    [ $# -ge 2 ] || die 2 "usage: dem resume RUN_DIR [--t-max T] [--threads N]"
     OUT=$2; shift 2
     [ -f "$OUT/params" ] || die 2 "resume: no params in $OUT"
     SCENE=$(sed -n 's/^scene: //p' "$OUT/params")

@@ -21,6 +21,9 @@ check "ok: done in one attempt" [ "$(job ok "state || ' ' || attempts")" = "done
 check "crash: failed after max_attempts=2 tries" [ "$(job crash "state || ' ' || attempts || ' ' || failures")" = "failed 2 2" ]
 check "crash: attempts are 'crashed' with SIGSEGV recorded" [ "$(att crash 1 "state || ' ' || term_signal")" = "crashed 11" ]
 check "crash: the retry resumed from the checkpoint" [ "$(att crash 2 resumed)" = 1 ]
+t1=$(att crash 1 command_line | sed -n 's/.* --threads \([0-9]*\).*/\1/p')
+check "crash: the resume runs on this attempt's thread count (dem resume DIR --threads $t1)" \
+    [ -n "$t1" ] && [[ "$(att crash 2 command_line)" == *" resume "*" --threads $t1" ]]
 check "crash: the message says why" has "gave up after 2 failed attempt(s): crashed: signal 11" job crash message
 check "crash: stderr tail kept" has "dem: about to crash at step 1" att crash 2 stderr_tail
 check "crash-once: done on the second attempt" [ "$(job crash-once "state || ' ' || attempts")" = "done 2" ]

@@ -191,7 +191,11 @@ check "incline --polydispersity 0.5 (the cap) runs: exit 0 ('$(err1)')" test "$R
 # dem resume takes --t-max once, in the same strict syntax
 refused "resume --t-max 1 --t-max 2 (repeated)" "--t-max given twice ('1', then '2')" -- resume "$TMP/run" --t-max 1 --t-max 2
 refused "resume --t-max 0x10 (hexadecimal)" "--t-max = '0x10': not a number" "(0, 1e+09]" -- resume "$TMP/run" --t-max 0x10
-run_dem resume "$TMP/run" --t-max 2e-1
-check "resume --t-max 2e-1 (exponent form) accepted: exit 0 ('$(err1)')" test "$RC" -eq 0
+refused "resume --threads 0 (below the range)" "--threads" "[1, 1024]" -- resume "$TMP/run" --threads 0
+refused "resume --threads 1 --threads 2 (repeated)" "--threads given twice ('1', then '2')" -- resume "$TMP/run" --threads 1 --threads 2
+refused "resume --seed 3 (not resumable)" "resume accepts only --t-max T and --threads N, not '--seed'" -- resume "$TMP/run" --seed 3
+run_dem resume "$TMP/run" --t-max 2e-1 --threads 2
+check "resume --t-max 2e-1 (exponent form) --threads 2 accepted: exit 0 ('$(err1)')" test "$RC" -eq 0
+check "the resume logs its thread count" grep -q "resumed at t = .*, threads 2" "$TMP/run/log"
 
 finish
