@@ -52,18 +52,16 @@ struct batch {
     int32_t k[BATCH]; /* list entry (the list holds < 2^31 entries) */
     double Fx[BATCH], Fy[BATCH], Fz[BATCH], cx[BATCH], cy[BATCH], cz[BATCH];
     double sx[BATCH], sy[BATCH], sz[BATCH]; /* the new springs (stored in pass 3: no SIMD scatter) */
+    double dx[BATCH], dy[BATCH], dz[BATCH];  /* branch vector r_i - r_j (image included), from pass 1 */
 };
 
 static inline __attribute__((always_inline)) double batch_law(struct sim *restrict s, struct batch *restrict b,
                                                               int nb, const int model, const int cohesive)
 {
-    const double *restrict x = s->x, *restrict y = s->y, *restrict z = s->z;
     const double *restrict vx = s->vx, *restrict vy = s->vy, *restrict vz = s->vz;
     const double *restrict wx = s->wx, *restrict wy = s->wy, *restrict wz = s->wz;
     const double *restrict r = s->r, *restrict invm = s->invm;
-    const uint32_t *restrict entry = s->nb.entry;
     const struct contact_hist *restrict hist = s->nb.hist;
-    const double *ox = s->nb.ox, *oy = s->nb.oy;
     const double kn = s->cp.kn, ktr = s->cp.kt_ratio, gam = s->cp.gamma_n, mu = s->cp.mu, Nc = s->cp.Nc;
     const double sknc2 = 2.0 * s->cp.sqrt_knNc, dt = s->dt;
     double max_ov = 0;
@@ -71,9 +69,8 @@ static inline __attribute__((always_inline)) double batch_law(struct sim *restri
     for (int q = 0; q < nb; q++) {
         const int i = b->i[q], j = b->j[q];
         const int k = b->k[q];
-        const int img = (int)(entry[k] >> NEIGH_IMG_SHIFT);
         const double ri = r[i], rj = r[j];
-        const double dx = x[i] - x[j] - ox[img], dy = y[i] - y[j] - oy[img], dz = z[i] - z[j];
+        const double dx = b->dx[q], dy = b->dy[q], dz = b->dz[q];
         const double r2 = dx * dx + dy * dy + dz * dz;
         /* one division serves 1/r and m_eff = 1/(1/m_i + 1/m_j) */
         const double rr = sqrt(r2), sm = invm[i] + invm[j], q1 = 1.0 / (rr * sm);
@@ -189,6 +186,7 @@ static __attribute__((noinline)) int collect(struct sim *restrict s, int i1, int
             if (live[k] > in) hist[k] = (struct contact_hist){0, 0, 0}; /* contact opened */
             live[k] = (uint8_t)in;
             b->i[nb] = i, b->j[nb] = j, b->k[nb] = (int32_t)k;
+            b->dx[nb] = dx, b->dy[nb] = dy, b->dz[nb] = dz;
             nb += in;
         }
         if (k < kend) break; /* row cut by a full batch: resume inside it */
