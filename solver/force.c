@@ -153,35 +153,35 @@ static inline __attribute__((always_inline)) void batch_flush(struct sim *restri
     o->ncontacts += nb;
 }
 
-/* Pass 1 for rows i0 <= i < i1, resumable: fills the batch with the entries in contact, starting at row
- * *ip and entry *kp, until the batch has no room for the next row or the rows are done. Model-independent
- * and kept out of line so that its loop has the registers to itself; scalar (on this hardware a gathered
- * SIMD version measured 15-20% slower). Positions and radii come from the packed xr (x, y, z, R). The
- * spring of an entry whose contact just opened (live but no longer in contact) is reset here: a rare,
- * well-predicted branch instead of a write to every entry. */
-static __attribute__((noinline)) int collect(struct sim *restrict s, int i1, int *ip, int64_t *kp,
+/* Pass 1 over the list entries *kp <= k < kend, resumable: fills the batch with the entries in contact and
+ * advances *kp. One flat loop over the entries (the row of an entry comes from nb.row), so there is no
+ * short, unpredictable inner loop per grain; it runs in chunks of at most the room left in the batch (each
+ * entry adds at most one contact) and stops when the room is under BATCH_SLACK or the entries are done.
+ * Model-independent and kept out of line so that its loop has the registers to itself; scalar (on this
+ * hardware a gathered SIMD version measured 15-20% slower). Positions and radii come from the packed xr
+ * (x, y, z, R); the branch vector goes into the batch for the law. The spring of an entry whose contact
+ * just opened (live but no longer in contact) is reset here: a rare, well-predicted branch instead of a
+ * write to every entry. */
+#define BATCH_SLACK 32
+static __attribute__((noinline)) int collect(struct sim *restrict s, int64_t kend, int64_t *kp,
                                              struct batch *restrict b)
 {
     const double *restrict xr = s->xr;
     const uint32_t *restrict entry = s->nb.entry;
+    const int32_t *restrict row = s->nb.row;
     uint8_t *restrict live = s->nb.live;
     struct contact_hist *restrict hist = s->nb.hist;
-    const int64_t *restrict start = s->nb.start;
     const double *ox = s->nb.ox, *oy = s->nb.oy;
-    int nb = 0, i = *ip;
+    int nb = 0;
     int64_t k = *kp;
-    for (; i < i1; i++) {
-        const double xi = xr[4 * i], yi = xr[4 * i + 1], zi = xr[4 * i + 2], ri = xr[4 * i + 3];
-        const int64_t kend = start[i + 1];
-        if (k < start[i]) k = start[i];
-        if (nb > 0 && nb + (kend - k) > BATCH) break; /* no room for the whole row: next batch */
-        const int64_t kstop = nb + (kend - k) > BATCH ? k + (BATCH - nb) : kend;
+    while (k < kend && nb <= BATCH - BATCH_SLACK) {
+        const int64_t kstop = kend - k > BATCH - nb ? k + (BATCH - nb) : kend;
         for (; k < kstop; k++) {
             const uint32_t e = entry[k];
-            const int j = (int)(e & NEIGH_J_MASK), img = (int)(e >> NEIGH_IMG_SHIFT);
-            const double *xj = xr + 4 * j;
-            const double dx = xi - xj[0] - ox[img], dy = yi - xj[1] - oy[img], dz = zi - xj[2];
-            const double rsum = ri + xj[3];
+            const int i = row[k], j = (int)(e & NEIGH_J_MASK), img = (int)(e >> NEIGH_IMG_SHIFT);
+            const double *xi = xr + 4 * i, *xj = xr + 4 * j;
+            const double dx = xi[0] - xj[0] - ox[img], dy = xi[1] - xj[1] - oy[img], dz = xi[2] - xj[2];
+            const double rsum = xi[3] + xj[3];
             const int in = dx * dx + dy * dy + dz * dz < rsum * rsum;
             if (live[k] > in) hist[k] = (struct contact_hist){0, 0, 0}; /* contact opened */
             live[k] = (uint8_t)in;
@@ -189,9 +189,7 @@ static __attribute__((noinline)) int collect(struct sim *restrict s, int i1, int
             b->dx[nb] = dx, b->dy[nb] = dy, b->dz[nb] = dz;
             nb += in;
         }
-        if (k < kend) break; /* row cut by a full batch: resume inside it */
     }
-    *ip = i;
     *kp = k;
     return nb;
 }
@@ -202,12 +200,12 @@ static inline __attribute__((always_inline)) void pair_loop(struct sim *restrict
                                                             const int cohesive)
 {
     struct batch b;
-    int i = i0;
-    int64_t k = 0;
+    int64_t k = s->nb.start[i0];
+    const int64_t kend = s->nb.start[i1];
     o->max_overlap = 0;
     o->ncontacts = 0;
-    while (i < i1) {
-        int nb = collect(s, i1, &i, &k, &b);
+    while (k < kend) {
+        int nb = collect(s, kend, &k, &b);
         if (nb) batch_flush(s, &b, nb, o, model, cohesive);
     }
 }

@@ -10,6 +10,7 @@
 void neigh_init(struct neigh *nb, int nm_cap, int n_cap, double skin)
 {
     memset(nb, 0, sizeof *nb);
+    nb->nm = nm_cap;
     nb->skin = skin;
     nb->start = xcalloc((size_t)nm_cap + 1, sizeof *nb->start);
     nb->old_start = xcalloc((size_t)nm_cap + 1, sizeof *nb->old_start);
@@ -36,6 +37,7 @@ void neigh_free(struct neigh *nb)
     free(nb->cell_start);
     free(nb->cell_list);
     free(nb->live);
+    free(nb->row);
     memset(nb, 0, sizeof *nb);
 }
 
@@ -316,10 +318,14 @@ void neigh_derive(struct neigh *nb)
     if (nb->derived_cap < nb->nentries || !nb->live) {
         nb->derived_cap = nb->nentries > nb->derived_cap * 2 ? nb->nentries : nb->derived_cap * 2 + 1;
         free(nb->live);
+        free(nb->row);
         nb->live = xmalloc((size_t)nb->derived_cap * sizeof *nb->live);
+        nb->row = xmalloc((size_t)nb->derived_cap * sizeof *nb->row);
     }
     for (int64_t k = 0; k < nb->nentries; k++) {
         const struct contact_hist *h = &nb->hist[k];
         nb->live[k] = h->sx != 0 || h->sy != 0 || h->sz != 0;
     }
+    for (int i = 0; i < nb->nm; i++)
+        for (int64_t k = nb->start[i]; k < nb->start[i + 1]; k++) nb->row[k] = i;
 }

@@ -21,6 +21,7 @@
 #define NEIGH_J_MASK ((1u << NEIGH_IMG_SHIFT) - 1u)
 
 struct neigh {
+    int nm;                     /* mobile grains: rows of the list (fixed at neigh_init) */
     int64_t nentries, cap;
     uint32_t *entry;            /* j | img << 28 */
     struct contact_hist *hist;  /* parallel to entry */
@@ -30,6 +31,8 @@ struct neigh {
      * hist[k] != 0 implies live[k] = 1), so the pair loop resets only the springs of contacts that just
      * opened */
     uint8_t *live;
+    int32_t *row; /* derived per entry: its grain i (start[i] <= k < start[i+1]), so that the pair search is
+                     one flat loop over the entries, without a short inner loop per grain */
     int64_t derived_cap;
     double skin;
     /* positions at the last build, for the displacement test */
@@ -56,7 +59,7 @@ void neigh_free(struct neigh *nb);
 /* Build the list for the current positions, carrying history from the previous list. Returns 0, or -1
  * with *cause when the periodic box is too small for the cell stencil (fewer than 3 cells across). */
 int neigh_build(struct neigh *nb, const struct neigh_input *in, char **cause);
-/* Recompute live[] from hist[] (after a build, a permutation, a checkpoint load). */
+/* Recompute live[] from hist[] and row[] from start[] (after a build, a permutation, a checkpoint load). */
 void neigh_derive(struct neigh *nb);
 /* Renumber the mobile grains: new_of_old[i] is the new index of old grain i (frozen grains map to
  * themselves). Rewrites the current list into the new numbering, keeping only the pairs with a live
