@@ -53,32 +53,53 @@ struct batch {
     double Fx[BATCH], Fy[BATCH], Fz[BATCH], cx[BATCH], cy[BATCH], cz[BATCH];
     double sx[BATCH], sy[BATCH], sz[BATCH]; /* the new springs (stored in pass 3: no SIMD scatter) */
     double dx[BATCH], dy[BATCH], dz[BATCH];  /* branch vector r_i - r_j (image included), from pass 1 */
+    /* per-contact inputs of the law, copied by gather_inputs (scalar: cheaper than SIMD gathers here) */
+    double ri[BATCH], rj[BATCH], sm[BATCH];    /* radii, 1/m_i + 1/m_j */
+    double vrx[BATCH], vry[BATCH], vrz[BATCH]; /* v_i - v_j */
+    double wsx[BATCH], wsy[BATCH], wsz[BATCH]; /* R_i w_i + R_j w_j */
+    double hx[BATCH], hy[BATCH], hz[BATCH];    /* the stored spring */
 };
 
-static inline __attribute__((always_inline)) double batch_law(struct sim *restrict s, struct batch *restrict b,
-                                                              int nb, const int model, const int cohesive)
+/* Pass 1b: the grain data of each contact of the batch, copied into the batch (contiguous for the law).
+ * Every value is computed by the same expression as the law used to (no contraction: -std=c11 means
+ * -ffp-contract=off), so the results are unchanged. Kept scalar: GCC would vectorise it with gathers,
+ * which are slower on this hardware than scalar loads from the few cache lines of each grain. */
+__attribute__((noinline, optimize("no-tree-vectorize"))) static void gather_inputs(const struct sim *restrict s,
+                                                                                  struct batch *restrict b, int nb)
 {
     const double *restrict vx = s->vx, *restrict vy = s->vy, *restrict vz = s->vz;
     const double *restrict wx = s->wx, *restrict wy = s->wy, *restrict wz = s->wz;
     const double *restrict r = s->r, *restrict invm = s->invm;
     const struct contact_hist *restrict hist = s->nb.hist;
+    for (int q = 0; q < nb; q++) {
+        const int i = b->i[q], j = b->j[q];
+        const double ri = r[i], rj = r[j];
+        b->ri[q] = ri, b->rj[q] = rj, b->sm[q] = invm[i] + invm[j];
+        b->vrx[q] = vx[i] - vx[j], b->vry[q] = vy[i] - vy[j], b->vrz[q] = vz[i] - vz[j];
+        b->wsx[q] = ri * wx[i] + rj * wx[j], b->wsy[q] = ri * wy[i] + rj * wy[j], b->wsz[q] = ri * wz[i] + rj * wz[j];
+        const struct contact_hist h = hist[b->k[q]];
+        b->hx[q] = h.sx, b->hy[q] = h.sy, b->hz[q] = h.sz;
+    }
+}
+
+static inline __attribute__((always_inline)) double batch_law(struct sim *restrict s, struct batch *restrict b,
+                                                              int nb, const int model, const int cohesive)
+{
     const double kn = s->cp.kn, ktr = s->cp.kt_ratio, gam = s->cp.gamma_n, mu = s->cp.mu, Nc = s->cp.Nc;
     const double sknc2 = 2.0 * s->cp.sqrt_knNc, dt = s->dt;
     double max_ov = 0;
 #pragma omp simd reduction(max : max_ov)
     for (int q = 0; q < nb; q++) {
-        const int i = b->i[q], j = b->j[q];
-        const int k = b->k[q];
-        const double ri = r[i], rj = r[j];
+        const double ri = b->ri[q], rj = b->rj[q];
         const double dx = b->dx[q], dy = b->dy[q], dz = b->dz[q];
         const double r2 = dx * dx + dy * dy + dz * dz;
         /* one division serves 1/r and m_eff = 1/(1/m_i + 1/m_j) */
-        const double rr = sqrt(r2), sm = invm[i] + invm[j], q1 = 1.0 / (rr * sm);
+        const double rr = sqrt(r2), sm = b->sm[q], q1 = 1.0 / (rr * sm);
         const double inv_r = q1 * sm, meff = q1 * rr, delta = ri + rj - rr;
         const double nx = dx * inv_r, ny = dy * inv_r, nz = dz * inv_r;
         const double ov = delta / (2.0 * (ri < rj ? ri : rj));
         max_ov = ov > max_ov ? ov : max_ov;
-        const double vrx = vx[i] - vx[j], vry = vy[i] - vy[j], vrz = vz[i] - vz[j];
+        const double vrx = b->vrx[q], vry = b->vry[q], vrz = b->vrz[q];
         const double vn = vrx * nx + vry * ny + vrz * nz;
 
         /* normal force (repulsive positive) and the stiffness of the tangential spring */
@@ -101,11 +122,11 @@ static inline __attribute__((always_inline)) double batch_law(struct sim *restri
         const double Nn = Nel + Nvis - Nad;
 
         /* tangential: relative velocity of the contact points, minus its normal part */
-        const double wsx = ri * wx[i] + rj * wx[j], wsy = ri * wy[i] + rj * wy[j], wsz = ri * wz[i] + rj * wz[j];
+        const double wsx = b->wsx[q], wsy = b->wsy[q], wsz = b->wsz[q];
         const double vtx = vrx - vn * nx - (wsy * nz - wsz * ny);
         const double vty = vry - vn * ny - (wsz * nx - wsx * nz);
         const double vtz = vrz - vn * nz - (wsx * ny - wsy * nx);
-        double sx = hist[k].sx, sy = hist[k].sy, sz = hist[k].sz;
+        double sx = b->hx[q], sy = b->hy[q], sz = b->hz[q];
         /* 1. rotate the spring into the current tangent plane, keeping its length */
         const double s2 = sx * sx + sy * sy + sz * sz, sn = sx * nx + sy * ny + sz * nz;
         sx -= sn * nx, sy -= sn * ny, sz -= sn * nz;
@@ -131,6 +152,7 @@ static inline __attribute__((always_inline)) void batch_flush(struct sim *restri
                                                               int nb, struct force_out *o, const int model,
                                                               const int cohesive)
 {
+    gather_inputs(s, b, nb);
     double ov = batch_law(s, b, nb, model, cohesive);
     if (ov > o->max_overlap) o->max_overlap = ov;
     double *restrict fx = o->fx, *restrict fy = o->fy, *restrict fz = o->fz;
