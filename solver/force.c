@@ -284,27 +284,34 @@ static void zero6(double *const a[6], size_t n)
  * own), then the arrays are summed grain by grain in the fixed order 0, 1, ..., T-1. The result is
  * deterministic for a given T and equal to the serial one up to rounding (a grain's contributions are
  * grouped per thread before being added). The pair-force record (tests) is serial only. */
-/* Pack positions and radii (x, y, z, R) per grain for the pair search: one cache line per neighbour. */
-static void pack_positions(struct sim *s)
+/* Pack positions and radii (x, y, z, R) per grain for the pair search: one cache line per neighbour.
+ * pack_alloc sizes xr; pack_positions fills grains g0 <= i < g1. */
+static void pack_alloc(struct sim *s)
 {
     if (s->xr_cap < s->cap) {
         free(s->xr);
         s->xr = xmalloc((size_t)s->cap * 4 * sizeof *s->xr);
         s->xr_cap = s->cap;
     }
-    double *restrict xr = s->xr;
-    const double *restrict x = s->x, *restrict y = s->y, *restrict z = s->z, *restrict r = s->r;
-    for (int i = 0; i < s->n; i++) xr[4 * i] = x[i], xr[4 * i + 1] = y[i], xr[4 * i + 2] = z[i], xr[4 * i + 3] = r[i];
 }
 
-void force_compute(struct sim *s)
+static void pack_positions(struct sim *s, int g0, int g1)
+{
+    double *restrict xr = s->xr;
+    const double *restrict x = s->x, *restrict y = s->y, *restrict z = s->z, *restrict r = s->r;
+    for (int i = g0; i < g1; i++) xr[4 * i] = x[i], xr[4 * i + 1] = y[i], xr[4 * i + 2] = z[i], xr[4 * i + 3] = r[i];
+}
+
+static void force_run(struct sim *s, int packed)
 {
     const size_t n = (size_t)s->n;
-    pack_positions(s);
+    if (s->xr_cap < s->cap) packed = 0;
+    pack_alloc(s);
     int nt = (int)s->p.threads;
-    if (nt < 1 || s->record || s->nm < 256) nt = 1;
+    if (nt < 1 || s->record || s->nm < SIM_PARALLEL_MIN) nt = 1;
     s->nrec = 0;
     if (nt == 1) {
+        if (!packed) pack_positions(s, 0, s->n);
         double *own[6] = {s->fx, s->fy, s->fz, s->tx, s->ty, s->tz};
         zero6(own, n);
         struct force_out o = {s->fx, s->fy, s->fz, s->tx, s->ty, s->tz, 0, 0};
@@ -329,6 +336,7 @@ void force_compute(struct sim *s)
 #else
             int t = 0;
 #endif
+            if (!packed) pack_positions(s, (int)((int64_t)s->n * t / nt), (int)((int64_t)s->n * (t + 1) / nt));
             struct force_out *o = &out[t];
             if (t == 0) *o = (struct force_out){s->fx, s->fy, s->fz, s->tx, s->ty, s->tz, 0, 0};
             else {
@@ -337,6 +345,9 @@ void force_compute(struct sim *s)
             }
             double *mine[6] = {o->fx, o->fy, o->fz, o->tx, o->ty, o->tz};
             zero6(mine, n);
+            if (!packed) {
+#pragma omp barrier
+            }
             pair_rows(s, row_split(s, t, nt), row_split(s, t + 1, nt), o);
 #pragma omp barrier
             /* reduction over grains, in thread order 1..nt-1 for every grain */
@@ -359,3 +370,7 @@ void force_compute(struct sim *s)
     }
     if (s->ext) add_external(s);
 }
+
+void force_compute(struct sim *s) { force_run(s, 0); }
+
+void force_compute_prepacked(struct sim *s) { force_run(s, 1); }

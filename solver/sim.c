@@ -4,6 +4,9 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "force.h"
 #include "util.h"
@@ -330,10 +333,11 @@ static void correct(struct sim *s)
 
 /* correct() of this step followed by drift() of the next one, in one pass over memory (the integrator is
  * memory-bound): per grain exactly the operations of correct, swap, drift, in that order, so the result is
- * bit-identical to calling them one after the other. The caller swaps the force buffers afterwards. */
-static int correct_drift(struct sim *s)
+ * bit-identical to calling them one after the other. The caller swaps the force buffers afterwards.
+ * Grains i0 <= i < i1. The new positions are also written into the packed s->xr (x, y, z; R unchanged), so
+ * that the next force evaluation needs no pack pass (force_compute_prepacked). */
+static int correct_drift_rows(struct sim *s, int i0, int i1)
 {
-    const int nm = s->nm;
     const double dt = s->dt, hdt = 0.5 * dt, hdt2 = 0.5 * dt * dt, gx = s->g[0], gy = s->g[1], gz = s->g[2];
     const double half_skin2 = 0.25 * s->nb.skin * s->nb.skin;
     double *restrict x = s->x, *restrict y = s->y, *restrict z = s->z;
@@ -345,9 +349,11 @@ static int correct_drift(struct sim *s)
     const double *restrict otx = s->otx, *restrict oty = s->oty, *restrict otz = s->otz;
     const double *restrict invm = s->invm, *restrict invI = s->invI;
     const double *restrict x0 = s->nb.x0, *restrict y0 = s->nb.y0, *restrict z0 = s->nb.z0;
+    double *restrict xr = s->xr;
+    const int pack = s->xr && s->xr_cap >= s->cap; /* always after sim_prepare's first forces */
     int moved = 0;
 #pragma GCC ivdep
-    for (int i = 0; i < nm; i++) {
+    for (int i = i0; i < i1; i++) {
         const double im = invm[i], iI = invI[i], imh = im * hdt, iIh = iI * hdt;
         double ux = vx[i] + (fx[i] - ofx[i]) * imh, uy = vy[i] + (fy[i] - ofy[i]) * imh;
         double uz = vz[i] + (fz[i] - ofz[i]) * imh;
@@ -359,8 +365,33 @@ static int correct_drift(struct sim *s)
         z[i] += dt * uz + hdt2 * az;
         vx[i] = ux + dt * ax, vy[i] = uy + dt * ay, vz[i] = uz + dt * az;
         wx[i] = px + dt * tx[i] * iI, wy[i] = py + dt * ty[i] * iI, wz[i] = pz + dt * tz[i] * iI;
+        if (pack) xr[4 * i] = x[i], xr[4 * i + 1] = y[i], xr[4 * i + 2] = z[i];
         const double ddx = x[i] - x0[i], ddy = y[i] - y0[i], ddz = z[i] - z0[i];
         moved |= !(ddx * ddx + ddy * ddy + ddz * ddz <= half_skin2);
+    }
+    return moved;
+}
+
+/* correct_drift over all mobile grains; with --threads T > 1 (and enough grains) the grains are split into T
+ * static contiguous ranges (multiples of 8 grains: whole cache lines), one per thread. Every grain is
+ * updated by the same operations whatever the split, so the result does not depend on T. */
+static int correct_drift(struct sim *s)
+{
+    const int nm = s->nm;
+    int nt = (int)s->p.threads;
+    if (nt < 1 || nm < SIM_PARALLEL_MIN) nt = 1;
+    if (nt == 1) return correct_drift_rows(s, 0, nm);
+    int moved = 0;
+#pragma omp parallel num_threads(nt) reduction(| : moved)
+    {
+#ifdef _OPENMP
+        const int t = omp_get_thread_num(), nth = omp_get_num_threads();
+#else
+        const int t = 0, nth = 1;
+#endif
+        const int i0 = t == 0 ? 0 : (int)((int64_t)nm * t / nth) & ~7;
+        const int i1 = t == nth - 1 ? nm : (int)((int64_t)nm * (t + 1) / nth) & ~7;
+        moved |= correct_drift_rows(s, i0, i1);
     }
     return moved;
 }
@@ -370,8 +401,10 @@ int sim_run(struct sim *s, int64_t nsteps)
     if (nsteps <= 0) return 0;
     swap_forces(s); /* o* = forces of the previous step */
     int moved = drift(s);
+    int packed = 0; /* s->xr holds the current positions (written by correct_drift, nothing moved since) */
     for (int64_t st = 0; st < nsteps; st++) {
         if (moved) {
+            packed = 0;
             for (int i = 0; i < s->nm; i++)
                 if (!isfinite(s->x[i] + s->y[i] + s->z[i])) {
                     s->step++;
@@ -381,7 +414,9 @@ int sim_run(struct sim *s, int64_t nsteps)
         }
         s->time += s->dt;
         s->step++;
-        force_compute(s);
+        if (packed) force_compute_prepacked(s);
+        else force_compute(s);
+        packed = 0;
         /* the velocities are completed (correct) at the end of the call and every 128 steps, for the
          * checks; in between, correct and the next drift are fused */
         const int last = st == nsteps - 1, check = (s->step & 127) == 0;
@@ -410,6 +445,7 @@ int sim_run(struct sim *s, int64_t nsteps)
         } else {
             moved = correct_drift(s);
             swap_forces(s);
+            packed = 1;
         }
     }
     s->ke_last = sim_kinetic_energy(s);

@@ -22,6 +22,9 @@
 #include "params.h"
 #include "rng.h"
 
+/* Fewest mobile grains for which the force loop and the integrator use --threads (below, one thread). */
+#define SIM_PARALLEL_MIN 256
+
 struct sim {
     struct params p;
     struct contact_params cp;
