@@ -71,13 +71,16 @@ __attribute__((noinline, optimize("no-tree-vectorize"))) static void gather_inpu
     const double *restrict wx = s->wx, *restrict wy = s->wy, *restrict wz = s->wz;
     const double *restrict r = s->r, *restrict invm = s->invm;
     const struct contact_hist *restrict hist = s->nb.hist;
+    const uint32_t *restrict entry = s->nb.entry;
+    const int32_t *restrict row = s->nb.row;
     for (int q = 0; q < nb; q++) {
-        const int i = b->i[q], j = b->j[q];
+        const int k = b->k[q], i = row[k], j = (int)(entry[k] & NEIGH_J_MASK);
+        b->i[q] = i, b->j[q] = j;
         const double ri = r[i], rj = r[j];
         b->ri[q] = ri, b->rj[q] = rj, b->sm[q] = invm[i] + invm[j];
         b->vrx[q] = vx[i] - vx[j], b->vry[q] = vy[i] - vy[j], b->vrz[q] = vz[i] - vz[j];
         b->wsx[q] = ri * wx[i] + rj * wx[j], b->wsy[q] = ri * wy[i] + rj * wy[j], b->wsz[q] = ri * wz[i] + rj * wz[j];
-        const struct contact_hist h = hist[b->k[q]];
+        const struct contact_hist h = hist[k];
         b->hx[q] = h.sx, b->hy[q] = h.sy, b->hz[q] = h.sz;
     }
 }
@@ -157,15 +160,15 @@ static inline __attribute__((always_inline)) void batch_flush(struct sim *restri
     if (ov > o->max_overlap) o->max_overlap = ov;
     double *restrict fx = o->fx, *restrict fy = o->fy, *restrict fz = o->fz;
     double *restrict tx = o->tx, *restrict ty = o->ty, *restrict tz = o->tz;
-    const double *restrict r = s->r;
     struct contact_hist *restrict hist = s->nb.hist;
     for (int q = 0; q < nb; q++) {
         const int i = b->i[q], j = b->j[q];
         hist[b->k[q]] = (struct contact_hist){b->sx[q], b->sy[q], b->sz[q]};
         fx[i] += b->Fx[q], fy[i] += b->Fy[q], fz[i] += b->Fz[q];
         fx[j] -= b->Fx[q], fy[j] -= b->Fy[q], fz[j] -= b->Fz[q];
-        tx[i] -= r[i] * b->cx[q], ty[i] -= r[i] * b->cy[q], tz[i] -= r[i] * b->cz[q];
-        tx[j] -= r[j] * b->cx[q], ty[j] -= r[j] * b->cy[q], tz[j] -= r[j] * b->cz[q];
+        const double ri = b->ri[q], rj = b->rj[q];
+        tx[i] -= ri * b->cx[q], ty[i] -= ri * b->cy[q], tz[i] -= ri * b->cz[q];
+        tx[j] -= rj * b->cx[q], ty[j] -= rj * b->cy[q], tz[j] -= rj * b->cz[q];
     }
     if (s->record) {
         const double *z = s->z;
@@ -207,7 +210,7 @@ static __attribute__((noinline)) int collect(struct sim *restrict s, int64_t ken
             const int in = dx * dx + dy * dy + dz * dz < rsum * rsum;
             if (live[k] > in) hist[k] = (struct contact_hist){0, 0, 0}; /* contact opened */
             live[k] = (uint8_t)in;
-            b->i[nb] = i, b->j[nb] = j, b->k[nb] = (int32_t)k;
+            b->k[nb] = (int32_t)k;
             b->dx[nb] = dx, b->dy[nb] = dy, b->dz[nb] = dz;
             nb += in;
         }
@@ -280,10 +283,6 @@ static void zero6(double *const a[6], size_t n)
     for (int k = 0; k < 6; k++) memset(a[k], 0, n * sizeof(double));
 }
 
-/* Threads (OpenMP, --threads T): thread t computes its rows into private arrays (thread 0 into the sim's
- * own), then the arrays are summed grain by grain in the fixed order 0, 1, ..., T-1. The result is
- * deterministic for a given T and equal to the serial one up to rounding (a grain's contributions are
- * grouped per thread before being added). The pair-force record (tests) is serial only. */
 /* Pack positions and radii (x, y, z, R) per grain for the pair search: one cache line per neighbour.
  * pack_alloc sizes xr; pack_positions fills grains g0 <= i < g1. */
 static void pack_alloc(struct sim *s)
@@ -302,6 +301,12 @@ static void pack_positions(struct sim *s, int g0, int g1)
     for (int i = g0; i < g1; i++) xr[4 * i] = x[i], xr[4 * i + 1] = y[i], xr[4 * i + 2] = z[i], xr[4 * i + 3] = r[i];
 }
 
+/* Threads (OpenMP, --threads T): thread t computes its rows into private arrays (thread 0 into the sim's
+ * own), then the arrays are summed grain by grain in the fixed order 0, 1, ..., T-1. The result is
+ * deterministic for a given T and equal to the serial one up to rounding (a grain's contributions are
+ * grouped per thread before being added). The pair-force record (tests) is serial only. In the one parallel
+ * region each thread first packs its share of the grains (then a barrier), unless the integrator already
+ * wrote xr (force_compute_prepacked: no barrier), computes its rows, and after a barrier sums its grain range. */
 static void force_run(struct sim *s, int packed)
 {
     const size_t n = (size_t)s->n;
