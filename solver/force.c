@@ -52,36 +52,57 @@ struct batch {
     int32_t k[BATCH]; /* list entry (the list holds < 2^31 entries) */
     double Fx[BATCH], Fy[BATCH], Fz[BATCH], cx[BATCH], cy[BATCH], cz[BATCH];
     double sx[BATCH], sy[BATCH], sz[BATCH]; /* the new springs (stored in pass 3: no SIMD scatter) */
+    double dx[BATCH], dy[BATCH], dz[BATCH];  /* branch vector r_i - r_j (image included), from pass 1 */
+    /* per-contact inputs of the law, copied by gather_inputs (scalar: cheaper than SIMD gathers here) */
+    double ri[BATCH], rj[BATCH], sm[BATCH];    /* radii, 1/m_i + 1/m_j */
+    double vrx[BATCH], vry[BATCH], vrz[BATCH]; /* v_i - v_j */
+    double wsx[BATCH], wsy[BATCH], wsz[BATCH]; /* R_i w_i + R_j w_j */
+    double hx[BATCH], hy[BATCH], hz[BATCH];    /* the stored spring */
 };
+
+/* Pass 1b: the grain data of each contact of the batch, copied into the batch (contiguous for the law).
+ * Every value is computed by the same expression as the law used to (no contraction: -std=c11 means
+ * -ffp-contract=off), so the results are unchanged. Kept scalar: GCC would vectorise it with gathers,
+ * which are slower on this hardware than scalar loads from the few cache lines of each grain. */
+__attribute__((noinline, optimize("no-tree-vectorize"))) static void gather_inputs(const struct sim *restrict s,
+                                                                                  struct batch *restrict b, int nb)
+{
+    const double *restrict vx = s->vx, *restrict vy = s->vy, *restrict vz = s->vz;
+    const double *restrict wx = s->wx, *restrict wy = s->wy, *restrict wz = s->wz;
+    const double *restrict r = s->r, *restrict invm = s->invm;
+    const struct contact_hist *restrict hist = s->nb.hist;
+    const uint32_t *restrict entry = s->nb.entry;
+    const int32_t *restrict row = s->nb.row;
+    for (int q = 0; q < nb; q++) {
+        const int k = b->k[q], i = row[k], j = (int)(entry[k] & NEIGH_J_MASK);
+        b->i[q] = i, b->j[q] = j;
+        const double ri = r[i], rj = r[j];
+        b->ri[q] = ri, b->rj[q] = rj, b->sm[q] = invm[i] + invm[j];
+        b->vrx[q] = vx[i] - vx[j], b->vry[q] = vy[i] - vy[j], b->vrz[q] = vz[i] - vz[j];
+        b->wsx[q] = ri * wx[i] + rj * wx[j], b->wsy[q] = ri * wy[i] + rj * wy[j], b->wsz[q] = ri * wz[i] + rj * wz[j];
+        const struct contact_hist h = hist[k];
+        b->hx[q] = h.sx, b->hy[q] = h.sy, b->hz[q] = h.sz;
+    }
+}
 
 static inline __attribute__((always_inline)) double batch_law(struct sim *restrict s, struct batch *restrict b,
                                                               int nb, const int model, const int cohesive)
 {
-    const double *restrict x = s->x, *restrict y = s->y, *restrict z = s->z;
-    const double *restrict vx = s->vx, *restrict vy = s->vy, *restrict vz = s->vz;
-    const double *restrict wx = s->wx, *restrict wy = s->wy, *restrict wz = s->wz;
-    const double *restrict r = s->r, *restrict invm = s->invm;
-    const uint32_t *restrict entry = s->nb.entry;
-    const struct contact_hist *restrict hist = s->nb.hist;
-    const double *ox = s->nb.ox, *oy = s->nb.oy;
     const double kn = s->cp.kn, ktr = s->cp.kt_ratio, gam = s->cp.gamma_n, mu = s->cp.mu, Nc = s->cp.Nc;
     const double sknc2 = 2.0 * s->cp.sqrt_knNc, dt = s->dt;
     double max_ov = 0;
 #pragma omp simd reduction(max : max_ov)
     for (int q = 0; q < nb; q++) {
-        const int i = b->i[q], j = b->j[q];
-        const int k = b->k[q];
-        const int img = (int)(entry[k] >> NEIGH_IMG_SHIFT);
-        const double ri = r[i], rj = r[j];
-        const double dx = x[i] - x[j] - ox[img], dy = y[i] - y[j] - oy[img], dz = z[i] - z[j];
+        const double ri = b->ri[q], rj = b->rj[q];
+        const double dx = b->dx[q], dy = b->dy[q], dz = b->dz[q];
         const double r2 = dx * dx + dy * dy + dz * dz;
         /* one division serves 1/r and m_eff = 1/(1/m_i + 1/m_j) */
-        const double rr = sqrt(r2), sm = invm[i] + invm[j], q1 = 1.0 / (rr * sm);
+        const double rr = sqrt(r2), sm = b->sm[q], q1 = 1.0 / (rr * sm);
         const double inv_r = q1 * sm, meff = q1 * rr, delta = ri + rj - rr;
         const double nx = dx * inv_r, ny = dy * inv_r, nz = dz * inv_r;
         const double ov = delta / (2.0 * (ri < rj ? ri : rj));
         max_ov = ov > max_ov ? ov : max_ov;
-        const double vrx = vx[i] - vx[j], vry = vy[i] - vy[j], vrz = vz[i] - vz[j];
+        const double vrx = b->vrx[q], vry = b->vry[q], vrz = b->vrz[q];
         const double vn = vrx * nx + vry * ny + vrz * nz;
 
         /* normal force (repulsive positive) and the stiffness of the tangential spring */
@@ -104,11 +125,11 @@ static inline __attribute__((always_inline)) double batch_law(struct sim *restri
         const double Nn = Nel + Nvis - Nad;
 
         /* tangential: relative velocity of the contact points, minus its normal part */
-        const double wsx = ri * wx[i] + rj * wx[j], wsy = ri * wy[i] + rj * wy[j], wsz = ri * wz[i] + rj * wz[j];
+        const double wsx = b->wsx[q], wsy = b->wsy[q], wsz = b->wsz[q];
         const double vtx = vrx - vn * nx - (wsy * nz - wsz * ny);
         const double vty = vry - vn * ny - (wsz * nx - wsx * nz);
         const double vtz = vrz - vn * nz - (wsx * ny - wsy * nx);
-        double sx = hist[k].sx, sy = hist[k].sy, sz = hist[k].sz;
+        double sx = b->hx[q], sy = b->hy[q], sz = b->hz[q];
         /* 1. rotate the spring into the current tangent plane, keeping its length */
         const double s2 = sx * sx + sy * sy + sz * sz, sn = sx * nx + sy * ny + sz * nz;
         sx -= sn * nx, sy -= sn * ny, sz -= sn * nz;
@@ -134,19 +155,20 @@ static inline __attribute__((always_inline)) void batch_flush(struct sim *restri
                                                               int nb, struct force_out *o, const int model,
                                                               const int cohesive)
 {
+    gather_inputs(s, b, nb);
     double ov = batch_law(s, b, nb, model, cohesive);
     if (ov > o->max_overlap) o->max_overlap = ov;
     double *restrict fx = o->fx, *restrict fy = o->fy, *restrict fz = o->fz;
     double *restrict tx = o->tx, *restrict ty = o->ty, *restrict tz = o->tz;
-    const double *restrict r = s->r;
     struct contact_hist *restrict hist = s->nb.hist;
     for (int q = 0; q < nb; q++) {
         const int i = b->i[q], j = b->j[q];
         hist[b->k[q]] = (struct contact_hist){b->sx[q], b->sy[q], b->sz[q]};
         fx[i] += b->Fx[q], fy[i] += b->Fy[q], fz[i] += b->Fz[q];
         fx[j] -= b->Fx[q], fy[j] -= b->Fy[q], fz[j] -= b->Fz[q];
-        tx[i] -= r[i] * b->cx[q], ty[i] -= r[i] * b->cy[q], tz[i] -= r[i] * b->cz[q];
-        tx[j] -= r[j] * b->cx[q], ty[j] -= r[j] * b->cy[q], tz[j] -= r[j] * b->cz[q];
+        const double ri = b->ri[q], rj = b->rj[q];
+        tx[i] -= ri * b->cx[q], ty[i] -= ri * b->cy[q], tz[i] -= ri * b->cz[q];
+        tx[j] -= rj * b->cx[q], ty[j] -= rj * b->cy[q], tz[j] -= rj * b->cz[q];
     }
     if (s->record) {
         const double *z = s->z;
@@ -156,44 +178,43 @@ static inline __attribute__((always_inline)) void batch_flush(struct sim *restri
     o->ncontacts += nb;
 }
 
-/* Pass 1 for rows i0 <= i < i1, resumable: fills the batch with the entries in contact, starting at row
- * *ip and entry *kp, until the batch has no room for the next row or the rows are done. Model-independent
- * and kept out of line so that its loop has the registers to itself; scalar (on this hardware a gathered
- * SIMD version measured 15-20% slower). Positions and radii come from the packed xr (x, y, z, R). The
- * spring of an entry whose contact just opened (live but no longer in contact) is reset here: a rare,
- * well-predicted branch instead of a write to every entry. */
-static __attribute__((noinline)) int collect(struct sim *restrict s, int i1, int *ip, int64_t *kp,
+/* Pass 1 over the list entries *kp <= k < kend, resumable: fills the batch with the entries in contact and
+ * advances *kp. One flat loop over the entries (the row of an entry comes from nb.row), so there is no
+ * short, unpredictable inner loop per grain; it runs in chunks of at most the room left in the batch (each
+ * entry adds at most one contact) and stops when the room is under BATCH_SLACK or the entries are done.
+ * Model-independent and kept out of line so that its loop has the registers to itself; scalar (on this
+ * hardware a gathered SIMD version measured 15-20% slower). Positions and radii come from the packed xr
+ * (x, y, z, R); the branch vector goes into the batch for the law. The spring of an entry whose contact
+ * just opened (live but no longer in contact) is reset here: a rare, well-predicted branch instead of a
+ * write to every entry. */
+#define BATCH_SLACK 32
+static __attribute__((noinline)) int collect(struct sim *restrict s, int64_t kend, int64_t *kp,
                                              struct batch *restrict b)
 {
     const double *restrict xr = s->xr;
     const uint32_t *restrict entry = s->nb.entry;
+    const int32_t *restrict row = s->nb.row;
     uint8_t *restrict live = s->nb.live;
     struct contact_hist *restrict hist = s->nb.hist;
-    const int64_t *restrict start = s->nb.start;
     const double *ox = s->nb.ox, *oy = s->nb.oy;
-    int nb = 0, i = *ip;
+    int nb = 0;
     int64_t k = *kp;
-    for (; i < i1; i++) {
-        const double xi = xr[4 * i], yi = xr[4 * i + 1], zi = xr[4 * i + 2], ri = xr[4 * i + 3];
-        const int64_t kend = start[i + 1];
-        if (k < start[i]) k = start[i];
-        if (nb > 0 && nb + (kend - k) > BATCH) break; /* no room for the whole row: next batch */
-        const int64_t kstop = nb + (kend - k) > BATCH ? k + (BATCH - nb) : kend;
+    while (k < kend && nb <= BATCH - BATCH_SLACK) {
+        const int64_t kstop = kend - k > BATCH - nb ? k + (BATCH - nb) : kend;
         for (; k < kstop; k++) {
             const uint32_t e = entry[k];
-            const int j = (int)(e & NEIGH_J_MASK), img = (int)(e >> NEIGH_IMG_SHIFT);
-            const double *xj = xr + 4 * j;
-            const double dx = xi - xj[0] - ox[img], dy = yi - xj[1] - oy[img], dz = zi - xj[2];
-            const double rsum = ri + xj[3];
+            const int i = row[k], j = (int)(e & NEIGH_J_MASK), img = (int)(e >> NEIGH_IMG_SHIFT);
+            const double *xi = xr + 4 * i, *xj = xr + 4 * j;
+            const double dx = xi[0] - xj[0] - ox[img], dy = xi[1] - xj[1] - oy[img], dz = xi[2] - xj[2];
+            const double rsum = xi[3] + xj[3];
             const int in = dx * dx + dy * dy + dz * dz < rsum * rsum;
             if (live[k] > in) hist[k] = (struct contact_hist){0, 0, 0}; /* contact opened */
             live[k] = (uint8_t)in;
-            b->i[nb] = i, b->j[nb] = j, b->k[nb] = (int32_t)k;
+            b->k[nb] = (int32_t)k;
+            b->dx[nb] = dx, b->dy[nb] = dy, b->dz[nb] = dz;
             nb += in;
         }
-        if (k < kend) break; /* row cut by a full batch: resume inside it */
     }
-    *ip = i;
     *kp = k;
     return nb;
 }
@@ -204,12 +225,12 @@ static inline __attribute__((always_inline)) void pair_loop(struct sim *restrict
                                                             const int cohesive)
 {
     struct batch b;
-    int i = i0;
-    int64_t k = 0;
+    int64_t k = s->nb.start[i0];
+    const int64_t kend = s->nb.start[i1];
     o->max_overlap = 0;
     o->ncontacts = 0;
-    while (i < i1) {
-        int nb = collect(s, i1, &i, &k, &b);
+    while (k < kend) {
+        int nb = collect(s, kend, &k, &b);
         if (nb) batch_flush(s, &b, nb, o, model, cohesive);
     }
 }
@@ -262,31 +283,40 @@ static void zero6(double *const a[6], size_t n)
     for (int k = 0; k < 6; k++) memset(a[k], 0, n * sizeof(double));
 }
 
-/* Threads (OpenMP, --threads T): thread t computes its rows into private arrays (thread 0 into the sim's
- * own), then the arrays are summed grain by grain in the fixed order 0, 1, ..., T-1. The result is
- * deterministic for a given T and equal to the serial one up to rounding (a grain's contributions are
- * grouped per thread before being added). The pair-force record (tests) is serial only. */
-/* Pack positions and radii (x, y, z, R) per grain for the pair search: one cache line per neighbour. */
-static void pack_positions(struct sim *s)
+/* Pack positions and radii (x, y, z, R) per grain for the pair search: one cache line per neighbour.
+ * pack_alloc sizes xr; pack_positions fills grains g0 <= i < g1. */
+static void pack_alloc(struct sim *s)
 {
     if (s->xr_cap < s->cap) {
         free(s->xr);
         s->xr = xmalloc((size_t)s->cap * 4 * sizeof *s->xr);
         s->xr_cap = s->cap;
     }
-    double *restrict xr = s->xr;
-    const double *restrict x = s->x, *restrict y = s->y, *restrict z = s->z, *restrict r = s->r;
-    for (int i = 0; i < s->n; i++) xr[4 * i] = x[i], xr[4 * i + 1] = y[i], xr[4 * i + 2] = z[i], xr[4 * i + 3] = r[i];
 }
 
-void force_compute(struct sim *s)
+static void pack_positions(struct sim *s, int g0, int g1)
+{
+    double *restrict xr = s->xr;
+    const double *restrict x = s->x, *restrict y = s->y, *restrict z = s->z, *restrict r = s->r;
+    for (int i = g0; i < g1; i++) xr[4 * i] = x[i], xr[4 * i + 1] = y[i], xr[4 * i + 2] = z[i], xr[4 * i + 3] = r[i];
+}
+
+/* Threads (OpenMP, --threads T): thread t computes its rows into private arrays (thread 0 into the sim's
+ * own), then the arrays are summed grain by grain in the fixed order 0, 1, ..., T-1. The result is
+ * deterministic for a given T and equal to the serial one up to rounding (a grain's contributions are
+ * grouped per thread before being added). The pair-force record (tests) is serial only. In the one parallel
+ * region each thread first packs its share of the grains (then a barrier), unless the integrator already
+ * wrote xr (force_compute_prepacked: no barrier), computes its rows, and after a barrier sums its grain range. */
+static void force_run(struct sim *s, int packed)
 {
     const size_t n = (size_t)s->n;
-    pack_positions(s);
+    if (s->xr_cap < s->cap) packed = 0;
+    pack_alloc(s);
     int nt = (int)s->p.threads;
-    if (nt < 1 || s->record || s->nm < 256) nt = 1;
+    if (nt < 1 || s->record || s->nm < SIM_PARALLEL_MIN) nt = 1;
     s->nrec = 0;
     if (nt == 1) {
+        if (!packed) pack_positions(s, 0, s->n);
         double *own[6] = {s->fx, s->fy, s->fz, s->tx, s->ty, s->tz};
         zero6(own, n);
         struct force_out o = {s->fx, s->fy, s->fz, s->tx, s->ty, s->tz, 0, 0};
@@ -311,6 +341,7 @@ void force_compute(struct sim *s)
 #else
             int t = 0;
 #endif
+            if (!packed) pack_positions(s, (int)((int64_t)s->n * t / nt), (int)((int64_t)s->n * (t + 1) / nt));
             struct force_out *o = &out[t];
             if (t == 0) *o = (struct force_out){s->fx, s->fy, s->fz, s->tx, s->ty, s->tz, 0, 0};
             else {
@@ -319,6 +350,9 @@ void force_compute(struct sim *s)
             }
             double *mine[6] = {o->fx, o->fy, o->fz, o->tx, o->ty, o->tz};
             zero6(mine, n);
+            if (!packed) {
+#pragma omp barrier
+            }
             pair_rows(s, row_split(s, t, nt), row_split(s, t + 1, nt), o);
 #pragma omp barrier
             /* reduction over grains, in thread order 1..nt-1 for every grain */
@@ -341,3 +375,7 @@ void force_compute(struct sim *s)
     }
     if (s->ext) add_external(s);
 }
+
+void force_compute(struct sim *s) { force_run(s, 0); }
+
+void force_compute_prepacked(struct sim *s) { force_run(s, 1); }
