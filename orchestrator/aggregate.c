@@ -2401,16 +2401,25 @@ static void plot_surfaces(struct report *r)
     sqlite3_finalize(st);
 }
 
-static void plot_rheology(struct report *r)
+/* The models present in an analysis table, hooke_jkr first (its figures keep the plain names). NULL, with
+ * r->failed set and the cause, on a database error. table is one of ours, never user input. */
+static sqlite3_stmt *models_in(struct report *r, const char *table)
 {
     sqlite3_stmt *st = NULL;
-    if (sqlite3_prepare_v2(r->h,
-                           "SELECT DISTINCT model FROM rheology_bins ORDER BY model <> 'hooke_jkr', model",
-                           -1, &st, NULL) != SQLITE_OK) {
+    char sql[160];
+    snprintf(sql, sizeof sql, "SELECT DISTINCT model FROM %s ORDER BY model <> 'hooke_jkr', model", table);
+    if (sqlite3_prepare_v2(r->h, sql, -1, &st, NULL) != SQLITE_OK) {
         r->failed = 1;
         set_cause(r->cause, "report: %s", sqlite3_errmsg(r->h));
-        return;
+        return NULL;
     }
+    return st;
+}
+
+static void plot_rheology(struct report *r)
+{
+    sqlite3_stmt *st = models_in(r, "rheology_bins");
+    if (!st) return;
     int first = 1;
     while (sqlite3_step(st) == SQLITE_ROW && !r->failed) {
         const char *model = (const char *)sqlite3_column_text(st, 0);
@@ -2461,14 +2470,8 @@ static void plot_rheology(struct report *r)
  * 20, spread over Nc_eff), and the samples left out next to the base and the surface */
 static void plot_pile(struct report *r)
 {
-    sqlite3_stmt *st = NULL;
-    if (sqlite3_prepare_v2(r->h,
-                           "SELECT DISTINCT model FROM pile_collapse ORDER BY model <> 'hooke_jkr', model",
-                           -1, &st, NULL) != SQLITE_OK) {
-        r->failed = 1;
-        set_cause(r->cause, "report: %s", sqlite3_errmsg(r->h));
-        return;
-    }
+    sqlite3_stmt *st = models_in(r, "pile_collapse");
+    if (!st) return;
     int first = 1;
     while (sqlite3_step(st) == SQLITE_ROW && !r->failed) {
         const char *model = (const char *)sqlite3_column_text(st, 0);

@@ -244,20 +244,25 @@ static void make_profile(double x, double z[NZ], double q[8][NZ])
 }
 static const char *const pq[8] = {"v_x", "phi", "gamma_dot", "I", "C_eff", "mu", "sigma_zz", "tau_xz"};
 
+/* one quantity's profile into job_profiles: n nodes of (z, value) */
+static void insert_profile(long long id, const char *quantity, const double *z, const double *value, int n)
+{
+    for (int i = 0; i < n; i++) {
+        sqlite3_reset(ins_prof);
+        sqlite3_bind_int64(ins_prof, 1, id);
+        sqlite3_bind_text(ins_prof, 2, quantity, -1, SQLITE_STATIC);
+        sqlite3_bind_int(ins_prof, 3, i);
+        sqlite3_bind_double(ins_prof, 4, z[i]);
+        sqlite3_bind_double(ins_prof, 5, value[i]);
+        sqlite3_step(ins_prof);
+    }
+}
+
 static void add_db_profile(long long id, double x)
 {
     double z[NZ], q[8][NZ];
     make_profile(x, z, q);
-    for (int k = 0; k < 8; k++)
-        for (int i = 0; i < NZ; i++) {
-            sqlite3_reset(ins_prof);
-            sqlite3_bind_int64(ins_prof, 1, id);
-            sqlite3_bind_text(ins_prof, 2, pq[k], -1, SQLITE_STATIC);
-            sqlite3_bind_int(ins_prof, 3, i);
-            sqlite3_bind_double(ins_prof, 4, z[i]);
-            sqlite3_bind_double(ins_prof, 5, q[k][i]);
-            sqlite3_step(ins_prof);
-        }
+    for (int k = 0; k < 8; k++) insert_profile(id, pq[k], z, q[k], NZ);
 }
 
 static uint64_t fnv(const double *v, size_t n)
@@ -290,26 +295,26 @@ static void h5_num_attr(hid_t o, const char *name, hid_t ft, hid_t mt, const voi
     H5Sclose(s);
 }
 
-/* result.h5 as schema/result-h5.md lays it out (only what the analysis reads); corrupt: a wrong checksum */
-static void write_result_h5(int job_no, double x, int corrupt)
+/* RUN_DIR/result.h5 of job number job_no as schema/result-h5.md lays it out (only what the analysis reads): z
+ * and nq profiles of n nodes named names[]; bad_checksum >= 0: that profile's checksum is wrong */
+static void write_profiles_h5(int job_no, const double *z, const double *q, int nq, int n,
+                              const char *const *names, int bad_checksum)
 {
     char *dir = xasprintf("%s/runs/%d", tmp, job_no), *path = xasprintf("%s/result.h5", dir);
     mkdir_p(dir);
-    double z[NZ], q[8][NZ];
-    make_profile(x, z, q);
     hid_t f = H5Fcreate(path, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
     h5_str_attr(f, "layout", "cohesim-result");
     long long one = 1;
     h5_num_attr(f, "layout_version", H5T_STD_I64LE, H5T_NATIVE_LLONG, &one);
     hid_t g = H5Gcreate2(f, "/profiles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    hsize_t dims[1] = {NZ};
-    for (int k = -1; k < 8; k++) {
-        const double *v = k < 0 ? z : q[k];
+    hsize_t dims[1] = {(hsize_t)n};
+    for (int k = -1; k < nq; k++) {
+        const double *v = k < 0 ? z : q + (size_t)k * (size_t)n;
         hid_t s = H5Screate_simple(1, dims, NULL);
-        hid_t d =
-            H5Dcreate2(g, k < 0 ? "z" : pq[k], H5T_IEEE_F64LE, s, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+        hid_t d = H5Dcreate2(g, k < 0 ? "z" : names[k], H5T_IEEE_F64LE, s, H5P_DEFAULT, H5P_DEFAULT,
+                             H5P_DEFAULT);
         H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v);
-        uint64_t sum = fnv(v, NZ) ^ (uint64_t)(corrupt && k == 5);
+        uint64_t sum = fnv(v, (size_t)n) ^ (uint64_t)(bad_checksum >= 0 && k == bad_checksum);
         h5_num_attr(d, "fnv1a64", H5T_STD_U64LE, H5T_NATIVE_UINT64, &sum);
         H5Dclose(d);
         H5Sclose(s);
@@ -319,6 +324,14 @@ static void write_result_h5(int job_no, double x, int corrupt)
     H5Fclose(f);
     free(dir);
     free(path);
+}
+
+/* an incline's result.h5 with the profiles of make_profile(x); corrupt: a wrong checksum on one of them */
+static void write_result_h5(int job_no, double x, int corrupt)
+{
+    double z[NZ], q[8][NZ];
+    make_profile(x, z, q);
+    write_profiles_h5(job_no, z, &q[0][0], 8, NZ, pq, corrupt ? 5 : -1);
 }
 
 static void prepare(struct db *db)
@@ -834,41 +847,9 @@ static long long add_pile(struct db *db, double Nc, double kn, double settled, d
     nc_eff("hooke_jkr", Nc, kn, 8.7, &nce);
     make_pile(nce, phi_off, z, q);
     if (src == 0) {
-        for (int k = 0; k < 3; k++)
-            for (int i = 0; i < NZP; i++) {
-                sqlite3_reset(ins_prof);
-                sqlite3_bind_int64(ins_prof, 1, id);
-                sqlite3_bind_text(ins_prof, 2, pileq[k], -1, SQLITE_STATIC);
-                sqlite3_bind_int(ins_prof, 3, i);
-                sqlite3_bind_double(ins_prof, 4, z[i]);
-                sqlite3_bind_double(ins_prof, 5, q[k][i]);
-                sqlite3_step(ins_prof);
-            }
+        for (int k = 0; k < 3; k++) insert_profile(id, pileq[k], z, q[k], NZP);
     } else if (src == 1) {
-        char *dir = xasprintf("%s/runs/%d", tmp, njobs), *path = xasprintf("%s/result.h5", dir);
-        mkdir_p(dir);
-        hid_t f = H5Fcreate(path, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-        h5_str_attr(f, "layout", "cohesim-result");
-        long long one = 1;
-        h5_num_attr(f, "layout_version", H5T_STD_I64LE, H5T_NATIVE_LLONG, &one);
-        hid_t g = H5Gcreate2(f, "/profiles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-        hsize_t dims[1] = {NZP};
-        for (int k = -1; k < 3; k++) {
-            const double *v = k < 0 ? z : q[k];
-            hid_t sp = H5Screate_simple(1, dims, NULL);
-            hid_t d = H5Dcreate2(g, k < 0 ? "z" : pileq[k], H5T_IEEE_F64LE, sp, H5P_DEFAULT, H5P_DEFAULT,
-                                 H5P_DEFAULT);
-            H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v);
-            uint64_t sum = fnv(v, NZP);
-            h5_num_attr(d, "fnv1a64", H5T_STD_U64LE, H5T_NATIVE_UINT64, &sum);
-            H5Dclose(d);
-            H5Sclose(sp);
-        }
-        H5Gclose(g);
-        h5_num_attr(f, "complete", H5T_STD_I64LE, H5T_NATIVE_LLONG, &one);
-        H5Fclose(f);
-        free(dir);
-        free(path);
+        write_profiles_h5(njobs, z, &q[0][0], 3, NZP, pileq, -1);
     }
     return id;
 }
