@@ -45,11 +45,15 @@ static sqlite3_stmt *prepare_one(sqlite3 *h, const char *sql, char **cause)
         return NULL;
     }
     sqlite3_stmt *more = NULL;
-    if (tail && *tail && sqlite3_prepare_v2(h, tail, -1, &more, NULL) == SQLITE_OK && more) {
-        sqlite3_finalize(more);
-        sqlite3_finalize(st);
-        set_cause(cause, "more than one SQL statement");
-        return NULL;
+    if (tail && *tail) { /* what follows may only be blanks and comments (they prepare to no statement) */
+        int rc = sqlite3_prepare_v2(h, tail, -1, &more, NULL);
+        if (rc != SQLITE_OK || more) {
+            set_cause(cause, "more than one SQL statement%s%s", rc != SQLITE_OK ? ": " : "",
+                      rc != SQLITE_OK ? sqlite3_errmsg(h) : "");
+            sqlite3_finalize(more);
+            sqlite3_finalize(st);
+            return NULL;
+        }
     }
     return st;
 }

@@ -50,6 +50,9 @@ bad_case unclosed 'x\n{{= SELECT 1\n' 2 "without a closing"
 bad_case unknown '{{ SELECT 1 }}\n' 1 "starts with"
 bad_case sqlerror '{{= SELECT nope FROM jobs }}\n' 1 "no such column"
 bad_case twostatements '{{= SELECT 1; SELECT 2 }}\n' 1 "more than one SQL statement"
+bad_case trailinggarbage '{{= SELECT 1; garbage }}\n' 1 "more than one SQL statement"
+printf 'x {{= SELECT 3; -- a comment\n }}\n' > comment.in
+check "a trailing comment after the statement is allowed" test "$(render comment.in)" = "x 3"
 bad_case write '{{= DELETE FROM jobs RETURNING 1 }}\n' 1 "readonly"
 check "the write attempt changed nothing" test "$(sqlite3 r.db "SELECT count(*) FROM jobs WHERE state = 'done'")" = "$n_jobs"
 "$BUILD/sweep" render missing.in --db r.db >/dev/null 2>err.txt
