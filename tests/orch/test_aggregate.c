@@ -118,6 +118,19 @@ static void bind_or_null(sqlite3_stmt *st, int i, double v)
         sqlite3_bind_null(st, i);
 }
 
+/* result_scalars rows (key, value) of job id; NaN values are left out (the solver writes no such key) */
+static void insert_scalars(long long id, const char *const *keys, const double *vals, int n)
+{
+    for (int k = 0; k < n; k++) {
+        if (!isfinite(vals[k])) continue;
+        sqlite3_reset(ins_sc);
+        sqlite3_bind_int64(ins_sc, 1, id);
+        sqlite3_bind_text(ins_sc, 2, keys[k], -1, SQLITE_STATIC);
+        sqlite3_bind_double(ins_sc, 3, vals[k]);
+        sqlite3_step(ins_sc);
+    }
+}
+
 static long long add_job(struct db *db, const struct jspec *s)
 {
     char hash[80];
@@ -151,14 +164,7 @@ static long long add_job(struct db *db, const struct jspec *s)
     const double vals[] = {s->has_plug, s->flow_started, isfinite(s->flow_started) ? 1 : NAN,
                            !strcmp(s->scene, "incline") ? 22.02 : NAN,
                            !strcmp(s->scene, "incline") ? 2.02 : NAN};
-    for (int k = 0; k < 5; k++) {
-        if (!isfinite(vals[k])) continue;
-        sqlite3_reset(ins_sc);
-        sqlite3_bind_int64(ins_sc, 1, id);
-        sqlite3_bind_text(ins_sc, 2, keys[k], -1, SQLITE_STATIC);
-        sqlite3_bind_double(ins_sc, 3, vals[k]);
-        sqlite3_step(ins_sc);
-    }
+    insert_scalars(id, keys, vals, 5);
     /* a text value must not be taken for a number */
     sqlite3_reset(ins_sc);
     sqlite3_bind_int64(ins_sc, 1, id);
@@ -835,14 +841,7 @@ static long long add_pile(struct db *db, double Nc, double kn, double settled, d
     long long id = add_job(db, &s);
     const char *keys[] = {"settled", "z_surface", "base_top"};
     const double vals[] = {settled, pzs, pzb};
-    for (int k = 0; k < 3; k++) {
-        if (!isfinite(vals[k])) continue;
-        sqlite3_reset(ins_sc);
-        sqlite3_bind_int64(ins_sc, 1, id);
-        sqlite3_bind_text(ins_sc, 2, keys[k], -1, SQLITE_STATIC);
-        sqlite3_bind_double(ins_sc, 3, vals[k]);
-        sqlite3_step(ins_sc);
-    }
+    insert_scalars(id, keys, vals, 3);
     double nce = NAN, z[NZP], q[3][NZP];
     nc_eff("hooke_jkr", Nc, kn, 8.7, &nce);
     make_pile(nce, phi_off, z, q);
