@@ -32,7 +32,9 @@ static void record_pair(struct sim *s, int i, int j, double fx, double fy, doubl
 
 /* Output of one thread's share of the pair loop: where its forces and torques go, its diagnostics. */
 struct force_out {
-    double *fx, *fy, *fz, *tx, *ty, *tz;
+    double *fx, *fy, *fz, *tx, *ty, *tz;       /* grains j < jend (and every i): the sim's own arrays */
+    double *sfx, *sfy, *sfz, *stx, *sty, *stz; /* the other j: the thread's spill buffer */
+    int jend, jfrozen; /* j goes to the sim's arrays when j < jend or j >= jfrozen */
     double max_overlap;
     int64_t ncontacts;
 };
@@ -160,15 +162,23 @@ static inline __attribute__((always_inline)) void batch_flush(struct sim *restri
     if (ov > o->max_overlap) o->max_overlap = ov;
     double *restrict fx = o->fx, *restrict fy = o->fy, *restrict fz = o->fz;
     double *restrict tx = o->tx, *restrict ty = o->ty, *restrict tz = o->tz;
+    double *restrict sfx = o->sfx, *restrict sfy = o->sfy, *restrict sfz = o->sfz;
+    double *restrict stx = o->stx, *restrict sty = o->sty, *restrict stz = o->stz;
+    const int jend = o->jend, jfrozen = o->jfrozen;
     struct contact_hist *restrict hist = s->nb.hist;
     for (int q = 0; q < nb; q++) {
         const int i = b->i[q], j = b->j[q];
         hist[b->k[q]] = (struct contact_hist){b->sx[q], b->sy[q], b->sz[q]};
         fx[i] += b->Fx[q], fy[i] += b->Fy[q], fz[i] += b->Fz[q];
-        fx[j] -= b->Fx[q], fy[j] -= b->Fy[q], fz[j] -= b->Fz[q];
         const double ri = b->ri[q], rj = b->rj[q];
         tx[i] -= ri * b->cx[q], ty[i] -= ri * b->cy[q], tz[i] -= ri * b->cz[q];
-        tx[j] -= rj * b->cx[q], ty[j] -= rj * b->cy[q], tz[j] -= rj * b->cz[q];
+        if (j < jend || j >= jfrozen) { /* always on one thread; with threads, j of my rows or frozen ones I own */
+            fx[j] -= b->Fx[q], fy[j] -= b->Fy[q], fz[j] -= b->Fz[q];
+            tx[j] -= rj * b->cx[q], ty[j] -= rj * b->cy[q], tz[j] -= rj * b->cz[q];
+        } else {
+            sfx[j] -= b->Fx[q], sfy[j] -= b->Fy[q], sfz[j] -= b->Fz[q];
+            stx[j] -= rj * b->cx[q], sty[j] -= rj * b->cy[q], stz[j] -= rj * b->cz[q];
+        }
     }
     if (s->record) {
         const double *z = s->z;
@@ -262,20 +272,75 @@ static void pair_rows(struct sim *s, int i0, int i1, struct force_out *o)
     }
 }
 
-/* First row of thread t of nt: rows split so that each thread gets about the same number of list
- * entries (binary search in the CSR offsets). */
-static int row_split(const struct sim *s, int t, int nt)
+/* Split of the rows between nt threads, so that each gets about the same work. A row's cost is its list
+ * entries (the pair search) plus SPLIT_W per pair in contact (the law and the accumulation): the contacts
+ * cluster in the dense bottom of the flow, so a split by entries alone gave thread 0 two thirds of the
+ * work (perf, 10,000 grains). W = 4.5 is the measured cost of a contact relative to an entry (perf:
+ * pair loop 42% and search 31% of a serial step at 3.5 entries per contact). The contacts are counted at
+ * the positions of the last build (x0, y0, z0, stored in the checkpoint): the split is a function of the
+ * list alone, so it is the same after a restart, and the results stay deterministic for a given thread
+ * count. Computed once per build. */
+#define SPLIT_W 4.5
+static void row_splits(struct sim *s, int nt)
 {
-    if (t <= 0) return 0;
-    if (t >= nt) return s->nm;
-    int64_t target = s->nb.nentries * t / nt;
-    int lo = 0, hi = s->nm;
-    while (lo < hi) {
-        int mid = lo + (hi - lo) / 2;
-        if (s->nb.start[mid] < target) lo = mid + 1;
-        else hi = mid;
+    const struct neigh *nb = &s->nb;
+    if (s->split_nt == nt && s->split_build == nb->builds) return;
+    const double *x0 = nb->x0, *y0 = nb->y0, *z0 = nb->z0, *r = s->r;
+    const int nm = s->nm;
+    double total = 0;
+    double *cum = xmalloc(((size_t)nm + 1) * sizeof *cum);
+    int *jmax = xmalloc(((size_t)nm + 1) * sizeof *jmax); /* largest mobile j of rows 0 .. i - 1 */
+    uint8_t *tf = xmalloc((size_t)nm + 1); /* row i has a frozen j */
+    cum[0] = 0;
+    jmax[0] = -1;
+    for (int i = 0; i < nm; i++) {
+        int contacts = 0, jm = jmax[i];
+        tf[i] = 0;
+        for (int64_t k = nb->start[i]; k < nb->start[i + 1]; k++) {
+            const uint32_t e = nb->entry[k];
+            const int j = (int)(e & NEIGH_J_MASK), img = (int)(e >> NEIGH_IMG_SHIFT);
+            if (j < nm && j > jm) jm = j;
+            tf[i] |= j >= nm;
+            const double dx = x0[i] - x0[j] - nb->ox[img], dy = y0[i] - y0[j] - nb->oy[img], dz = z0[i] - z0[j];
+            const double rs = r[i] + r[j];
+            contacts += dx * dx + dy * dy + dz * dz < rs * rs;
+        }
+        total += (double)(nb->start[i + 1] - nb->start[i]) + SPLIT_W * contacts;
+        cum[i + 1] = total;
+        jmax[i + 1] = jm;
     }
-    return lo;
+    s->split_row[0] = 0;
+    for (int t = 1; t < nt; t++) {
+        const double target = total * t / nt;
+        int lo = 0, hi = nm; /* first row whose cumulative cost reaches the target */
+        while (lo < hi) {
+            int mid = lo + (hi - lo) / 2;
+            if (cum[mid] < target) lo = mid + 1;
+            else hi = mid;
+        }
+        lo &= ~7; /* whole cache lines of every per-grain array */
+        s->split_row[t] = lo < s->split_row[t - 1] ? s->split_row[t - 1] : lo;
+    }
+    s->split_row[nt] = nm;
+    /* thread t spills the mobile grains split_row[t + 1] <= j < split_band[t] (its rows' j beyond them) */
+    for (int t = 0; t < nt; t++) {
+        const int e = s->split_row[t + 1], b = jmax[s->split_row[t + 1]] + 1;
+        s->split_band[t] = b > e ? b : e;
+    }
+    /* the frozen grains: written directly by the one thread whose rows touch them (the bottom rows of a
+     * z-sorted pile), else spilled by every thread */
+    s->split_frozen = -1;
+    for (int t = 0, owners = 0; t < nt; t++) {
+        int touches = 0;
+        for (int i = s->split_row[t]; i < s->split_row[t + 1] && !touches; i++) touches = tf[i];
+        if (touches) s->split_frozen = owners++ ? -1 : t;
+        if (owners > 1) break;
+    }
+    free(tf);
+    free(jmax);
+    free(cum);
+    s->split_nt = nt;
+    s->split_build = nb->builds;
 }
 
 static void zero6(double *const a[6], size_t n)
@@ -301,12 +366,16 @@ static void pack_positions(struct sim *s, int g0, int g1)
     for (int i = g0; i < g1; i++) xr[4 * i] = x[i], xr[4 * i + 1] = y[i], xr[4 * i + 2] = z[i], xr[4 * i + 3] = r[i];
 }
 
-/* Threads (OpenMP, --threads T): thread t computes its rows into private arrays (thread 0 into the sim's
- * own), then the arrays are summed grain by grain in the fixed order 0, 1, ..., T-1. The result is
- * deterministic for a given T and equal to the serial one up to rounding (a grain's contributions are
- * grouped per thread before being added). The pair-force record (tests) is serial only. In the one parallel
- * region each thread first packs its share of the grains (then a barrier), unless the integrator already
- * wrote xr (force_compute_prepacked: no barrier), computes its rows, and after a barrier sums its grain range. */
+/* Threads (OpenMP, --threads T): the rows are split between the threads (row_splits). Thread t adds the
+ * forces of its pairs (i, j), split_row[t] <= i < j (half list), directly into the sim's arrays for i and
+ * for the j among its own rows, which no other thread writes; a j beyond its rows (the first rows of the
+ * next thread, and the frozen grains) goes to its spill buffer tbuf[t]. After a barrier each thread adds
+ * the spills, in the fixed order 0, 1, ..., T-1, into the grains of its own rows and into its share of the
+ * frozen grains. So the result is deterministic for a given T, and equal to the serial one up to rounding
+ * (the spilled contributions of a grain are grouped per thread). The spill is zeroed over its band and the
+ * frozen grains only: a few hundred grains instead of every grain. The pair-force record (tests) is serial
+ * only. In the one parallel region each thread first packs its share of the grains (then a barrier),
+ * unless the integrator already wrote xr (force_compute_prepacked: no barrier). */
 static void force_run(struct sim *s, int packed)
 {
     const size_t n = (size_t)s->n;
@@ -314,55 +383,72 @@ static void force_run(struct sim *s, int packed)
     pack_alloc(s);
     int nt = (int)s->p.threads;
     if (nt < 1 || s->record || s->nm < SIM_PARALLEL_MIN) nt = 1;
+    if (nt > 64) nt = 64;
     s->nrec = 0;
+    const int z0 = s->f_zeroed ? s->nm : 0; /* first grain of the sim's force arrays still to zero */
+    s->f_zeroed = 0;
     if (nt == 1) {
         if (!packed) pack_positions(s, 0, s->n);
-        double *own[6] = {s->fx, s->fy, s->fz, s->tx, s->ty, s->tz};
-        zero6(own, n);
-        struct force_out o = {s->fx, s->fy, s->fz, s->tx, s->ty, s->tz, 0, 0};
+        double *own[6] = {s->fx + z0, s->fy + z0, s->fz + z0, s->tx + z0, s->ty + z0, s->tz + z0};
+        zero6(own, n - (size_t)z0);
+        struct force_out o = {s->fx, s->fy, s->fz, s->tx, s->ty, s->tz, 0, 0, 0, 0, 0, 0, s->n, s->n, 0, 0};
         pair_rows(s, 0, s->nm, &o);
         s->max_overlap = o.max_overlap;
         s->ncontacts = o.ncontacts;
     } else {
-        if (s->tbuf_n < nt - 1 || s->tbuf_cap < s->cap) {
+        if (s->tbuf_n < nt || s->tbuf_cap < s->cap) {
             for (int t = 0; t < s->tbuf_n; t++) free(s->tbuf[t]);
             free(s->tbuf);
-            s->tbuf_n = nt - 1;
+            s->tbuf_n = nt;
             s->tbuf_cap = s->cap;
             s->tbuf = xmalloc((size_t)s->tbuf_n * sizeof *s->tbuf);
             for (int t = 0; t < s->tbuf_n; t++) s->tbuf[t] = xmalloc((size_t)s->cap * 6 * sizeof(double));
         }
         struct force_out out[64];
-        if (nt > 64) nt = 64;
+        row_splits(s, nt);
+        const int nm = s->nm, nf = s->n - nm;
+        double *const sim6[6] = {s->fx, s->fy, s->fz, s->tx, s->ty, s->tz};
 #pragma omp parallel num_threads(nt)
         {
 #ifdef _OPENMP
-            int t = omp_get_thread_num();
+            const int t = omp_get_thread_num();
 #else
-            int t = 0;
+            const int t = 0;
 #endif
             if (!packed) pack_positions(s, (int)((int64_t)s->n * t / nt), (int)((int64_t)s->n * (t + 1) / nt));
-            struct force_out *o = &out[t];
-            if (t == 0) *o = (struct force_out){s->fx, s->fy, s->fz, s->tx, s->ty, s->tz, 0, 0};
-            else {
-                double *b = s->tbuf[t - 1];
-                *o = (struct force_out){b, b + n, b + 2 * n, b + 3 * n, b + 4 * n, b + 5 * n, 0, 0};
+            const int r0 = s->split_row[t], r1 = s->split_row[t + 1], band = s->split_band[t];
+            double *b = s->tbuf[t];
+            /* the frozen grains: all mine (direct) if I own them, else my share of the spill sums */
+            const int fown = s->split_frozen, spill_f = fown < 0;
+            const int f0 = spill_f ? nm + (int)((int64_t)nf * t / nt) : (fown == t ? nm : s->n);
+            const int f1 = spill_f ? nm + (int)((int64_t)nf * (t + 1) / nt) : s->n;
+            for (int k = 0; k < 6; k++) {
+                memset(sim6[k] + f0, 0, (size_t)(f1 - f0) * sizeof(double));
+                if (!z0) memset(sim6[k] + r0, 0, (size_t)(r1 - r0) * sizeof(double));
+                memset(b + (size_t)k * n + r1, 0, (size_t)(band - r1) * sizeof(double));
+                if (spill_f) memset(b + (size_t)k * n + nm, 0, (size_t)nf * sizeof(double));
             }
-            double *mine[6] = {o->fx, o->fy, o->fz, o->tx, o->ty, o->tz};
-            zero6(mine, n);
+            /* on this thread's stack, copied out at the end: the threads' diagnostics in one array would
+             * share a cache line, written at every batch */
+            struct force_out mine = {s->fx,     s->fy,     s->fz, s->tx, s->ty, s->tz, b, b + n, b + 2 * n, b + 3 * n,
+                                     b + 4 * n, b + 5 * n, r1,    fown == t ? nm : s->n, 0, 0};
             if (!packed) {
 #pragma omp barrier
             }
-            pair_rows(s, row_split(s, t, nt), row_split(s, t + 1, nt), o);
+            pair_rows(s, r0, r1, &mine);
+            out[t] = mine;
 #pragma omp barrier
-            /* reduction over grains, in thread order 1..nt-1 for every grain */
-            int g0 = (int)((int64_t)s->n * t / nt), g1 = (int)((int64_t)s->n * (t + 1) / nt);
-            for (int q = 1; q < nt; q++) {
-                const double *b = s->tbuf[q - 1];
+            /* the spills, thread order 0 .. T-1 for every grain: into my rows, and my share of the frozen */
+            for (int q = 0; q < nt; q++) {
+                const double *src0 = s->tbuf[q];
+                const int m0 = r0 > s->split_row[q + 1] ? r0 : s->split_row[q + 1]; /* spilled by q: >= its end */
+                const int m1 = r1 < s->split_band[q] ? r1 : s->split_band[q];
                 for (int k = 0; k < 6; k++) {
-                    double *dst = (k == 0 ? s->fx : k == 1 ? s->fy : k == 2 ? s->fz : k == 3 ? s->tx : k == 4 ? s->ty : s->tz);
-                    const double *src = b + (size_t)k * n;
-                    for (int i = g0; i < g1; i++) dst[i] += src[i];
+                    double *dst = sim6[k];
+                    const double *src = src0 + (size_t)k * n;
+                    for (int i = m0; i < m1; i++) dst[i] += src[i];
+                    if (spill_f)
+                        for (int i = f0; i < f1; i++) dst[i] += src[i];
                 }
             }
         }

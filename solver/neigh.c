@@ -7,6 +7,10 @@
 
 #include "util.h"
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 void neigh_init(struct neigh *nb, int nm_cap, int n_cap, double skin)
 {
     memset(nb, 0, sizeof *nb);
@@ -88,15 +92,28 @@ static void bounds(const double *v, int n, double *lo, double *hi)
     *hi = b;
 }
 
-static void ensure_entries(struct neigh *nb, int64_t need)
+/* A growable (entry, hist) array pair: the list itself, or one thread's part of it during a build. */
+struct entries {
+    uint32_t *e;
+    struct contact_hist *h;
+    int64_t cap;
+};
+
+static void ensure_entries(struct entries *a, int64_t need)
 {
-    if (need <= nb->cap) return;
-    int64_t cap = nb->cap ? nb->cap : 1024;
+    if (need <= a->cap) return;
+    int64_t cap = a->cap ? a->cap : 1024;
     while (cap < need) cap *= 2;
-    nb->entry = xrealloc(nb->entry, (size_t)cap * sizeof *nb->entry);
-    nb->hist = xrealloc(nb->hist, (size_t)cap * sizeof *nb->hist);
-    nb->cap = cap;
+    a->e = xrealloc(a->e, (size_t)cap * sizeof *a->e);
+    a->h = xrealloc(a->h, (size_t)cap * sizeof *a->h);
+    a->cap = cap;
 }
+
+/* The cell grid of one build. */
+struct grid {
+    struct axis ax, ay, az;
+    int ncx, ncy, ncz;
+};
 
 /* Insertion sort of one grain's entries by j, carrying nothing else (history is attached afterwards). */
 static void sort_by_j(uint32_t *e, int64_t n)
@@ -111,6 +128,60 @@ static void sort_by_j(uint32_t *e, int64_t n)
         }
         e[b + 1] = v;
     }
+}
+
+/* The half list of grain i (its j > i within R_i + R_j + skin, sorted by j, with the history carried over
+ * from the old list) appended to a at ne; returns the new end. start_i receives ne. */
+static int64_t build_row(const struct neigh *nb, const struct neigh_input *in, const struct grid *g, int have_old,
+                         int i, struct entries *a, int64_t ne, int64_t *start_i)
+{
+    const int ncx = g->ncx, ncy = g->ncy, ncz = g->ncz;
+    *start_i = ne;
+    ensure_entries(a, ne + 512);
+    const double xi = in->x[i], yi = in->y[i], zi = in->z[i], ri = in->r[i] + nb->skin;
+    const int ci = nb->cell_of[i];
+    const int cx = ci % ncx, cy = (ci / ncx) % ncy, cz = ci / (ncx * ncy);
+    for (int dz = -1; dz <= 1; dz++) {
+        int zz = cz + dz;
+        if (zz < 0 || zz >= ncz) continue;
+        for (int dy = -1; dy <= 1; dy++) {
+            int yy = cy + dy, sy = 0;
+            if (g->ay.periodic) {
+                if (yy < 0) yy += ncy, sy = -1;
+                else if (yy >= ncy) yy -= ncy, sy = 1;
+            } else if (yy < 0 || yy >= ncy) continue;
+            for (int dx = -1; dx <= 1; dx++) {
+                int xx = cx + dx, sx = 0;
+                if (g->ax.periodic) {
+                    if (xx < 0) xx += ncx, sx = -1;
+                    else if (xx >= ncx) xx -= ncx, sx = 1;
+                } else if (xx < 0 || xx >= ncx) continue;
+                const int img = (sx + 1) * 3 + (sy + 1);
+                const double oxv = sx * in->Lx, oyv = sy * in->Ly;
+                const int c = (zz * ncy + yy) * ncx + xx;
+                for (int q = nb->cell_start[c]; q < nb->cell_start[c + 1]; q++) {
+                    const int j = nb->cell_list[q];
+                    if (j <= i) continue;
+                    double ddx = xi - in->x[j] - oxv, ddy = yi - in->y[j] - oyv, ddz = zi - in->z[j];
+                    double cut = ri + in->r[j];
+                    if (ddx * ddx + ddy * ddy + ddz * ddz < cut * cut) {
+                        if (ne >= a->cap) ensure_entries(a, ne + 512);
+                        a->e[ne++] = (uint32_t)j | ((uint32_t)img << NEIGH_IMG_SHIFT);
+                    }
+                }
+            }
+        }
+    }
+    sort_by_j(a->e + *start_i, ne - *start_i);
+    /* History: merge with the old sorted list of i. */
+    int64_t k = *start_i, b = have_old ? nb->old_start[i] : 0, bend = have_old ? nb->old_start[i + 1] : 0;
+    for (; k < ne; k++) {
+        uint32_t j = a->e[k] & NEIGH_J_MASK;
+        while (b < bend && (nb->old_entry[b] & NEIGH_J_MASK) < j) b++;
+        if (b < bend && (nb->old_entry[b] & NEIGH_J_MASK) == j) a->h[k] = nb->old_hist[b];
+        else a->h[k] = (struct contact_hist){0, 0, 0};
+    }
+    return ne;
 }
 
 int neigh_build(struct neigh *nb, const struct neigh_input *in, char **cause)
@@ -173,53 +244,48 @@ int neigh_build(struct neigh *nb, const struct neigh_input *in, char **cause)
         nb->ox[k] = (k / 3 - 1) * in->Lx;
         nb->oy[k] = (k % 3 - 1) * in->Ly;
     }
+    const struct grid g = {ax, ay, az, ncx, ncy, ncz};
     int64_t ne = 0;
-    for (int i = 0; i < nm; i++) {
-        nb->start[i] = ne;
-        ensure_entries(nb, ne + 512);
-        const double xi = in->x[i], yi = in->y[i], zi = in->z[i], ri = in->r[i] + nb->skin;
-        const int ci = nb->cell_of[i];
-        const int cx = ci % ncx, cy = (ci / ncx) % ncy, cz = ci / (ncx * ncy);
-        for (int dz = -1; dz <= 1; dz++) {
-            int zz = cz + dz;
-            if (zz < 0 || zz >= ncz) continue;
-            for (int dy = -1; dy <= 1; dy++) {
-                int yy = cy + dy, sy = 0;
-                if (ay.periodic) {
-                    if (yy < 0) yy += ncy, sy = -1;
-                    else if (yy >= ncy) yy -= ncy, sy = 1;
-                } else if (yy < 0 || yy >= ncy) continue;
-                for (int dx = -1; dx <= 1; dx++) {
-                    int xx = cx + dx, sx = 0;
-                    if (ax.periodic) {
-                        if (xx < 0) xx += ncx, sx = -1;
-                        else if (xx >= ncx) xx -= ncx, sx = 1;
-                    } else if (xx < 0 || xx >= ncx) continue;
-                    const int img = (sx + 1) * 3 + (sy + 1);
-                    const double oxv = sx * in->Lx, oyv = sy * in->Ly;
-                    const int c = (zz * ncy + yy) * ncx + xx;
-                    for (int q = nb->cell_start[c]; q < nb->cell_start[c + 1]; q++) {
-                        const int j = nb->cell_list[q];
-                        if (j <= i) continue;
-                        double ddx = xi - in->x[j] - oxv, ddy = yi - in->y[j] - oyv, ddz = zi - in->z[j];
-                        double cut = ri + in->r[j];
-                        if (ddx * ddx + ddy * ddy + ddz * ddz < cut * cut) {
-                            if (ne >= nb->cap) ensure_entries(nb, ne + 512);
-                            nb->entry[ne++] = (uint32_t)j | ((uint32_t)img << NEIGH_IMG_SHIFT);
-                        }
-                    }
-                }
+    int nt = in->threads > 1 && nm >= 256 ? in->threads : 1;
+    if (nt > 64) nt = 64;
+    if (nt == 1) {
+        struct entries a = {nb->entry, nb->hist, nb->cap};
+        for (int i = 0; i < nm; i++) ne = build_row(nb, in, &g, have_old, i, &a, ne, &nb->start[i]);
+        nb->entry = a.e, nb->hist = a.h, nb->cap = a.cap;
+    } else {
+        /* Threads: each builds the rows of an even share into its own arrays (start[i] relative to its
+         * part), then the parts are copied one after the other: the same list, bit for bit, as serially. */
+        struct entries part[64] = {{0}};
+        int64_t len[64], off[65];
+#pragma omp parallel num_threads(nt)
+        {
+#ifdef _OPENMP
+            const int t = omp_get_thread_num();
+#else
+            const int t = 0;
+#endif
+            const int i0 = (int)((int64_t)nm * t / nt), i1 = (int)((int64_t)nm * (t + 1) / nt);
+            int64_t m = 0;
+            for (int i = i0; i < i1; i++) m = build_row(nb, in, &g, have_old, i, &part[t], m, &nb->start[i]);
+            len[t] = m;
+#pragma omp barrier
+#pragma omp single
+            {
+                off[0] = 0;
+                for (int q = 0; q < nt; q++) off[q + 1] = off[q] + len[q];
+                struct entries a = {nb->entry, nb->hist, nb->cap};
+                ensure_entries(&a, off[nt] + 1);
+                nb->entry = a.e, nb->hist = a.h, nb->cap = a.cap;
             }
+            if (len[t]) {
+                memcpy(nb->entry + off[t], part[t].e, (size_t)len[t] * sizeof *nb->entry);
+                memcpy(nb->hist + off[t], part[t].h, (size_t)len[t] * sizeof *nb->hist);
+            }
+            for (int i = i0; i < i1; i++) nb->start[i] += off[t];
+            free(part[t].e);
+            free(part[t].h);
         }
-        sort_by_j(nb->entry + nb->start[i], ne - nb->start[i]);
-        /* History: merge with the old sorted list of i. */
-        int64_t a = nb->start[i], b = have_old ? nb->old_start[i] : 0, bend = have_old ? nb->old_start[i + 1] : 0;
-        for (; a < ne; a++) {
-            uint32_t j = nb->entry[a] & NEIGH_J_MASK;
-            while (b < bend && (nb->old_entry[b] & NEIGH_J_MASK) < j) b++;
-            if (b < bend && (nb->old_entry[b] & NEIGH_J_MASK) == j) nb->hist[a] = nb->old_hist[b];
-            else nb->hist[a] = (struct contact_hist){0, 0, 0};
-        }
+        ne = off[nt];
     }
     nb->start[nm] = ne;
     nb->nentries = ne;

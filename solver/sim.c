@@ -119,7 +119,7 @@ static void wrap_positions(struct sim *s)
 static int build(struct sim *s, char **cause)
 {
     wrap_positions(s);
-    struct neigh_input in = {s->n, s->nm, s->x, s->y, s->z, s->r, s->periodic, s->Lx, s->Ly};
+    struct neigh_input in = {s->n, s->nm, s->x, s->y, s->z, s->r, s->periodic, s->Lx, s->Ly, (int)s->p.threads};
     return neigh_build(&s->nb, &in, cause);
 }
 
@@ -183,7 +183,7 @@ void sim_rebuild(struct sim *s)
     char *cause = NULL;
     wrap_positions(s);
     if (s->sort_every > 0 && s->nb.builds > 0 && s->nb.builds % s->sort_every == 0) reorder(s);
-    struct neigh_input in = {s->n, s->nm, s->x, s->y, s->z, s->r, s->periodic, s->Lx, s->Ly};
+    struct neigh_input in = {s->n, s->nm, s->x, s->y, s->z, s->r, s->periodic, s->Lx, s->Ly, (int)s->p.threads};
     if (neigh_build(&s->nb, &in, &cause)) die(EXIT_BADINPUT, "%s", cause); /* validated at sim_prepare */
 }
 
@@ -335,7 +335,9 @@ static void correct(struct sim *s)
  * memory-bound): per grain exactly the operations of correct, swap, drift, in that order, so the result is
  * bit-identical to calling them one after the other. The caller swaps the force buffers afterwards.
  * Grains i0 <= i < i1. The new positions are also written into the packed s->xr (x, y, z; R unchanged), so
- * that the next force evaluation needs no pack pass (force_compute_prepacked). */
+ * that the next force evaluation needs no pack pass (force_compute_prepacked), and the old forces, read for
+ * the last time, are zeroed: after the swap they are the buffer the next evaluation accumulates into, which
+ * then needs no zeroing pass of its mobile grains (s->f_zeroed). */
 static int correct_drift_rows(struct sim *s, int i0, int i1)
 {
     const double dt = s->dt, hdt = 0.5 * dt, hdt2 = 0.5 * dt * dt, gx = s->g[0], gy = s->g[1], gz = s->g[2];
@@ -345,8 +347,8 @@ static int correct_drift_rows(struct sim *s, int i0, int i1)
     double *restrict wx = s->wx, *restrict wy = s->wy, *restrict wz = s->wz;
     const double *restrict fx = s->fx, *restrict fy = s->fy, *restrict fz = s->fz;
     const double *restrict tx = s->tx, *restrict ty = s->ty, *restrict tz = s->tz;
-    const double *restrict ofx = s->ofx, *restrict ofy = s->ofy, *restrict ofz = s->ofz;
-    const double *restrict otx = s->otx, *restrict oty = s->oty, *restrict otz = s->otz;
+    double *restrict ofx = s->ofx, *restrict ofy = s->ofy, *restrict ofz = s->ofz;
+    double *restrict otx = s->otx, *restrict oty = s->oty, *restrict otz = s->otz;
     const double *restrict invm = s->invm, *restrict invI = s->invI;
     const double *restrict x0 = s->nb.x0, *restrict y0 = s->nb.y0, *restrict z0 = s->nb.z0;
     double *restrict xr = s->xr;
@@ -366,6 +368,7 @@ static int correct_drift_rows(struct sim *s, int i0, int i1)
         vx[i] = ux + dt * ax, vy[i] = uy + dt * ay, vz[i] = uz + dt * az;
         wx[i] = px + dt * tx[i] * iI, wy[i] = py + dt * ty[i] * iI, wz[i] = pz + dt * tz[i] * iI;
         if (pack) xr[4 * i] = x[i], xr[4 * i + 1] = y[i], xr[4 * i + 2] = z[i];
+        ofx[i] = ofy[i] = ofz[i] = otx[i] = oty[i] = otz[i] = 0; /* the next step's force buffer */
         const double ddx = x[i] - x0[i], ddy = y[i] - y0[i], ddz = z[i] - z0[i];
         moved |= !(ddx * ddx + ddy * ddy + ddz * ddz <= half_skin2);
     }
@@ -446,6 +449,7 @@ int sim_run(struct sim *s, int64_t nsteps)
             moved = correct_drift(s);
             swap_forces(s);
             packed = 1;
+            s->f_zeroed = 1; /* fx..tz of the mobile grains are 0 (correct_drift_rows) */
         }
     }
     s->ke_last = sim_kinetic_energy(s);

@@ -66,9 +66,17 @@ struct sim {
 
     double *xr; /* packed x, y, z, R per grain (force.c, refreshed every force evaluation) */
     int xr_cap;
-    /* per-thread force buffers (threads > 1): tbuf[t] holds 6 arrays of cap doubles */
+    /* per-thread spill buffers (threads > 1, force.c): tbuf[t] holds 6 arrays of cap doubles */
     int tbuf_n, tbuf_cap;
     double **tbuf;
+    /* rows of each thread's share of the pair loop (force.c, row_splits): split_row[t] <= i <
+     * split_row[t + 1], computed for split_nt threads from the list of build number split_build */
+    int split_nt;
+    int f_zeroed; /* 1: fx..tz of the mobile grains are already 0 (the integrator zeroed them) */
+    int64_t split_build;
+    int split_row[65];
+    int split_frozen;   /* the thread that writes the frozen grains directly, or -1: every thread spills them */
+    int split_band[64]; /* thread t writes the grains split_row[t + 1] <= j < split_band[t] to its spill */
 
     char *error; /* message of the last failure (sim_step returned EXIT_UNSTABLE) */
 };

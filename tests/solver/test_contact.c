@@ -737,11 +737,13 @@ static void test_a11_wrap(void)
     sim_destroy(w);
 }
 
-/* A11 with threads (--threads 2, force.c's OpenMP rows): a 512-grain cohesive frictional packing in a
- * periodic box. The first forces and torques equal the serial ones to 1e-13 of the largest force (only the
- * grouping of a grain's contributions differs); momentum is conserved to 1e-12 per step; two threaded
- * runs are bit-identical (deterministic for a given thread count). */
-static struct sim *threaded_packing(int threads)
+/* A11 with threads (--threads T, force.c's OpenMP rows): a 512-grain cohesive frictional packing in a
+ * periodic box, alone or between two frozen layers (a floor, and a lid, so that the frozen grains are
+ * touched by the first and the last thread: the spilled path of force.c), on 2 and 3 threads. The first
+ * forces and torques, on every grain, frozen ones included, equal the serial ones to 1e-13 of the largest
+ * force (only the grouping of a grain's contributions differs); momentum is conserved to 1e-12 per step
+ * (without frozen grains); two threaded runs are bit-identical (deterministic for a given thread count). */
+static struct sim *threaded_packing(int threads, int frozen)
 {
     struct params p = pair_params(2e5, 100, 8.70, 0.5);
     p.threads = threads;
@@ -758,14 +760,21 @@ static struct sim *threaded_packing(int threads)
                 s->vx[i] = urand() - 0.5, s->vy[i] = urand() - 0.5, s->vz[i] = urand() - 0.5;
                 s->wx[i] = 2 * (urand() - 0.5), s->wy[i] = 2 * (urand() - 0.5), s->wz[i] = 2 * (urand() - 0.5);
             }
+    if (frozen)
+        for (int a = 0; a < 8; a++)
+            for (int b = 0; b < 8; b++)
+                for (int lid = 0; lid < 2; lid++)
+                    sim_add_grain(s, a + 0.5 + 2e-4 * urand(), b + 0.5 + 2e-4 * urand(), lid ? 8.0 : -1.0,
+                                  1.0 + 0.004 * urand(), 1);
     rng_state = keep;
     prepare_or_die(s);
     return s;
 }
 
-static void test_a11_threads(void)
+static void test_a11_threads(int threads, int frozen)
 {
-    struct sim *s1 = threaded_packing(1), *s2 = threaded_packing(2), *s3 = threaded_packing(2);
+    struct sim *s1 = threaded_packing(1, frozen), *s2 = threaded_packing(threads, frozen);
+    struct sim *s3 = threaded_packing(threads, frozen);
     const double *a[6] = {s1->fx, s1->fy, s1->fz, s1->tx, s1->ty, s1->tz};
     const double *b[6] = {s2->fx, s2->fy, s2->fz, s2->tx, s2->ty, s2->tz};
     double fbig = 0, dmax = 0;
@@ -774,12 +783,17 @@ static void test_a11_threads(void)
             fbig = fmax(fbig, fabs(a[k][i]));
             dmax = fmax(dmax, fabs(a[k][i] - b[k][i]));
         }
+    double fz_frozen = 0; /* the floor and the lid carry forces: the frozen grains are in the check */
+    for (int i = s1->nm; i < s1->n; i++) fz_frozen += fabs(s1->fz[i]);
     CHECK(s1->ncontacts > 1000 && s1->ncontacts == s2->ncontacts, "threads: %lld vs %lld contacts (set-up)",
           (long long)s1->ncontacts, (long long)s2->ncontacts);
-    CHECK(dmax <= 1e-13 * fbig, "threads: forces differ from serial by %.3e of the largest force", dmax / fbig);
-    printf("%s A11 --threads 2 vs serial, 512 grains, %lld contacts: max force/torque difference %.2e of the largest "
-           "force (<= 1e-13)\n",
-           dmax <= 1e-13 * fbig ? "ok  " : "FAIL", (long long)s1->ncontacts, dmax / fbig);
+    CHECK(!frozen || fz_frozen > 1, "threads: no force on the frozen layers (set-up): %g", fz_frozen);
+    CHECK(dmax <= 1e-13 * fbig, "threads %d: forces differ from serial by %.3e of the largest force", threads,
+          dmax / fbig);
+    printf("%s A11 --threads %d vs serial, 512 grains%s, %lld contacts: max force/torque difference %.2e of the "
+           "largest force (<= 1e-13)\n",
+           dmax <= 1e-13 * fbig ? "ok  " : "FAIL", threads, frozen ? " between 128 frozen" : "",
+           (long long)s1->ncontacts, dmax / fbig);
     double worst = 0;
     int failed = 0;
     for (int k = 0; k < 200 && !failed; k++) {
@@ -797,10 +811,22 @@ static void test_a11_threads(void)
     int same = !failed && memcmp(s2->x, s3->x, (size_t)s2->n * sizeof(double)) == 0 &&
                memcmp(s2->vz, s3->vz, (size_t)s2->n * sizeof(double)) == 0 &&
                memcmp(s2->wy, s3->wy, (size_t)s2->n * sizeof(double)) == 0;
-    CHECK(!failed && worst <= 1e-12, "threads: momentum per step %.3e", worst);
-    CHECK(same, "threads: two --threads 2 runs differ after 200 steps");
-    printf("%s A11 --threads 2: momentum per step %.2e (<= 1e-12); two threaded runs bit-identical after 200 steps: %s\n",
-           !failed && worst <= 1e-12 && same ? "ok  " : "FAIL", worst, same ? "yes" : "NO");
+    /* and after the 200 steps, the serial run against the threaded one: every force still agrees (the
+     * rounding differences grow, but stay far below this bound), frozen grains included */
+    step_or_fail(s1, 200, &failed);
+    double dlate = 0;
+    for (int k = 0; k < 6 && !failed; k++)
+        for (int i = 0; i < s1->n; i++) dlate = fmax(dlate, fabs(a[k][i] - b[k][i]));
+    CHECK(!failed && dlate <= 1e-8 * fbig, "threads %d: after 200 steps forces differ from serial by %.3e", threads,
+          dlate / fbig);
+    printf("%s A11 --threads %d%s vs serial after 200 steps: max force/torque difference %.2e of the largest (<= 1e-8)\n",
+           !failed && dlate <= 1e-8 * fbig ? "ok  " : "FAIL", threads, frozen ? " with frozen layers" : "", dlate / fbig);
+    const int mom_ok = frozen || worst <= 1e-12; /* the frozen layers take momentum */
+    CHECK(!failed && mom_ok, "threads: momentum per step %.3e", worst);
+    CHECK(same, "threads: two --threads %d runs differ after 200 steps", threads);
+    printf("%s A11 --threads %d%s: momentum per step %.2e%s; two threaded runs bit-identical after 200 steps: %s\n",
+           !failed && mom_ok && same ? "ok  " : "FAIL", threads, frozen ? " with frozen layers" : "", worst,
+           frozen ? " (not checked: the frozen layers take momentum)" : " (<= 1e-12)", same ? "yes" : "NO");
     sim_destroy(s1);
     sim_destroy(s2);
     sim_destroy(s3);
@@ -823,7 +849,9 @@ int main(void)
     test_a11_momentum();
     test_a11_periodic();
     test_a11_wrap();
-    test_a11_threads();
+    test_a11_threads(2, 0);
+    test_a11_threads(2, 1);
+    test_a11_threads(3, 1);
     printf("time: %.2f s\n", wall_seconds() - t0);
     return test_report();
 }

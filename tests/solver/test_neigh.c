@@ -7,7 +7,10 @@
  * R_i + R_j + skin, offset over the 9 periodic images, or only 0 in an open box); each grain's list sorted
  * by j, j > i, no duplicates. The history transfer of a rebuild keeps exactly the springs of the pairs
  * present in both lists (also when a grain wraps through a face and its image code changes) and zeroes new
- * ones. A periodic box narrower than three cells is refused with a message. Units: d. */
+ * ones. A periodic box narrower than three cells is refused with a message. The list built on 2 and 3
+ * threads (rows in parallel, parts concatenated) is the serial one bit for bit, histories included.
+ * Units: d. */
+#include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -37,7 +40,7 @@ static void packing_free(struct packing *p)
 
 static struct neigh_input input_of(const struct packing *p)
 {
-    return (struct neigh_input){p->n, p->nm, p->x, p->y, p->z, p->r, p->periodic, p->Lx, p->Ly};
+    return (struct neigh_input){p->n, p->nm, p->x, p->y, p->z, p->r, p->periodic, p->Lx, p->Ly, 1};
 }
 
 /* n grains, nfrozen of them (the last) in a base layer z in [0, 1); the others uniform in the box
@@ -250,6 +253,49 @@ static void test_history(void)
     packing_free(&p);
 }
 
+/* Threads: two lists, one built serially and one on T threads, through a build, a history-carrying rebuild
+ * after the grains moved, equal entry for entry (j, image, spring) and row for row. */
+static void test_threads(int threads)
+{
+    const double skin = 0.2;
+    struct packing p = make_packing(3000, 300, 1, 10, 10, 20, 0.4, 0.6);
+    struct neigh a, b;
+    neigh_init(&a, p.nm, p.n, skin);
+    neigh_init(&b, p.nm, p.n, skin);
+    struct neigh_input ia = input_of(&p), ib = input_of(&p);
+    ib.threads = threads;
+    char *cause = NULL;
+    int64_t diff = 0, checked = 0;
+    for (int round = 0; round < 2; round++) {
+        if (neigh_build(&a, &ia, &cause) || neigh_build(&b, &ib, &cause)) {
+            CHECK(0, "threads: build failed: %s", cause);
+            break;
+        }
+        diff += a.nentries != b.nentries;
+        for (int i = 0; i <= p.nm; i++) diff += a.start[i] != b.start[i];
+        for (int64_t e = 0; e < a.nentries && e < b.nentries; e++, checked++) {
+            diff += a.entry[e] != b.entry[e];
+            diff += memcmp(&a.hist[e], &b.hist[e], sizeof a.hist[e]) != 0;
+            if (round == 0) { /* springs to carry through the rebuild */
+                const struct contact_hist h = {urand(), urand(), urand()};
+                a.hist[e] = b.hist[e] = h;
+            }
+        }
+        for (int i = 0; i < p.nm; i++) {
+            p.x[i] = fmod(p.x[i] + 0.09 * (urand() - 0.5) + p.Lx, p.Lx);
+            p.y[i] = fmod(p.y[i] + 0.09 * (urand() - 0.5) + p.Ly, p.Ly);
+            p.z[i] += 0.09 * (urand() - 0.5);
+        }
+    }
+    CHECK(diff == 0 && checked > 10000, "threads %d: %lld differences over %lld entries (2 builds)", threads,
+          (long long)diff, (long long)checked);
+    printf("%s neigh_build on %d threads = serial, build and rebuild: %lld entries, %lld differences\n",
+           diff == 0 ? "ok  " : "FAIL", threads, (long long)checked, (long long)diff);
+    neigh_free(&a);
+    neigh_free(&b);
+    packing_free(&p);
+}
+
 /* A periodic box with fewer than three cells across is refused (-1) with a message naming the axis. */
 static void test_small_box(void)
 {
@@ -273,6 +319,8 @@ int main(void)
     test_sets();
     test_history();
     test_small_box();
+    test_threads(2);
+    test_threads(3);
     printf("time: %.2f s\n", wall_seconds() - t0);
     return test_report();
 }
