@@ -15,8 +15,9 @@
 #              keeps N_c^eff = N_c (N_c/k_n)^1/2 / Q^1/4 (the paper's eq. for hooke_jkr), seeds 1 and 2
 #   row  13    the base with steady-tol 0.001: never "steady", it runs to t-max, and its time series is the
 #              long reference of the window / tolerance / t-avg study
+#   rows 14-15 seeds 4 and 5 of the base (added when seeds 1-3 scattered by 7% in v^s)
 # The averaging window, the steady tolerance and t-avg are studied after the fact on the time series of the
-# seed runs (scripts/speed-accuracy.sh), the skin by short timed runs (bench).
+# long reference (row 13; scripts/speed-accuracy.sh); the skin is varied in flow.yaml.
 # Units: length d, time (d/g)^1/2, force m g, k_n m g/d.
 campaign: sa-plug
 description: speed against error on a cohesive plug flow (theta 29, N_c^eff 1.165), one choice at a time
@@ -29,15 +30,15 @@ params:
   t-avg: 200
   t-max: 1000
 axes:
-  Nc:             [92.83, 92.83, 92.83, 92.83, 92.83, 92.83, 92.83, 92.83, 92.83, 92.83, 200,   200, 92.83]
-  kn:             [2.0e5, 2.0e5, 2.0e5, 2.0e5, 2.0e5, 2.0e5, 2.0e5, 2.0e5, 2.0e5, 2.0e5, 2.0e6, 2.0e6, 2.0e5]
-  seed:           [1,     2,     3,     1,     1,     1,     1,     1,     1,     1,     1,     2, 1]
-  dt-factor:      [50,    50,    50,    10,    20,    100,   50,    50,    50,    50,    50,    50, 50]
-  Lx:             [8,     8,     8,     8,     8,     8,     5,     8,     8,     8,     8,     8, 8]
-  Ly:             [8,     8,     8,     8,     8,     8,     5,     8,     8,     8,     8,     8, 8]
-  H:              [16,    16,    16,    16,    16,    16,    16,    12,    20,    16,    16,    16, 16]
-  base-thickness: [1.8,   1.8,   1.8,   1.8,   1.8,   1.8,   1.8,   1.8,   1.8,   3.0,   1.8,   1.8, 1.8]
-  steady-tol:     [0.05, 0.05, 0.05, 0.05, 0.05, 0.05, 0.05, 0.05, 0.05, 0.05, 0.05, 0.05, 0.001]
+  Nc:             [92.83, 92.83, 92.83, 92.83, 92.83, 92.83, 92.83, 92.83, 92.83, 92.83, 200,   200, 92.83, 92.83, 92.83]
+  kn:             [2.0e5, 2.0e5, 2.0e5, 2.0e5, 2.0e5, 2.0e5, 2.0e5, 2.0e5, 2.0e5, 2.0e5, 2.0e6, 2.0e6, 2.0e5, 2.0e5, 2.0e5]
+  seed:           [1,     2,     3,     1,     1,     1,     1,     1,     1,     1,     1,     2, 1, 4, 5]
+  dt-factor:      [50,    50,    50,    10,    20,    100,   50,    50,    50,    50,    50,    50, 50, 50, 50]
+  Lx:             [8,     8,     8,     8,     8,     8,     5,     8,     8,     8,     8,     8, 8, 8, 8]
+  Ly:             [8,     8,     8,     8,     8,     8,     5,     8,     8,     8,     8,     8, 8, 8, 8]
+  H:              [16,    16,    16,    16,    16,    16,    16,    12,    20,    16,    16,    16, 16, 16, 16]
+  base-thickness: [1.8,   1.8,   1.8,   1.8,   1.8,   1.8,   1.8,   1.8,   1.8,   3.0,   1.8,   1.8, 1.8, 1.8, 1.8]
+  steady-tol:     [0.05, 0.05, 0.05, 0.05, 0.05, 0.05, 0.05, 0.05, 0.05, 0.05, 0.05, 0.05, 0.001, 0.05, 0.05]
 zip:
   - [Nc, kn, seed, dt-factor, Lx, Ly, H, base-thickness, steady-tol]
 run:
