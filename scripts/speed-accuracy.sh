@@ -2,7 +2,7 @@
 # speed-accuracy.sh: the tables and plots of the speed-against-error study (issue 8; docs/speed-accuracy.md,
 # sections 5 and 6) from the database of campaigns/speed-accuracy/{flow,plug,softer-2e7}.yaml.
 #
-#   scripts/speed-accuracy.sh [--build DIR] [--db DB] [--export]
+#   scripts/speed-accuracy.sh [--build DIR] [--db DB] [--export] [--out DIR]
 #
 # 1. Copies DB (default: restores docs/speed-accuracy/sa.sql.gz) into DIR/speed-accuracy/sa.db (default DIR:
 #    build). With --db, the copy is made with sqlite3 .backup (consistent while a sweep writes), and the time
@@ -14,17 +14,19 @@
 #    the base seeds), sa_pareto (each choice against the base: error, whether it exceeds the seed scatter,
 #    cost ratio), sa_window (the steady-state window / tolerance and averaging time, after the fact on the
 #    long reference's time series).
-# 3. Renders docs/speed-accuracy/study.md from docs/speed-accuracy/study.md.in (`sweep render`) and draws
-#    docs/speed-accuracy/pareto.png (gnuplot).
+# 3. Renders OUT/study.md from docs/speed-accuracy/study.md.in (`sweep render`) and draws OUT/pareto.png
+#    (gnuplot); OUT is docs/speed-accuracy unless --out names another folder (tests/orch/test_speed_accuracy.sh
+#    rebuilds into a scratch one and compares study.md with the committed file byte for byte).
 # Units: length d, time (d/g)^1/2, velocity (g d)^1/2, stress m g/d^2; cost in particle-steps and CPU seconds.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
-build="$root/build" db="" export=0
+build="$root/build" db="" export=0 outdir=""
 while [ $# -gt 0 ]; do
     case "$1" in
     --build) build="$2"; shift 2 ;;
     --db) db="$2"; shift 2 ;;
     --export) export=1; shift ;;
+    --out) outdir="$2"; shift 2 ;;
     *) echo "speed-accuracy.sh: unknown argument '$1' (see the header of $0)" >&2; exit 2 ;;
     esac
 done
@@ -33,7 +35,10 @@ for c in sqlite3 gnuplot; do
 done
 doc="$root/docs/speed-accuracy"
 dump="$doc/sa.sql.gz"
-work="$build/speed-accuracy"
+outdir="${outdir:-$doc}"
+mkdir -p "$outdir"
+work="$build/speed-accuracy" # the database copy and scratch files (OUT/work with --out)
+[ "$outdir" != "$doc" ] && work="$outdir/work"
 mkdir -p "$work"
 out="$work/sa.db"
 rm -f "$out" "$out.tmp"
@@ -214,7 +219,7 @@ panel() { # panel CAMPAIGN TITLE: the gnuplot commands of one panel (an empty on
 }
 {
     echo 'set terminal pngcairo size 1100,480 font ",10"'
-    echo "set output '$doc/pareto.png'"
+    echo "set output '$outdir/pareto.png'"
     echo 'set multiplot layout 1,2 title "Speed against error: one choice at a time from the base (units: d, (d/g)^{1/2}; cost in 10^6 particle-steps)"'
     echo 'set logscale x; set xlabel "cost of one result (10^6 particle-steps)"; set ylabel "|v^s - base mean| / base mean (%)"; set key top left'
     panel sa-flow "cohesionless, theta 27, 8 x 8 x 12"
@@ -222,5 +227,5 @@ panel() { # panel CAMPAIGN TITLE: the gnuplot commands of one panel (an empty on
     echo 'unset multiplot'
 } > "$work/pareto.gp"
 gnuplot "$work/pareto.gp"
-"$build/sweep" render "$doc/study.md.in" --db "$out" --out "$doc/study.md"
-echo "speed-accuracy.sh: wrote $doc/study.md and $doc/pareto.png from $out"
+"$build/sweep" render "$doc/study.md.in" --db "$out" --out "$outdir/study.md"
+echo "speed-accuracy.sh: wrote $outdir/study.md and $outdir/pareto.png from $out"

@@ -5,10 +5,6 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-
 #include "sim.h"
 #include "util.h"
 
@@ -410,11 +406,7 @@ static void force_run(struct sim *s, int packed)
         double *const sim6[6] = {s->fx, s->fy, s->fz, s->tx, s->ty, s->tz};
 #pragma omp parallel num_threads(nt)
         {
-#ifdef _OPENMP
-            const int t = omp_get_thread_num();
-#else
-            const int t = 0;
-#endif
+            const int t = thread_num();
             if (!packed) pack_positions(s, (int)((int64_t)s->n * t / nt), (int)((int64_t)s->n * (t + 1) / nt));
             const int r0 = s->split_row[t], r1 = s->split_row[t + 1], band = s->split_band[t];
             double *b = s->tbuf[t];

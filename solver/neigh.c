@@ -7,10 +7,6 @@
 
 #include "util.h"
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-
 void neigh_init(struct neigh *nb, int nm_cap, int n_cap, double skin)
 {
     memset(nb, 0, sizeof *nb);
@@ -130,6 +126,17 @@ static void sort_by_j(uint32_t *e, int64_t n)
     }
 }
 
+/* Cell c (possibly one beyond either end) of an axis: wrapped through a periodic axis, with *shift the
+ * image crossed (-1, 0, 1); -1 when it is off an open axis. */
+static inline int neighbour_cell(const struct axis *a, int c, int *shift)
+{
+    *shift = 0;
+    if (c >= 0 && c < a->nc) return c;
+    if (!a->periodic) return -1;
+    *shift = c < 0 ? -1 : 1;
+    return c < 0 ? c + a->nc : c - a->nc;
+}
+
 /* The half list of grain i (its j > i within R_i + R_j + skin, sorted by j, with the history carried over
  * from the old list) appended to a at ne; returns the new end. start_i receives ne. */
 static int64_t build_row(const struct neigh *nb, const struct neigh_input *in, const struct grid *g, int have_old,
@@ -145,17 +152,13 @@ static int64_t build_row(const struct neigh *nb, const struct neigh_input *in, c
         int zz = cz + dz;
         if (zz < 0 || zz >= ncz) continue;
         for (int dy = -1; dy <= 1; dy++) {
-            int yy = cy + dy, sy = 0;
-            if (g->ay.periodic) {
-                if (yy < 0) yy += ncy, sy = -1;
-                else if (yy >= ncy) yy -= ncy, sy = 1;
-            } else if (yy < 0 || yy >= ncy) continue;
+            int sy;
+            const int yy = neighbour_cell(&g->ay, cy + dy, &sy);
+            if (yy < 0) continue;
             for (int dx = -1; dx <= 1; dx++) {
-                int xx = cx + dx, sx = 0;
-                if (g->ax.periodic) {
-                    if (xx < 0) xx += ncx, sx = -1;
-                    else if (xx >= ncx) xx -= ncx, sx = 1;
-                } else if (xx < 0 || xx >= ncx) continue;
+                int sx;
+                const int xx = neighbour_cell(&g->ax, cx + dx, &sx);
+                if (xx < 0) continue;
                 const int img = (sx + 1) * 3 + (sy + 1);
                 const double oxv = sx * in->Lx, oyv = sy * in->Ly;
                 const int c = (zz * ncy + yy) * ncx + xx;
@@ -259,11 +262,7 @@ int neigh_build(struct neigh *nb, const struct neigh_input *in, char **cause)
         int64_t len[64], off[65];
 #pragma omp parallel num_threads(nt)
         {
-#ifdef _OPENMP
-            const int t = omp_get_thread_num();
-#else
-            const int t = 0;
-#endif
+            const int t = thread_num();
             const int i0 = (int)((int64_t)nm * t / nt), i1 = (int)((int64_t)nm * (t + 1) / nt);
             int64_t m = 0;
             for (int i = i0; i < i1; i++) m = build_row(nb, in, &g, have_old, i, &part[t], m, &nb->start[i]);

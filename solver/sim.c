@@ -4,10 +4,6 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-
 #include "force.h"
 #include "util.h"
 
@@ -387,11 +383,7 @@ static int correct_drift(struct sim *s)
     int moved = 0;
 #pragma omp parallel num_threads(nt) reduction(| : moved)
     {
-#ifdef _OPENMP
-        const int t = omp_get_thread_num(), nth = omp_get_num_threads();
-#else
-        const int t = 0, nth = 1;
-#endif
+        const int t = thread_num(), nth = thread_count();
         const int i0 = t == 0 ? 0 : (int)((int64_t)nm * t / nth) & ~7;
         const int i1 = t == nth - 1 ? nm : (int)((int64_t)nm * (t + 1) / nth) & ~7;
         moved |= correct_drift_rows(s, i0, i1);

@@ -18,4 +18,9 @@ double wall_seconds(void);
 /* CPU time of this process in seconds (all threads). */
 double cpu_seconds(void);
 
+/* The calling thread's number and the team size inside an OpenMP parallel region (0 and 1 outside one,
+ * and without OpenMP). */
+int thread_num(void);
+int thread_count(void);
+
 #endif
