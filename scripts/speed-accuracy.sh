@@ -48,14 +48,14 @@ raw_tables="meta campaigns campaign_revisions campaign_jobs param_columns jobs a
 if [ -n "$db" ]; then
     [ -f "$db" ] || { echo "speed-accuracy.sh: no database '$db'" >&2; exit 2; }
     sqlite3 "$db" ".backup '$out.tmp'"
-    # the time series of the runs the window study and the plots need (long references, base seeds)
+    dbdir=$(cd "$(dirname "$db")" && pwd) # run folders are relative to the database's
+    # the time series of the long references (steady-tol < 0.01), for the window study
     sqlite3 "$out.tmp" "DROP TABLE IF EXISTS sa_series;
         CREATE TABLE sa_series (job_id INTEGER, t REAL, ke REAL, bx REAL, bz REAL, u REAL);"
     sqlite3 -separator ' ' "$out.tmp" "SELECT j.id, j.run_dir FROM jobs j WHERE j.state = 'done' AND j.scene = 'incline'
-        AND (j.steady_tol < 0.01 OR (j.dt_factor = 50 AND j.skin = 0.1 AND j.base_thickness = 1.8))" |
-    dbdir=$(cd "$(dirname "$db")" && pwd)
+        AND j.steady_tol < 0.01" |
     while read -r id dir; do
-        case "$dir" in /*) ;; *) dir="$dbdir/$dir" ;; esac # run folders are relative to the database's
+        case "$dir" in /*) ;; *) dir="$dbdir/$dir" ;; esac
         h5="$dir/result.h5"
         [ -f "$h5" ] || { echo "speed-accuracy.sh: job $id: no $h5 (series skipped)" >&2; continue; }
         for d in t ke_per_grain base_balance_x base_balance_z mean_vx; do
@@ -68,7 +68,9 @@ if [ -n "$db" ]; then
     done
     if [ "$export" = 1 ]; then
         mkdir -p "$doc"
-        { sqlite3 "$out.tmp" .schema
+        { echo "PRAGMA application_id = $(sqlite3 "$out.tmp" 'PRAGMA application_id');"
+          echo "PRAGMA user_version = $(sqlite3 "$out.tmp" 'PRAGMA user_version');"
+          sqlite3 "$out.tmp" .schema
           for t in $raw_tables sa_series; do sqlite3 "$out.tmp" ".mode insert $t" "SELECT * FROM $t"; done
         } | gzip -9n > "$dump.tmp"
         mv "$dump.tmp" "$dump"
