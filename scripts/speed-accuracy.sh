@@ -198,11 +198,14 @@ sqlite3 "$out.tmp" "UPDATE sa_window SET t_steady = NULLIF(t_steady, ''), u_avg 
     n_blocks = NULLIF(n_blocks, ''), tol = NULLIF(tol, '');"
 mv "$out.tmp" "$out"
 
-# Pareto plot: |error of v^s| (% of the base mean) against the cost (particle-steps), one panel per case,
-# the seed-scatter threshold 2 s sqrt(1 + 1/n) as a horizontal line.
+# Pareto plot: |error of v^s| (% of the base mean) against the cost (particle-steps), one panel per case:
+# the numerical choices (dt, box, base, skin) and the base seeds themselves, with the seed-scatter bound
+# 2 s sqrt(1 + 1/n) as a dashed line. H is left out (a different flow, not an error: see the table).
 for c in sa-flow sa-plug; do
-    sqlite3 -separator ' ' "$out" "SELECT p.mps, abs(p.dv_pct), replace(p.label, ' ', '_') FROM sa_pareto p
-        WHERE p.campaign = '$c' AND p.choice NOT IN ('tol') ORDER BY p.mps" > "$work/$c.dat"
+    sqlite3 -separator ' ' "$out" "SELECT p.mps, abs(p.dv_pct), replace(p.label, ' ', '') FROM sa_pareto p
+        WHERE p.campaign = '$c' AND p.choice IN ('dt', 'L', 'base', 'skin') ORDER BY p.mps" > "$work/$c.dat"
+    sqlite3 -separator ' ' "$out" "SELECT p.mps, abs(p.dv_pct) FROM sa_pareto p
+        WHERE p.campaign = '$c' AND p.choice = 'seed' ORDER BY p.mps" > "$work/$c-seeds.dat"
     sqlite3 "$out" "SELECT 200 * sd_v_s * sqrt(1 + 1.0 / n) / v_s FROM sa_scatter WHERE campaign = '$c'" > "$work/$c.thr"
 done
 panel() { # panel CAMPAIGN TITLE: the gnuplot commands of one panel (an empty one while it has no runs)
@@ -210,20 +213,21 @@ panel() { # panel CAMPAIGN TITLE: the gnuplot commands of one panel (an empty on
     thr=$(cat "$work/$c.thr")
     echo "set title \"$title\""
     if [ ! -s "$work/$c.dat" ]; then
-        echo "unset arrow 1; set xrange [1:10]; set yrange [0:1]; plot NaN title 'no finished runs yet'"
+        echo "unset arrow 1; set xrange [1000:100000]; set yrange [0:1]; plot NaN title 'no finished runs yet'"
         return
     fi
-    echo "set autoscale xy"
-    if [ -n "$thr" ]; then echo "set arrow 1 from graph 0, first $thr to graph 1, first $thr nohead dt 2 lc rgb 'gray'"
+    echo "set xrange [1000:30000]; set yrange [0:*]; set offsets 0, 0, graph 0.3, 0"
+    if [ -n "$thr" ]; then echo "set arrow 1 from graph 0, first $thr to graph 1, first $thr nohead dt 2 lc rgb 'gray40'"
     else echo "unset arrow 1"; fi
-    echo "plot '$work/$c.dat' u 1:2 w p pt 7 ps 1.2 lc rgb '#1f77b4' title 'runs (dashed: seed scatter 2 s (1 + 1/n)^{1/2})', \\"
-    echo "     '' u 1:2:3 w labels offset 0,0.9 font ',7' notitle"
+    echo "plot '$work/$c.dat' u 1:2 w p pt 7 ps 1.3 lc rgb '#1f77b4' title 'one choice changed', \\"
+    echo "     '' u 1:2:3 w labels offset 0,0.9 font ',8' notitle, \\"
+    echo "     '$work/$c-seeds.dat' u 1:2 w p pt 6 ps 1.3 lc rgb 'gray40' title 'base seeds (dashed: 2 s (1 + 1/n)^(1/2))'"
 }
 {
-    echo 'set terminal pngcairo size 1100,480 font ",10"'
+    echo 'set terminal pngcairo size 1100,480 font ",10" noenhanced'
     echo "set output '$outdir/pareto.png'"
-    echo 'set multiplot layout 1,2 title "Speed against error: one choice at a time from the base (units: d, (d/g)^{1/2}; cost in 10^6 particle-steps)"'
-    echo 'set logscale x; set xlabel "cost of one result (10^6 particle-steps)"; set ylabel "|v^s - base mean| / base mean (%)"; set key top left'
+    echo 'set multiplot layout 1,2 title "Speed against error: one choice at a time from the base (units: d, (d/g)^1/2; cost in 10^6 particle-steps)"'
+    echo 'set logscale x; set xlabel "cost of one result (10^6 particle-steps)"; set ylabel "|v^s - base mean| / base mean (%)"; set key top left reverse Left'
     panel sa-flow "cohesionless, theta 27, 8 x 8 x 12"
     panel sa-plug "cohesive plug, N_c 92.83, theta 29, 8 x 8 x 16"
     echo 'unset multiplot'
