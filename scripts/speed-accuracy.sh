@@ -70,8 +70,10 @@ if [ -n "$db" ]; then
         mkdir -p "$doc"
         { echo "PRAGMA application_id = $(sqlite3 "$out.tmp" 'PRAGMA application_id');"
           echo "PRAGMA user_version = $(sqlite3 "$out.tmp" 'PRAGMA user_version');"
+          echo "BEGIN;" # one transaction: restoring row by row would sync the disk at every row
           sqlite3 "$out.tmp" .schema
           for t in $raw_tables sa_series; do sqlite3 "$out.tmp" ".mode insert $t" "SELECT * FROM $t"; done
+          echo "COMMIT;"
         } | gzip -9n > "$dump.tmp"
         mv "$dump.tmp" "$dump"
         echo "speed-accuracy.sh: wrote $dump ($(stat -c %s "$dump") bytes)"
