@@ -12,14 +12,23 @@ set grid
 set key outside right top spacing 1.1 font ",9"
 set logscale x
 $d0 << EOD
+0.460320372 0
+EOD
+$d1 << EOD
 0.04117230573 0
 0.1627478283 0
 0.460320372 0
 1.301982626 6.296655786
 EOD
-$d1 << EOD
+$d2 << EOD
+0.460320372 0
+1.301982626 6.034951706
+EOD
+$d3 << EOD
 0.6 0
 0.6 6.296655786
 EOD
-plot $d0 using 1:2 with points pt 1 ps 1.2 title "theta = 29 deg" noenhanced, \
-     $d1 using 1:2 with lines lw 2 title "paper: plug onset Nc_eff = 0.6 (29 deg)" noenhanced
+plot $d0 using 1:2 with points pt 1 ps 1.2 title "theta = 27 deg" noenhanced, \
+     $d1 using 1:2 with points pt 2 ps 1.2 title "theta = 29 deg" noenhanced, \
+     $d2 using 1:2 with points pt 3 ps 1.2 title "theta = 30 deg" noenhanced, \
+     $d3 using 1:2 with lines lw 2 title "paper: plug onset Nc_eff = 0.6 (29 deg)" noenhanced
