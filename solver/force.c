@@ -286,17 +286,16 @@ static void row_splits(struct sim *s, int nt)
     double total = 0;
     double *cum = xmalloc(((size_t)nm + 1) * sizeof *cum);
     int *jmax = xmalloc(((size_t)nm + 1) * sizeof *jmax); /* largest mobile j of rows 0 .. i - 1 */
-    uint8_t *tf = xmalloc((size_t)nm + 1); /* row i has a frozen j */
+    int ffirst = -1, flast = -1; /* the first and the last row with a frozen j */
     cum[0] = 0;
     jmax[0] = -1;
     for (int i = 0; i < nm; i++) {
-        int contacts = 0, jm = jmax[i];
-        tf[i] = 0;
+        int contacts = 0, jm = jmax[i], frozen = 0;
         for (int64_t k = nb->start[i]; k < nb->start[i + 1]; k++) {
             const uint32_t e = nb->entry[k];
             const int j = (int)(e & NEIGH_J_MASK), img = (int)(e >> NEIGH_IMG_SHIFT);
             if (j < nm && j > jm) jm = j;
-            tf[i] |= j >= nm;
+            frozen |= j >= nm;
             const double dx = x0[i] - x0[j] - nb->ox[img], dy = y0[i] - y0[j] - nb->oy[img], dz = z0[i] - z0[j];
             const double rs = r[i] + r[j];
             contacts += dx * dx + dy * dy + dz * dz < rs * rs;
@@ -304,6 +303,7 @@ static void row_splits(struct sim *s, int nt)
         total += (double)(nb->start[i + 1] - nb->start[i]) + SPLIT_W * contacts;
         cum[i + 1] = total;
         jmax[i + 1] = jm;
+        if (frozen) flast = i, ffirst = ffirst < 0 ? i : ffirst;
     }
     s->split_row[0] = 0;
     for (int t = 1; t < nt; t++) {
@@ -324,15 +324,10 @@ static void row_splits(struct sim *s, int nt)
         s->split_band[t] = b > e ? b : e;
     }
     /* the frozen grains: written directly by the one thread whose rows touch them (the bottom rows of a
-     * z-sorted pile), else spilled by every thread */
-    s->split_frozen = -1;
-    for (int t = 0, owners = 0; t < nt; t++) {
-        int touches = 0;
-        for (int i = s->split_row[t]; i < s->split_row[t + 1] && !touches; i++) touches = tf[i];
-        if (touches) s->split_frozen = owners++ ? -1 : t;
-        if (owners > 1) break;
-    }
-    free(tf);
+     * z-sorted pile; thread 0 when none does), else spilled by every thread */
+    s->split_frozen = ffirst < 0 ? 0 : -1;
+    for (int t = 0; t < nt && ffirst >= 0; t++)
+        if (s->split_row[t] <= ffirst && flast < s->split_row[t + 1]) s->split_frozen = t;
     free(jmax);
     free(cum);
     s->split_nt = nt;
@@ -377,17 +372,15 @@ static void force_run(struct sim *s, int packed)
     const size_t n = (size_t)s->n;
     if (s->xr_cap < s->cap) packed = 0;
     pack_alloc(s);
-    int nt = (int)s->p.threads;
-    if (nt < 1 || s->record || s->nm < SIM_PARALLEL_MIN) nt = 1;
-    if (nt > 64) nt = 64;
+    const int nt = s->record ? 1 : sim_threads(s); /* the pair-force record is serial */
     s->nrec = 0;
-    const int z0 = s->f_zeroed ? s->nm : 0; /* first grain of the sim's force arrays still to zero */
-    s->f_zeroed = 0;
+    const int z0 = packed ? s->nm : 0; /* first grain of the sim's force arrays still to zero */
     if (nt == 1) {
         if (!packed) pack_positions(s, 0, s->n);
         double *own[6] = {s->fx + z0, s->fy + z0, s->fz + z0, s->tx + z0, s->ty + z0, s->tz + z0};
         zero6(own, n - (size_t)z0);
-        struct force_out o = {s->fx, s->fy, s->fz, s->tx, s->ty, s->tz, 0, 0, 0, 0, 0, 0, s->n, s->n, 0, 0};
+        struct force_out o = {.fx = s->fx, .fy = s->fy, .fz = s->fz, .tx = s->tx, .ty = s->ty, .tz = s->tz,
+                              .jend = s->n, .jfrozen = s->n}; /* every j direct */
         pair_rows(s, 0, s->nm, &o);
         s->max_overlap = o.max_overlap;
         s->ncontacts = o.ncontacts;
@@ -400,7 +393,7 @@ static void force_run(struct sim *s, int packed)
             s->tbuf = xmalloc((size_t)s->tbuf_n * sizeof *s->tbuf);
             for (int t = 0; t < s->tbuf_n; t++) s->tbuf[t] = xmalloc((size_t)s->cap * 6 * sizeof(double));
         }
-        struct force_out out[64];
+        struct force_out out[SIM_THREADS_MAX];
         row_splits(s, nt);
         const int nm = s->nm, nf = s->n - nm;
         double *const sim6[6] = {s->fx, s->fy, s->fz, s->tx, s->ty, s->tz};
@@ -422,8 +415,9 @@ static void force_run(struct sim *s, int packed)
             }
             /* on this thread's stack, copied out at the end: the threads' diagnostics in one array would
              * share a cache line, written at every batch */
-            struct force_out mine = {s->fx,     s->fy,     s->fz, s->tx, s->ty, s->tz, b, b + n, b + 2 * n, b + 3 * n,
-                                     b + 4 * n, b + 5 * n, r1,    fown == t ? nm : s->n, 0, 0};
+            struct force_out mine = {.fx = s->fx, .fy = s->fy, .fz = s->fz, .tx = s->tx, .ty = s->ty, .tz = s->tz,
+                                     .sfx = b, .sfy = b + n, .sfz = b + 2 * n, .stx = b + 3 * n, .sty = b + 4 * n,
+                                     .stz = b + 5 * n, .jend = r1, .jfrozen = fown == t ? nm : s->n};
             if (!packed) {
 #pragma omp barrier
             }

@@ -6,8 +6,8 @@ struct sim;
  * base traction) for the current positions and velocities, updating the contact history. The model and
  * whether adhesion is on are chosen here once, outside the pair loop. */
 void force_compute(struct sim *s);
-/* The same, when the packed positions s->xr of the mobile grains are already current (the integrator
- * wrote them, sim.c) and nothing else moved or renumbered grains since the last force_compute: the pack
- * pass (and with threads its barrier) is skipped. */
+/* The same, right after the fused integrator step (sim.c, correct_drift), with nothing moved or renumbered
+ * since: it wrote the packed positions s->xr of the mobile grains and zeroed their force and torque
+ * arrays, so the pack pass (and with threads its barrier) and their zeroing are skipped. */
 void force_compute_prepacked(struct sim *s);
 #endif

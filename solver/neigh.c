@@ -249,8 +249,7 @@ int neigh_build(struct neigh *nb, const struct neigh_input *in, char **cause)
     }
     const struct grid g = {ax, ay, az, ncx, ncy, ncz};
     int64_t ne = 0;
-    int nt = in->threads > 1 && nm >= 256 ? in->threads : 1;
-    if (nt > 64) nt = 64;
+    const int nt = in->threads > 1 ? (in->threads < 64 ? in->threads : 64) : 1;
     if (nt == 1) {
         struct entries a = {nb->entry, nb->hist, nb->cap};
         for (int i = 0; i < nm; i++) ne = build_row(nb, in, &g, have_old, i, &a, ne, &nb->start[i]);

@@ -52,7 +52,7 @@ struct neigh_input {
     const double *x, *y, *z, *r;
     int periodic;
     double Lx, Ly;
-    int threads; /* rows built in parallel when > 1 (the list is the same whatever the count) */
+    int threads; /* rows built in parallel when > 1, at most 64 (the list is the same whatever the count) */
 };
 
 void neigh_init(struct neigh *nb, int nm_cap, int n_cap, double skin);

@@ -101,6 +101,18 @@ static double meff_min(const struct sim *s)
 
 double sim_tc_min(const struct sim *s) { return contact_time(&s->cp, meff_min(s)); }
 
+int sim_threads(const struct sim *s)
+{
+    int nt = (int)s->p.threads;
+    if (nt < 1 || s->nm < SIM_PARALLEL_MIN) return 1;
+    return nt > SIM_THREADS_MAX ? SIM_THREADS_MAX : nt;
+}
+
+static struct neigh_input neigh_input_of(const struct sim *s)
+{
+    return (struct neigh_input){s->n, s->nm, s->x, s->y, s->z, s->r, s->periodic, s->Lx, s->Ly, sim_threads(s)};
+}
+
 static void wrap_positions(struct sim *s)
 {
     if (!s->periodic) return;
@@ -115,7 +127,7 @@ static void wrap_positions(struct sim *s)
 static int build(struct sim *s, char **cause)
 {
     wrap_positions(s);
-    struct neigh_input in = {s->n, s->nm, s->x, s->y, s->z, s->r, s->periodic, s->Lx, s->Ly, (int)s->p.threads};
+    struct neigh_input in = neigh_input_of(s);
     return neigh_build(&s->nb, &in, cause);
 }
 
@@ -179,7 +191,7 @@ void sim_rebuild(struct sim *s)
     char *cause = NULL;
     wrap_positions(s);
     if (s->sort_every > 0 && s->nb.builds > 0 && s->nb.builds % s->sort_every == 0) reorder(s);
-    struct neigh_input in = {s->n, s->nm, s->x, s->y, s->z, s->r, s->periodic, s->Lx, s->Ly, (int)s->p.threads};
+    struct neigh_input in = neigh_input_of(s);
     if (neigh_build(&s->nb, &in, &cause)) die(EXIT_BADINPUT, "%s", cause); /* validated at sim_prepare */
 }
 
@@ -333,7 +345,7 @@ static void correct(struct sim *s)
  * Grains i0 <= i < i1. The new positions are also written into the packed s->xr (x, y, z; R unchanged), so
  * that the next force evaluation needs no pack pass (force_compute_prepacked), and the old forces, read for
  * the last time, are zeroed: after the swap they are the buffer the next evaluation accumulates into, which
- * then needs no zeroing pass of its mobile grains (s->f_zeroed). */
+ * then needs no zeroing pass of its mobile grains (force_compute_prepacked). */
 static int correct_drift_rows(struct sim *s, int i0, int i1)
 {
     const double dt = s->dt, hdt = 0.5 * dt, hdt2 = 0.5 * dt * dt, gx = s->g[0], gy = s->g[1], gz = s->g[2];
@@ -376,9 +388,7 @@ static int correct_drift_rows(struct sim *s, int i0, int i1)
  * updated by the same operations whatever the split, so the result does not depend on T. */
 static int correct_drift(struct sim *s)
 {
-    const int nm = s->nm;
-    int nt = (int)s->p.threads;
-    if (nt < 1 || nm < SIM_PARALLEL_MIN) nt = 1;
+    const int nm = s->nm, nt = sim_threads(s);
     if (nt == 1) return correct_drift_rows(s, 0, nm);
     int moved = 0;
 #pragma omp parallel num_threads(nt) reduction(| : moved)
@@ -396,7 +406,7 @@ int sim_run(struct sim *s, int64_t nsteps)
     if (nsteps <= 0) return 0;
     swap_forces(s); /* o* = forces of the previous step */
     int moved = drift(s);
-    int packed = 0; /* s->xr holds the current positions (written by correct_drift, nothing moved since) */
+    int packed = 0; /* correct_drift ran last: s->xr is current and the next force arrays are zero */
     for (int64_t st = 0; st < nsteps; st++) {
         if (moved) {
             packed = 0;
@@ -440,8 +450,7 @@ int sim_run(struct sim *s, int64_t nsteps)
         } else {
             moved = correct_drift(s);
             swap_forces(s);
-            packed = 1;
-            s->f_zeroed = 1; /* fx..tz of the mobile grains are 0 (correct_drift_rows) */
+            packed = 1; /* and fx..tz of the mobile grains are 0 (correct_drift_rows) */
         }
     }
     s->ke_last = sim_kinetic_energy(s);

@@ -24,6 +24,7 @@
 
 /* Fewest mobile grains for which the force loop and the integrator use --threads (below, one thread). */
 #define SIM_PARALLEL_MIN 256
+#define SIM_THREADS_MAX 64
 
 struct sim {
     struct params p;
@@ -72,11 +73,10 @@ struct sim {
     /* rows of each thread's share of the pair loop (force.c, row_splits): split_row[t] <= i <
      * split_row[t + 1], computed for split_nt threads from the list of build number split_build */
     int split_nt;
-    int f_zeroed; /* 1: fx..tz of the mobile grains are already 0 (the integrator zeroed them) */
     int64_t split_build;
-    int split_row[65];
+    int split_row[SIM_THREADS_MAX + 1];
     int split_frozen;   /* the thread that writes the frozen grains directly, or -1: every thread spills them */
-    int split_band[64]; /* thread t writes the grains split_row[t + 1] <= j < split_band[t] to its spill */
+    int split_band[SIM_THREADS_MAX]; /* thread t writes the grains split_row[t + 1] <= j < split_band[t] to its spill */
 
     char *error; /* message of the last failure (sim_step returned EXIT_UNSTABLE) */
 };
@@ -101,6 +101,9 @@ double sim_kinetic_energy(const struct sim *s);
 double sim_contact_energy(const struct sim *s);
 /* Collision time of the lightest pair of the run. */
 double sim_tc_min(const struct sim *s);
+/* The threads of one parallel region: --threads, but 1 below SIM_PARALLEL_MIN mobile grains (the regions
+ * would cost more than they save), at most SIM_THREADS_MAX. */
+int sim_threads(const struct sim *s);
 /* Arrange for the next step to record every contact force (rec_* arrays). */
 void sim_record_pairs(struct sim *s, int on);
 /* Set gravity for an inclination theta (degrees): g = (sin theta, 0, -cos theta). */
