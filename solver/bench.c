@@ -120,7 +120,7 @@ int bench_chute(const struct params *p, const char *lammps_data)
     double t0 = wall_seconds();
     rc = sim_run(s, warm);
     double t1 = wall_seconds();
-    int64_t builds0 = s->nb.builds;
+    int64_t builds0 = s->nb.builds, near0 = s->near_builds;
     double c1 = cpu_seconds();
     if (!rc) rc = sim_run(s, timed);
     double t2 = wall_seconds(), c2 = cpu_seconds();
@@ -139,8 +139,11 @@ int bench_chute(const struct params *p, const char *lammps_data)
     printf("timed_cpu_s: %.3f\nparticle_steps_per_cpu_s: %.4g\n", c2 - c1, (double)s->nm * (double)timed / (c2 - c1));
     printf("contacts_per_grain: %.3f\nneighbours_per_grain: %.3f\n", 2.0 * s->ncontacts / s->nm,
            (double)s->nb.nentries / s->nm);
-    printf("ke_per_grain: %.5g\nrebuilds_timed: %lld\npeak_rss_kb: %ld\n", s->ke_last / s->nm,
-           (long long)(s->nb.builds - builds0), peak_rss_kb());
+    int64_t near = 0;
+    for (int t = 0; t < s->near_nt; t++) near += s->near_n[t];
+    printf("near_per_grain: %.3f\n", (double)near / s->nm);
+    printf("ke_per_grain: %.5g\nrebuilds_timed: %lld\nnear_rebuilds_timed: %lld\npeak_rss_kb: %ld\n", s->ke_last / s->nm,
+           (long long)(s->nb.builds - builds0), (long long)(s->near_builds - near0), peak_rss_kb());
     sim_destroy(s);
     return 0;
 }

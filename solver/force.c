@@ -184,59 +184,119 @@ static inline __attribute__((always_inline)) void batch_flush(struct sim *restri
     o->ncontacts += nb;
 }
 
-/* Pass 1 over the list entries *kp <= k < kend, resumable: fills the batch with the entries in contact and
- * advances *kp. One flat loop over the entries (the row of an entry comes from nb.row), so there is no
- * short, unpredictable inner loop per grain; it runs in chunks of at most the room left in the batch (each
- * entry adds at most one contact) and stops when the room is under BATCH_SLACK or the entries are done.
- * Model-independent and kept out of line so that its loop has the registers to itself; scalar (on this
- * hardware a gathered SIMD version measured 15-20% slower). Positions and radii come from the packed xr
- * (x, y, z, R); the branch vector goes into the batch for the law. The spring of an entry whose contact
- * just opened (live but no longer in contact) is reset here: a rare, well-predicted branch instead of a
- * write to every entry. */
+/* Pass 1 over thread t's near list from *qp on, resumable: fills the batch with the entries in contact and
+ * advances *qp. The near list is compact (each entry's i, packed j and image, list index k and live flag in
+ * arrays of their own, in list order), so this is one flat, sequential loop, with no short, unpredictable
+ * inner loop per grain; it runs in chunks of at most the room left in the batch (each entry adds at most
+ * one contact) and stops when the room is under BATCH_SLACK or the entries are done. Model-independent and
+ * kept out of line so that its loop has the registers to itself; scalar (on this hardware a gathered SIMD
+ * version measured 15-20% slower). Positions and radii come from the packed xr (x, y, z, R); the branch
+ * vector goes into the batch for the law. The spring of an entry whose contact just opened (live but no
+ * longer in contact) is reset here: a rare, well-predicted branch instead of a write to every entry. While
+ * a near list stands, the live flags are its own (near_live); the list's (nb.live) are brought up to date
+ * before the next near build (near_writeback). */
 #define BATCH_SLACK 32
-static __attribute__((noinline)) int collect(struct sim *restrict s, int64_t kend, int64_t *kp,
-                                             struct batch *restrict b)
+static __attribute__((noinline)) int collect(struct sim *restrict s, int t, int64_t *qp, struct batch *restrict b)
 {
     const double *restrict xr = s->xr;
-    const uint32_t *restrict entry = s->nb.entry;
-    const int32_t *restrict row = s->nb.row;
-    uint8_t *restrict live = s->nb.live;
+    const int32_t *restrict near = s->near_k[t], *restrict ni = s->near_i[t];
+    const uint32_t *restrict ne = s->near_e[t];
+    uint8_t *restrict live = s->near_live[t];
     struct contact_hist *restrict hist = s->nb.hist;
     const double *ox = s->nb.ox, *oy = s->nb.oy;
+    const int64_t nq = s->near_n[t];
     int nb = 0;
-    int64_t k = *kp;
-    while (k < kend && nb <= BATCH - BATCH_SLACK) {
-        const int64_t kstop = kend - k > BATCH - nb ? k + (BATCH - nb) : kend;
-        for (; k < kstop; k++) {
-            const uint32_t e = entry[k];
-            const int i = row[k], j = (int)(e & NEIGH_J_MASK), img = (int)(e >> NEIGH_IMG_SHIFT);
+    int64_t q = *qp;
+    while (q < nq && nb <= BATCH - BATCH_SLACK) {
+        const int64_t qstop = nq - q > BATCH - nb ? q + (BATCH - nb) : nq;
+        for (; q < qstop; q++) {
+            const uint32_t e = ne[q];
+            const int i = ni[q], j = (int)(e & NEIGH_J_MASK), img = (int)(e >> NEIGH_IMG_SHIFT);
             const double *xi = xr + 4 * i, *xj = xr + 4 * j;
             const double dx = xi[0] - xj[0] - ox[img], dy = xi[1] - xj[1] - oy[img], dz = xi[2] - xj[2];
             const double rsum = xi[3] + xj[3];
             const int in = dx * dx + dy * dy + dz * dz < rsum * rsum;
-            if (live[k] > in) hist[k] = (struct contact_hist){0, 0, 0}; /* contact opened */
-            live[k] = (uint8_t)in;
-            b->k[nb] = (int32_t)k;
+            if (live[q] > in) hist[near[q]] = (struct contact_hist){0, 0, 0}; /* contact opened */
+            live[q] = (uint8_t)in;
+            b->k[nb] = near[q];
             b->dx[nb] = dx, b->dy[nb] = dy, b->dz[nb] = dz;
             nb += in;
         }
     }
-    *kp = k;
+    *qp = q;
     return nb;
 }
 
-/* The pairs of mobile grains i0 <= i < i1 (their half lists). Forces on both grains of a pair go to out. */
-static inline __attribute__((always_inline)) void pair_loop(struct sim *restrict s, int i0, int i1,
-                                                            struct force_out *o, const int model,
-                                                            const int cohesive)
+/* Build thread t's near list from the entries k0 <= k < k1 (its rows) at the current positions (xr): every
+ * entry closer than R_i + R_j + near_skin, and every entry with a live spring whatever its distance, so that
+ * a contact that opens is scanned once more and its spring reset. (A contact of the last step is closer
+ * than near_skin unless its grains parted by near_skin in one step, about 100 (g d)^1/2 at these time
+ * steps: that second rule is a guarantee, not a case the tests can reach.) Branch-free, like collect. */
+static void near_build(struct sim *restrict s, int t, int64_t k0, int64_t k1)
+{
+    const uint8_t *restrict live = s->nb.live;
+    if (s->near_cap[t] < k1 - k0) {
+        free(s->near_k[t]), free(s->near_i[t]), free(s->near_e[t]), free(s->near_live[t]);
+        const int64_t c = (k1 - k0) + (k1 - k0) / 4 + 64;
+        s->near_cap[t] = c;
+        s->near_k[t] = xmalloc((size_t)c * sizeof *s->near_k[t]);
+        s->near_i[t] = xmalloc((size_t)c * sizeof *s->near_i[t]);
+        s->near_e[t] = xmalloc((size_t)c * sizeof *s->near_e[t]);
+        s->near_live[t] = xmalloc((size_t)c * sizeof *s->near_live[t]);
+    }
+    int32_t *restrict ok = s->near_k[t], *restrict oi = s->near_i[t];
+    uint32_t *restrict oe = s->near_e[t];
+    uint8_t *restrict ol = s->near_live[t];
+    const double *restrict xr = s->xr;
+    const uint32_t *restrict entry = s->nb.entry;
+    const int32_t *restrict row = s->nb.row;
+    const double *ox = s->nb.ox, *oy = s->nb.oy, ns = s->near_skin;
+    int64_t n = 0;
+    for (int64_t k = k0; k < k1; k++) {
+        const uint32_t e = entry[k];
+        const int i = row[k], j = (int)(e & NEIGH_J_MASK), img = (int)(e >> NEIGH_IMG_SHIFT);
+        const double *xi = xr + 4 * i, *xj = xr + 4 * j;
+        const double dx = xi[0] - xj[0] - ox[img], dy = xi[1] - xj[1] - oy[img], dz = xi[2] - xj[2];
+        const double rn = xi[3] + xj[3] + ns;
+        ok[n] = (int32_t)k, oi[n] = i, oe[n] = e, ol[n] = live[k];
+        n += (dx * dx + dy * dy + dz * dz < rn * rn) | live[k];
+    }
+    s->near_n[t] = n;
+}
+
+/* Before a near list is rebuilt on the same Verlet list: the live flags, kept in the near lists since
+ * their build, back into the list's (a list build derives them from the springs instead). */
+static void near_writeback(struct sim *s)
+{
+    uint8_t *restrict live = s->nb.live;
+    for (int t = 0; t < s->near_nt; t++) {
+        const int32_t *restrict k = s->near_k[t];
+        const uint8_t *restrict l = s->near_live[t];
+        for (int64_t q = 0; q < s->near_n[t]; q++) live[k[q]] = l[q];
+    }
+}
+
+/* The positions of grains g0 <= i < g1 at the near build, for the integrator's displacement test. */
+static void near_reference(struct sim *s, int g0, int g1)
+{
+    const size_t b = (size_t)g0 * sizeof(double), len = (size_t)(g1 - g0) * sizeof(double);
+    memcpy((char *)s->nx0 + b, (char *)s->x + b, len);
+    memcpy((char *)s->ny0 + b, (char *)s->y + b, len);
+    memcpy((char *)s->nz0 + b, (char *)s->z + b, len);
+}
+
+/* The pairs of thread t's near list (rows i0 <= i < i1 of the half list). Forces on both grains of a pair
+ * go to out. */
+static inline __attribute__((always_inline)) void pair_loop(struct sim *restrict s, int t, struct force_out *o,
+                                                            const int model, const int cohesive)
 {
     struct batch b;
-    int64_t k = s->nb.start[i0];
-    const int64_t kend = s->nb.start[i1];
+    const int64_t nq = s->near_n[t];
+    int64_t q = 0;
     o->max_overlap = 0;
     o->ncontacts = 0;
-    while (k < kend) {
-        int nb = collect(s, kend, &k, &b);
+    while (q < nq) {
+        int nb = collect(s, t, &q, &b);
         if (nb) batch_flush(s, &b, nb, o, model, cohesive);
     }
 }
@@ -248,22 +308,27 @@ static void add_external(struct sim *s)
     for (int i = 0; i < s->nm; i++) s->fx[i] += e[3 * i], s->fy[i] += e[3 * i + 1], s->fz[i] += e[3 * i + 2];
 }
 
-/* One thread's rows: the model switch, taken once per call. */
-static void pair_rows(struct sim *s, int i0, int i1, struct force_out *o)
+/* Thread t's rows i0 <= i < i1: its near list rebuilt first when stale (with the reference positions of
+ * the grains g0 <= i < g1), then the model switch, taken once per call. */
+static void pair_rows(struct sim *s, int t, int i0, int i1, int g0, int g1, int near_ok, struct force_out *o)
 {
+    if (!near_ok) {
+        near_build(s, t, s->nb.start[i0], s->nb.start[i1]);
+        near_reference(s, g0, g1);
+    }
     const int coh = s->cp.Nc > 0;
     switch (s->cp.model) {
     case MODEL_HOOKE_JKR:
-        if (coh) pair_loop(s, i0, i1, o, MODEL_HOOKE_JKR, 1);
-        else pair_loop(s, i0, i1, o, MODEL_HOOKE_JKR, 0);
+        if (coh) pair_loop(s, t, o, MODEL_HOOKE_JKR, 1);
+        else pair_loop(s, t, o, MODEL_HOOKE_JKR, 0);
         break;
     case MODEL_HERTZ_DMT:
-        if (coh) pair_loop(s, i0, i1, o, MODEL_HERTZ_DMT, 1);
-        else pair_loop(s, i0, i1, o, MODEL_HERTZ_DMT, 0);
+        if (coh) pair_loop(s, t, o, MODEL_HERTZ_DMT, 1);
+        else pair_loop(s, t, o, MODEL_HERTZ_DMT, 0);
         break;
     default:
-        if (coh) pair_loop(s, i0, i1, o, MODEL_HOOKE_DMT_HYST, 1);
-        else pair_loop(s, i0, i1, o, MODEL_HOOKE_DMT_HYST, 0);
+        if (coh) pair_loop(s, t, o, MODEL_HOOKE_DMT_HYST, 1);
+        else pair_loop(s, t, o, MODEL_HOOKE_DMT_HYST, 0);
         break;
     }
 }
@@ -375,13 +440,17 @@ static void force_run(struct sim *s, int packed)
     const int nt = s->record ? 1 : sim_threads(s); /* the pair-force record is serial */
     s->nrec = 0;
     const int z0 = packed ? s->nm : 0; /* first grain of the sim's force arrays still to zero */
+    /* the near list stands when the integrator prepared this evaluation and found no grain beyond
+     * near_skin/2 of its reference, on the same list and thread count */
+    const int near_ok = packed && !s->near_moved && s->near_of_build == s->nb.builds && s->near_nt == nt;
+    if (!near_ok && s->near_of_build == s->nb.builds) near_writeback(s);
     if (nt == 1) {
         if (!packed) pack_positions(s, 0, s->n);
         double *own[6] = {s->fx + z0, s->fy + z0, s->fz + z0, s->tx + z0, s->ty + z0, s->tz + z0};
         zero6(own, n - (size_t)z0);
         struct force_out o = {.fx = s->fx, .fy = s->fy, .fz = s->fz, .tx = s->tx, .ty = s->ty, .tz = s->tz,
                               .jend = s->n, .jfrozen = s->n}; /* every j direct */
-        pair_rows(s, 0, s->nm, &o);
+        pair_rows(s, 0, 0, s->nm, 0, s->nm, near_ok, &o);
         s->max_overlap = o.max_overlap;
         s->ncontacts = o.ncontacts;
     } else {
@@ -421,7 +490,7 @@ static void force_run(struct sim *s, int packed)
             if (!packed) {
 #pragma omp barrier
             }
-            pair_rows(s, r0, r1, &mine);
+            pair_rows(s, t, r0, r1, (int)((int64_t)nm * t / nt), (int)((int64_t)nm * (t + 1) / nt), near_ok, &mine);
             out[t] = mine;
 #pragma omp barrier
             /* the spills, thread order 0 .. T-1 for every grain: into my rows, and my share of the frozen */
@@ -445,6 +514,8 @@ static void force_run(struct sim *s, int packed)
             s->ncontacts += out[t].ncontacts;
         }
     }
+    s->near_builds += !near_ok;
+    s->near_of_build = s->nb.builds, s->near_nt = nt, s->near_moved = 0;
     if (s->ext) add_external(s);
 }
 

@@ -11,7 +11,8 @@ static void grow(struct sim *s, int cap)
 {
     double **arrs[] = {&s->x,  &s->y,   &s->z,   &s->vx,  &s->vy,  &s->vz,  &s->wx,   &s->wy,
                        &s->wz, &s->fx,  &s->fy,  &s->fz,  &s->tx,  &s->ty,  &s->tz,   &s->ofx,
-                       &s->ofy, &s->ofz, &s->otx, &s->oty, &s->otz, &s->r,   &s->m,    &s->invm, &s->invI};
+                       &s->ofy, &s->ofz, &s->otx, &s->oty, &s->otz, &s->r,   &s->m,    &s->invm, &s->invI,
+                       &s->nx0, &s->ny0, &s->nz0};
     for (size_t k = 0; k < sizeof arrs / sizeof arrs[0]; k++) {
         *arrs[k] = xrealloc(*arrs[k], (size_t)cap * sizeof(double));
         memset(*arrs[k] + s->cap, 0, (size_t)(cap - s->cap) * sizeof(double));
@@ -35,6 +36,8 @@ struct sim *sim_create(const struct params *p)
     rng_seed(&s->rng, (uint64_t)p->seed);
     s->Lx = p->Lx;
     s->Ly = p->Ly;
+    s->near_skin = SIM_NEAR_SKIN;
+    s->near_of_build = -1;
     grow(s, 64);
     return s;
 }
@@ -45,7 +48,7 @@ void sim_destroy(struct sim *s)
     neigh_free(&s->nb);
     double *arrs[] = {s->x,   s->y,   s->z,   s->vx,  s->vy,  s->vz,  s->wx, s->wy,   s->wz,
                       s->fx,  s->fy,  s->fz,  s->tx,  s->ty,  s->tz,  s->ofx, s->ofy, s->ofz,
-                      s->otx, s->oty, s->otz, s->r,   s->m,   s->invm, s->invI};
+                      s->otx, s->oty, s->otz, s->r,   s->m,   s->invm, s->invI, s->nx0, s->ny0, s->nz0};
     for (size_t k = 0; k < sizeof arrs / sizeof arrs[0]; k++) free(arrs[k]);
     free(s->id);
     free(s->ext);
@@ -55,6 +58,7 @@ void sim_destroy(struct sim *s)
     free(s->rec_dz);
     for (int t = 0; t < s->tbuf_n; t++) free(s->tbuf[t]);
     free(s->tbuf);
+    for (int t = 0; t < SIM_THREADS_MAX; t++) free(s->near_k[t]), free(s->near_i[t]), free(s->near_e[t]), free(s->near_live[t]);
     free(s->xr);
     free(s->error);
     free(s);
@@ -349,10 +353,11 @@ static void correct(struct sim *s)
 static int correct_drift_rows(struct sim *s, int i0, int i1)
 {
     const double dt = s->dt, hdt = 0.5 * dt, hdt2 = 0.5 * dt * dt, gx = s->g[0], gy = s->g[1], gz = s->g[2];
-    const double half_skin2 = 0.25 * s->nb.skin * s->nb.skin;
+    const double half_skin2 = 0.25 * s->nb.skin * s->nb.skin, half_near2 = 0.25 * s->near_skin * s->near_skin;
     double *restrict x = s->x, *restrict y = s->y, *restrict z = s->z;
     double *restrict vx = s->vx, *restrict vy = s->vy, *restrict vz = s->vz;
     double *restrict wx = s->wx, *restrict wy = s->wy, *restrict wz = s->wz;
+    const double *restrict nx0 = s->nx0, *restrict ny0 = s->ny0, *restrict nz0 = s->nz0;
     const double *restrict fx = s->fx, *restrict fy = s->fy, *restrict fz = s->fz;
     const double *restrict tx = s->tx, *restrict ty = s->ty, *restrict tz = s->tz;
     double *restrict ofx = s->ofx, *restrict ofy = s->ofy, *restrict ofz = s->ofz;
@@ -361,7 +366,7 @@ static int correct_drift_rows(struct sim *s, int i0, int i1)
     const double *restrict x0 = s->nb.x0, *restrict y0 = s->nb.y0, *restrict z0 = s->nb.z0;
     double *restrict xr = s->xr;
     const int pack = s->xr && s->xr_cap >= s->cap; /* always after sim_prepare's first forces */
-    int moved = 0;
+    int moved = 0, near = 0;
 #pragma GCC ivdep
     for (int i = i0; i < i1; i++) {
         const double im = invm[i], iI = invI[i], imh = im * hdt, iIh = iI * hdt;
@@ -379,11 +384,13 @@ static int correct_drift_rows(struct sim *s, int i0, int i1)
         ofx[i] = ofy[i] = ofz[i] = otx[i] = oty[i] = otz[i] = 0; /* the next step's force buffer */
         const double ddx = x[i] - x0[i], ddy = y[i] - y0[i], ddz = z[i] - z0[i];
         moved |= !(ddx * ddx + ddy * ddy + ddz * ddz <= half_skin2);
+        const double dnx = x[i] - nx0[i], dny = y[i] - ny0[i], dnz = z[i] - nz0[i];
+        near |= !(dnx * dnx + dny * dny + dnz * dnz <= half_near2);
     }
-    return moved;
+    return moved | near << 1;
 }
 
-/* correct_drift over all mobile grains; with --threads T > 1 (and enough grains) the grains are split into T
+/* correct_drift over all mobile grains (returns bit 0: the list must be rebuilt, bit 1: the near list); with --threads T > 1 (and enough grains) the grains are split into T
  * static contiguous ranges (multiples of 8 grains: whole cache lines), one per thread. Every grain is
  * updated by the same operations whatever the split, so the result does not depend on T. */
 static int correct_drift(struct sim *s)
@@ -449,6 +456,8 @@ int sim_run(struct sim *s, int64_t nsteps)
             }
         } else {
             moved = correct_drift(s);
+            s->near_moved = moved >> 1;
+            moved &= 1;
             swap_forces(s);
             packed = 1; /* and fx..tz of the mobile grains are 0 (correct_drift_rows) */
         }

@@ -25,6 +25,9 @@
 /* Fewest mobile grains for which the force loop and the integrator use --threads (below, one thread). */
 #define SIM_PARALLEL_MIN 256
 #define SIM_THREADS_MAX 64
+/* Margin of the near list (struct sim, near_skin), d: the speed is flat from 0.005 to 0.02 on the standard
+ * chute (docs/performance.md, session 5). */
+#define SIM_NEAR_SKIN 0.01
 
 struct sim {
     struct params p;
@@ -77,6 +80,24 @@ struct sim {
     int split_row[SIM_THREADS_MAX + 1];
     int split_frozen;   /* the thread that writes the frozen grains directly, or -1: every thread spills them */
     int split_band[SIM_THREADS_MAX]; /* thread t writes the grains split_row[t + 1] <= j < split_band[t] to its spill */
+
+    /* The near list (force.c): the pair search of every step scans, instead of the whole Verlet list, the
+     * entries that were closer than R_i + R_j + near_skin (or had a live spring) when it was built, one list
+     * per thread of near_n[t] entries in list order: list index near_k, grain i near_i, packed j and image
+     * near_e, live flag near_live (the list's own nb.live is stale meanwhile). No grain has moved more than
+     * near_skin/2 since (displacements from nx0..nz0, the positions at that build, tested by the integrator:
+     * near_moved), so no other pair can be in contact: the contacts, their order and every force are those
+     * of the whole list, bit for bit. Rebuilt at the next force evaluation after a grain moved that far,
+     * after a list build (near_of_build != nb.builds), a change of thread count, or any evaluation the
+     * integrator did not prepare. near_skin >= skin makes it the whole list (tests). */
+    double near_skin;
+    double *nx0, *ny0, *nz0;
+    int near_moved, near_nt;
+    int64_t near_of_build, near_builds; /* near_builds: near lists built so far (a diagnostic) */
+    int32_t *near_k[SIM_THREADS_MAX], *near_i[SIM_THREADS_MAX];
+    uint32_t *near_e[SIM_THREADS_MAX];
+    uint8_t *near_live[SIM_THREADS_MAX];
+    int64_t near_n[SIM_THREADS_MAX], near_cap[SIM_THREADS_MAX];
 
     char *error; /* message of the last failure (sim_step returned EXIT_UNSTABLE) */
 };

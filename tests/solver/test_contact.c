@@ -832,6 +832,65 @@ static void test_a11_threads(int threads, int frozen)
     sim_destroy(s3);
 }
 
+/* The near list (struct sim, near_skin; force.c): the loose packing (contacts open and close), 3000 steps on 1 and on 2 threads, with the near list
+ * (SIM_NEAR_SKIN) and without it (near_skin 1e9: every entry of the Verlet list is scanned at every step, and
+ * the near list is never rebuilt, as before it existed). Positions, velocities, spins and every spring must be
+ * bit-identical: the near list only skips pairs that cannot be in contact. Checked to be exercised: the near
+ * list was rebuilt at least 10 times, on at least 2 Verlet lists, and holds fewer entries than the list. */
+/* A loose 512-grain lattice (spacing 1.05, gaps of about 0.05 d) between a frozen floor and lid, fast random
+ * velocities (up to 2 (g d)^1/2) and spins: grains collide, stick (N_c = 100) and part. */
+static struct sim *loose_packing(int threads)
+{
+    struct params p = pair_params(2e5, 100, 8.70, 0.5);
+    p.threads = threads;
+    struct sim *s = sim_create(&p);
+    s->periodic = 1, s->Lx = 8.4, s->Ly = 8.4;
+    uint64_t keep = rng_state;
+    rng_state = 0x2545F4914F6CDD1Dull;
+    for (int a = 0; a < 8; a++)
+        for (int b = 0; b < 8; b++)
+            for (int c = 0; c < 8; c++) {
+                int i = sim_add_grain(s, 1.05 * (a + 0.5), 1.05 * (b + 0.5), 1.05 * c, 1.0 + 0.004 * urand(), 0);
+                s->vx[i] = 4 * (urand() - 0.5), s->vy[i] = 4 * (urand() - 0.5), s->vz[i] = 4 * (urand() - 0.5);
+                s->wx[i] = 4 * (urand() - 0.5), s->wy[i] = 4 * (urand() - 0.5), s->wz[i] = 4 * (urand() - 0.5);
+            }
+    for (int a = 0; a < 8; a++)
+        for (int b = 0; b < 8; b++)
+            for (int lid = 0; lid < 2; lid++)
+                sim_add_grain(s, 1.05 * (a + 0.5), 1.05 * (b + 0.5), lid ? 8.4 : -1.05, 1.0, 1);
+    rng_state = keep;
+    prepare_or_die(s);
+    return s;
+}
+
+static void test_near_list(int threads)
+{
+    struct sim *a = loose_packing(threads), *b = loose_packing(threads);
+    b->near_skin = 1e9;
+    int failed = 0;
+    const int64_t builds0 = a->nb.builds;
+    step_or_fail(a, 3000, &failed);
+    step_or_fail(b, 3000, &failed);
+    const size_t n = (size_t)a->n * sizeof(double);
+    int same = !failed && a->nb.nentries == b->nb.nentries;
+    const double *pa[9] = {a->x, a->y, a->z, a->vx, a->vy, a->vz, a->wx, a->wy, a->wz};
+    const double *pb[9] = {b->x, b->y, b->z, b->vx, b->vy, b->vz, b->wx, b->wy, b->wz};
+    for (int k = 0; k < 9 && same; k++) same = memcmp(pa[k], pb[k], n) == 0;
+    if (same) same = memcmp(a->nb.hist, b->nb.hist, (size_t)a->nb.nentries * sizeof *a->nb.hist) == 0;
+    int64_t near = 0;
+    for (int t = 0; t < a->near_nt; t++) near += a->near_n[t];
+    const int used = a->near_builds >= 10 && a->nb.builds - builds0 >= 2 && near < a->nb.nentries;
+    CHECK(!failed && used, "near list not exercised: %lld near builds, %lld list builds, %lld of %lld entries",
+          (long long)a->near_builds, (long long)(a->nb.builds - builds0), (long long)near, (long long)a->nb.nentries);
+    CHECK(same, "near list on %d thread(s): the state after 3000 steps differs from the whole list's", threads);
+    printf("%s near list (skin %g d) on %d thread(s): %lld near builds on %lld list builds, %lld of %lld entries "
+           "scanned at the end; 3000 steps bit-identical to scanning the whole list: %s\n",
+           same && used ? "ok  " : "FAIL", a->near_skin, threads, (long long)a->near_builds,
+           (long long)(a->nb.builds - builds0), (long long)near, (long long)a->nb.nentries, same ? "yes" : "NO");
+    sim_destroy(a);
+    sim_destroy(b);
+}
+
 int main(void)
 {
     double t0 = wall_seconds();
@@ -852,6 +911,8 @@ int main(void)
     test_a11_threads(2, 0);
     test_a11_threads(2, 1);
     test_a11_threads(3, 1);
+    test_near_list(1);
+    test_near_list(2);
     printf("time: %.2f s\n", wall_seconds() - t0);
     return test_report();
 }
