@@ -100,6 +100,8 @@ static const struct pdef table[] = {
      "ramp: flow starts when the kinetic energy per grain exceeds this"},
     {"t-step", T_DOUBLE, F(t_step), "(d/g)^1/2", 20, 0, 1e6, 1, SC_RAMP,
      "ramp: minimum hold per step (up, and down with --prepare flow)"},
+    {"theta-fast", T_DOUBLE, F(theta_fast), "deg", 0, 0, 89.99, 0, SC_RAMP,
+     "ramp: below this angle the holds last t-step/10 and are not extended (a quick climb; 0: none)"},
     {"prepare", T_CHOICE, F(prepare), "-", PREPARE_SETTLE, 0, PREPARE_COUNT - 1, 0, SC_RAMP,
      "ramp: how the pile is brought to rest: settle (at --theta) | flow (stop a flow by lowering theta)"},
     {"theta-flow", T_DOUBLE, F(theta_flow), "deg", 26, 0, 89.99, 0, SC_RAMP,

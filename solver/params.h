@@ -68,6 +68,8 @@ struct params {
     double dtheta;      /* ramp step (deg) */
     double ke_threshold;/* ramp: flow-start threshold on KE per grain (m g d) */
     double t_step;      /* ramp: minimum hold time per step (up; and down with prepare = flow) */
+    double theta_fast;  /* ramp: below this angle (deg) the holds upward last t_step/10 and are never
+                           extended: a quick climb from the settling angle (0: none) */
     int prepare;        /* ramp: enum prepare */
     double theta_flow;  /* ramp, prepare = flow: angle of the preparatory flow (deg) */
     double t_flow;      /* ramp, prepare = flow: duration of the preparatory flow */

@@ -355,8 +355,9 @@ static int sample_ramp(struct flow *f, double ke, double bx, double bz)
         return 0;
     }
     st->hold_bx += bx, st->hold_bz += bz, st->hold_n++;
-    if (st->stage_samples < samples_of(f, p->t_step)) return 0;
-    if (st->rest_run > 0 || st->extensions >= RAMP_MAX_EXT) {
+    const int fast = st->theta_now < p->theta_fast; /* the quick climb: short holds, never extended */
+    if (st->stage_samples < samples_of(f, fast ? 0.1 * p->t_step : p->t_step)) return 0;
+    if (fast || st->rest_run > 0 || st->extensions >= RAMP_MAX_EXT) {
         if (st->theta_now + p->dtheta >= 90) {
             next_stage(f, ST_DONE);
             st->done = 1;
@@ -479,12 +480,17 @@ int flow_results(struct flow *f, struct results *res, struct cg_profile **profil
     add_common(f, res);
     *profile = NULL;
     if (p->scene == SCENE_RAMP) {
-        double A = s->Lx * s->Ly, t = f->st.theta_start * M_PI / 180.0;
-        results_add(res, "theta_start", f->st.theta_start);
+        /* a flow that started during the quick climb (below theta-fast) is not a yield point: its holds
+         * were too short to tell creep from flow, so theta_start and the stresses are NaN */
+        const int fast = f->st.flow_started && f->st.theta_start < p->theta_fast;
+        const double ts = fast ? NAN : f->st.theta_start;
+        double A = s->Lx * s->Ly, t = ts * M_PI / 180.0;
+        results_add(res, "theta_start", ts);
+        results_add(res, "flow_started_fast", (double)fast);
         results_add(res, "base_sigma", f->st.mass * cos(t) / A);
         results_add(res, "base_tau", f->st.mass * sin(t) / A);
-        results_add(res, "base_sigma_measured", f->st.base_sigma_meas);
-        results_add(res, "base_tau_measured", f->st.base_tau_meas);
+        results_add(res, "base_sigma_measured", fast ? NAN : f->st.base_sigma_meas);
+        results_add(res, "base_tau_measured", fast ? NAN : f->st.base_tau_meas);
         results_add(res, "flow_started", (double)f->st.flow_started);
         results_add(res, "settled", (double)f->st.settled);
         results_add_text(res, "prepare", params_prepare_name(p->prepare));

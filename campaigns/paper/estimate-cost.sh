@@ -12,7 +12,8 @@
 #           grain mass is 1): hooke_* t_c = pi/sqrt(k_n/m_eff - gamma_n^2/4), gamma_n = sqrt(k_n)/Q;
 #           hertz_dmt t_c = 3.2145 (m_eff/k_n)^2/5 (impact speed (g d)^1/2) (solver/contact.c, sim.c);
 #   time    simulated time at the t-max bound, and at the earliest end: incline t-collapse + 3 windows + t-avg
-#           (the first steady verdict), ramp (theta_pred - theta)/dtheta holds of t-step with theta_pred from
+#           (the first steady verdict), ramp (theta_pred - theta)/dtheta holds of t-step (t-step/10 below
+#           theta-fast) with theta_pred from
 #           the paper's static locus tau = 0.07 N_c + mu sigma (mu 0.38 at N_c = 0, else 0.48; M/A = 0.6 H/v_mean),
 #           pile 55 + t-avg (55: the settling time of the N_c = 0 test pile, docs/validation.md);
 #   speed   2.5e7 particle-steps per second per core at N_c = 0, 1.6e7 for cohesive runs (docs/performance.md).
@@ -29,12 +30,13 @@ TMP=$(mktemp -d /tmp/paper-cost-XXXXXX)
 trap 'rm -rf "$TMP"' EXIT
 
 # jobs_of DB: one line per job: scene model Nc kn Q p Lx Ly H dt_factor t_max t_collapse window t_avg theta
-# dtheta t_step (absent values as 0)
+# dtheta t_step theta_fast (absent values as 0)
 jobs_of() {
     "$B/sweep" query --db "$1" "SELECT scene, model, Nc, kn, Q, polydispersity, Lx, Ly, H, dt_factor, t_max,
         coalesce(json_extract(params, '\$.params.\"t-collapse\"'), 0), coalesce(json_extract(params, '\$.params.window'), 0),
         coalesce(json_extract(params, '\$.params.\"t-avg\"'), 0), coalesce(theta, 0),
-        coalesce(json_extract(params, '\$.params.dtheta'), 0), coalesce(json_extract(params, '\$.params.\"t-step\"'), 0)
+        coalesce(json_extract(params, '\$.params.dtheta'), 0), coalesce(json_extract(params, '\$.params.\"t-step\"'), 0),
+        coalesce(json_extract(params, '\$.params.\"theta-fast\"'), 0)
         FROM jobs ORDER BY id" | tr '|' ' '
 }
 
@@ -43,7 +45,7 @@ cost() {
     awk 'function asin(x) { return atan2(x, sqrt(1 - x * x)) }
     {
         scene = $1; model = $2; Nc = $3; kn = $4; Q = $5; p = $6; Lx = $7; Ly = $8; H = $9; nf = $10; tmax = $11
-        tcol = $12; win = $13; tavg = $14; th = $15; dth = $16; tstep = $17
+        tcol = $12; win = $13; tavg = $14; th = $15; dth = $16; tstep = $17; thf = $18
         pi = atan2(0, -1); vmean = pi / 6 * (1 + p * p)
         N = 0.6 * Lx * Ly * H / vmean + 2 * Lx * Ly
         meff = (1 - p) ^ 3 / (1 + p * p) / 2
@@ -55,7 +57,8 @@ cost() {
         else { # ramp: hold time up to the paper-locus start angle
             mu = Nc > 0 ? 0.48 : 0.38; s = 0.6 * H / vmean; x = 0.07 * Nc / (s * sqrt(1 + mu * mu))
             tp = x < 1 ? (asin(x) + atan2(mu, 1)) * 180 / pi : 90
-            tlo = (tp > th ? (tp - th) / dth : 0) * tstep
+            tf = thf > th ? (tp < thf ? tp : thf) : th  # the quick climb (holds of t-step/10) ends here
+            tlo = ((tf - th) / dth) * tstep / 10 + (tp > tf ? (tp - tf) / dth : 0) * tstep
         }
         if (tlo > tmax) tlo = tmax
         rate = Nc > 0 ? 1.6e7 : 2.5e7

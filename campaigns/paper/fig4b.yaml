@@ -1,20 +1,24 @@
 # fig4b.yaml: paper Fig. 4B (ACCEPTANCE E7, static Mohr-Coulomb yield) at reduced scale, for a 2-core machine.
-# Flow-start ramps (scene ramp): a pile of height H in a 10 x 10 d periodic box settles at the start angle theta,
-# then theta rises in dtheta = 0.5 deg steps, each held at least t-step = 20 (d/g)^1/2 and longer while the pile
-# still creeps (up to 10 extensions), until the kinetic energy per grain passes ke-threshold = 0.1 m g d (the
-# paper: "a threshold of kinetic energy O(10^-1)", units not stated). The base stresses at theta_start,
-# (sigma, tau) = M g (cos, sin) theta_start / A, are one point of the static locus.
+# Flow-start ramps (scene ramp): a pile of height H in a 10 x 10 d periodic box settles at theta = 15 deg, climbs
+# quickly to theta-fast (0.5 deg steps held 2 (d/g)^1/2 each), then rises in dtheta = 0.5 deg steps, each held
+# at least t-step = 20 (d/g)^1/2 and longer while the pile still creeps (up to 10 extensions), until the kinetic
+# energy per grain passes ke-threshold = 0.1 m g d (the paper: "a threshold of kinetic energy O(10^-1)", units
+# not stated). The base stresses at theta_start, (sigma, tau) = M g (cos, sin) theta_start / A, are one point
+# of the static locus.
 #
 # Reductions against the paper's protocol (fig4b-full.yaml keeps it: 0.2 deg steps from 15 deg, five heights),
 # so that every job ends within one sitting of a 2-core machine (a job interrupted by the end of a session
 # resumes from its checkpoint, but a machine that is wiped between sessions loses it):
-# - Each (N_c, H) starts 5 deg below the onset that the paper's own static locus predicts, tan theta =
+# - The quick climb ends 5 deg below the onset that the paper's own static locus predicts, tan theta =
 #   mu + 0.07 N_c/(1.1 H cos theta) (M/A = 1.10 H; mu = 0.38 at N_c = 0, 0.48 otherwise): 20.8 deg (N_c = 0),
 #   42.3 / 33.9 (N_c = 50, H = 10 / 20), 42.3 / 36.7 (N_c = 100, H = 20 / 30), 48.1 / 42.3 (N_c = 200,
-#   H = 30 / 40). Our own N_c = 0 onset is higher (mu_s^stat 0.466, docs/validation.md D8), so a start below
-#   the prediction is below ours too. The old design climbed from 15 deg and spent up to 4000 units doing it.
-#   A pile that cannot settle at its start angle (its onset lies below it) never settles: settled = 0 and no
-#   point (theta_start is NaN), never a biased point.
+#   H = 30 / 40). Our own N_c = 0 onset is higher (mu_s^stat 0.466, docs/validation.md D8). A pile that flows
+#   during the quick climb gives no point (flow_started_fast = 1, theta_start NaN), never a biased one.
+#   The quick climb is a loading history of its own: on the small test pile of tests/solver/test_flow.c
+#   (ramp-fast) it moved theta_start from 31 to 33 deg (one 2 deg step). The piles cannot simply settle at
+#   the higher angle: a pile poured at 37 deg with N_c = 50, H = 10 did not come to rest but accelerated
+#   (KE 130 m g d per grain at t = 200): settling at an angle is arrest of a flow, a dynamic yield, so it
+#   needs an angle below the dynamic stopping angle.
 # - 0.5 deg steps instead of 0.2: theta_start is the first angle of a hold where the flow starts, so it is
 #   biased high by at most one step; 0.5 deg moves tan theta by at most 0.012 at 45 deg, within E7's
 #   mu +- 0.04.
@@ -23,9 +27,9 @@
 #   would need angles above 60 deg: the paper's "tails"). N_c = 200 runs at k_n = 2e5 only (its 3,500- and
 #   4,600-grain piles at k_n = 2e6 would take 2-3 h each); the paper's claim that the loci of two k_n
 #   coincide is tested at N_c = 50 and 100.
-# - Piles are prepared by settling at the start angle (`prepare: settle`, the default), not by stopping a
-#   steady flow as the paper does. `prepare: flow` (theta-flow, t-flow, dtheta-down) is the paper's protocol;
-#   at N_c = 0 it moves mu_s^stat from 0.466 to 0.384-0.416 depending on how slowly the flow is stopped
+# - Piles are prepared by settling (`prepare: settle`, the default), not by stopping a steady flow as the
+#   paper does. `prepare: flow` (theta-flow, t-flow, dtheta-down) is the paper's protocol; at N_c = 0 it
+#   moves mu_s^stat from 0.466 to 0.384-0.416 depending on how slowly the flow is stopped
 #   (docs/validation.md, D8-flow). Not used here: a cohesive pile needs a theta-flow above its own stopping
 #   angle, which has not been measured.
 # Hookean-JKR, Q = 8.70, mu_p = 0.5, polydispersity 0.2; 14 jobs.
@@ -39,13 +43,14 @@
 #   build/sweep query --db paper.db --header "SELECT Nc, kn, Q, H, sigma, tau, used_pooled, reason_pooled FROM stat_locus ORDER BY Nc, kn, H"
 # Units: length d, time (d/g)^1/2, force m g, stress m g/d^2, angles deg (k_n in m g/d).
 campaign: fig4b
-description: Fig. 4B, static yield loci from flow-start ramps started 5 deg below the paper's onset, N_c x k_n x H (E7), 10 x 10 box
+description: Fig. 4B, static yield loci from flow-start ramps (quick climb to 5 deg below the paper's onset), N_c x k_n x H (E7), 10 x 10 box
 scene: ramp
 model: hooke_jkr
 params:
   Q: 8.7
   mu: 0.5
   polydispersity: 0.2
+  theta: 15
   dtheta: 0.5
   t-step: 20
   ke-threshold: 0.1
@@ -55,10 +60,10 @@ params:
 axes:
   Nc: [0, 0, 50, 50, 100, 100, 200, 200]
   H: [10, 20, 10, 20, 20, 30, 30, 40]
-  theta: [16, 16, 37, 29, 37, 32, 43, 37]
+  theta-fast: [16, 16, 37, 29, 37, 32, 43, 37]
   kn: [2.0e5, 2.0e6]
 zip:
-  - [Nc, H, theta]
+  - [Nc, H, theta-fast]
 exclude:
   - {Nc: 200, kn: 2.0e6}
 run:

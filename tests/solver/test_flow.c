@@ -540,6 +540,52 @@ static void test_ramp(void)
     run_free(&r);
 }
 
+/* ---- the quick climb (--theta-fast) --------------------------------------------------------------------- */
+
+/* test_ramp's pile, with theta-fast: (a) at 19 deg, below its start angle: the flow starts above theta-fast,
+ * on the ramp's grid (at 33 deg against 31 without: the quick climb leaves the pile less crept, a history
+ * effect); (b) at 60 deg, above it: the flow starts during the quick climb, much sooner than without it (holds
+ * of t-step/10 instead of at least t-step), and is no yield point: flow_started = 1, flow_started_fast = 1,
+ * theta_start and the base stresses NaN. */
+static void test_ramp_fast(void)
+{
+    struct params p;
+    params_defaults(&p, SCENE_RAMP);
+    p.Lx = p.Ly = 5, p.H = 4, p.theta = 15, p.dtheta = 2, p.t_step = 5, p.kn = 2e4, p.dt_factor = 10;
+    p.t_max = 300;
+    struct run plain, below, above;
+    struct params pb = p, pa = p;
+    pb.theta_fast = 19, pa.theta_fast = 60;
+    if (run_scene(&p, &plain, "ramp-plain") || run_scene(&pb, &below, "ramp-fast-19") ||
+        run_scene(&pa, &above, "ramp-fast-60")) {
+        CHECK(0, "ramp-fast: a ramp did not run");
+        return;
+    }
+    const double th0 = key(&plain, "theta_start"), th = key(&below, "theta_start");
+    const double t0 = key(&plain, "sim_time"), t1 = key(&below, "sim_time");
+    printf("ramp-fast: without: theta_start %g at t = %g; theta-fast 19: theta_start %g (fast %g) at t = %g; "
+           "theta-fast 60: flow_started %g fast %g theta_start %g base_sigma %g\n",
+           th0, t0, th, key(&below, "flow_started_fast"), t1, key(&above, "flow_started"),
+           key(&above, "flow_started_fast"), key(&above, "theta_start"), key(&above, "base_sigma"));
+    CHECK(th0 > 19, "ramp-fast set-up: the plain ramp starts at %g, not above 19 deg", th0);
+    CHECK(key(&below, "flow_started") == 1 && key(&below, "flow_started_fast") == 0 && th >= 19 &&
+              fabs(remainder(th - p.theta, p.dtheta)) < 1e-9,
+          "ramp-fast 19: flow_started %g fast %g theta_start %g", key(&below, "flow_started"),
+          key(&below, "flow_started_fast"), th);
+    /* the quick climb's holds are t-step/10: the pile of (b) reaches the plain ramp's start angle th0 sooner by
+     * at least 0.9 t-step per step above the first (it may flow a little earlier or later, not 30 units) */
+    const double t2 = key(&above, "sim_time"), bound = t0 - 0.9 * p.t_step * ((th0 - p.theta) / p.dtheta - 1);
+    CHECK(t2 < bound, "ramp-fast 60: flowed at t = %g, not before %g (the plain ramp: %g)", t2, bound, t0);
+    CHECK(key(&above, "flow_started") == 1 && key(&above, "flow_started_fast") == 1 &&
+              isnan(key(&above, "theta_start")) && isnan(key(&above, "base_sigma")) &&
+              isnan(key(&above, "base_tau_measured")),
+          "ramp-fast 60: flow_started %g fast %g theta_start %g base_sigma %g", key(&above, "flow_started"),
+          key(&above, "flow_started_fast"), key(&above, "theta_start"), key(&above, "base_sigma"));
+    run_free(&plain);
+    run_free(&below);
+    run_free(&above);
+}
+
 /* ---- ramp prepared by stopping a flow (--prepare flow) ------------------------------------------------ */
 
 static const char *text_key(const struct run *r, const char *k)
@@ -784,6 +830,7 @@ int main(void)
     test_pile(0, 8.7, 150, "pile-Nc0");
     test_pile(100, 1.0, 200, "pile-Nc100");
     test_ramp();
+    test_ramp_fast();
     test_ramp_flow();
     test_ramp_flow_unstopped();
     test_c1_wide_kernel();
