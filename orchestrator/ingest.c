@@ -415,8 +415,7 @@ int ingest_profiles(struct db *db, long long job_id, const char *run_dir, long *
         goto done;
     }
     if (H5Lexists(f, "profiles", H5P_DEFAULT) <= 0) {
-        set_cause(cause, "%s has no profiles", path);
-        rc = 1; /* a scene without depth profiles (collision) */
+        rc = 1; /* a scene without depth profiles (collision, ramp): nothing to ingest, nothing to report */
         goto done;
     }
     g = H5Gopen2(f, "profiles", H5P_DEFAULT);
