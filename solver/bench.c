@@ -142,8 +142,9 @@ int bench_chute(const struct params *p, const char *lammps_data)
     int64_t near = 0;
     for (int t = 0; t < s->near_nt; t++) near += s->near_n[t];
     printf("near_per_grain: %.3f\n", (double)near / s->nm);
-    printf("ke_per_grain: %.5g\nrebuilds_timed: %lld\nnear_rebuilds_timed: %lld\npeak_rss_kb: %ld\n", s->ke_last / s->nm,
-           (long long)(s->nb.builds - builds0), (long long)(s->near_builds - near0), peak_rss_kb());
+    printf("ke_per_grain: %.5g\nrebuilds_timed: %lld\nnear_rebuilds_timed: %lld\npeak_rss_kb: %ld\n",
+           s->ke_last / s->nm, (long long)(s->nb.builds - builds0), (long long)(s->near_builds - near0),
+           peak_rss_kb());
     sim_destroy(s);
     return 0;
 }

@@ -58,7 +58,10 @@ void sim_destroy(struct sim *s)
     free(s->rec_dz);
     for (int t = 0; t < s->tbuf_n; t++) free(s->tbuf[t]);
     free(s->tbuf);
-    for (int t = 0; t < SIM_THREADS_MAX; t++) free(s->near_k[t]), free(s->near_i[t]), free(s->near_e[t]), free(s->near_live[t]);
+    for (int t = 0; t < SIM_THREADS_MAX; t++) {
+        free(s->near_k[t]), free(s->near_i[t]);
+        free(s->near_e[t]), free(s->near_live[t]);
+    }
     free(s->xr);
     free(s->error);
     free(s);
@@ -390,9 +393,10 @@ static int correct_drift_rows(struct sim *s, int i0, int i1)
     return moved | near << 1;
 }
 
-/* correct_drift over all mobile grains (returns bit 0: the list must be rebuilt, bit 1: the near list); with --threads T > 1 (and enough grains) the grains are split into T
- * static contiguous ranges (multiples of 8 grains: whole cache lines), one per thread. Every grain is
- * updated by the same operations whatever the split, so the result does not depend on T. */
+/* correct_drift over all mobile grains; returns bit 0 when the list must be rebuilt, bit 1 when the near list
+ * must (force.c). With --threads T > 1 (and enough grains) the grains are split into T static contiguous
+ * ranges (multiples of 8 grains: whole cache lines), one per thread. Every grain is updated by the same
+ * operations whatever the split, so the result does not depend on T. */
 static int correct_drift(struct sim *s)
 {
     const int nm = s->nm, nt = sim_threads(s);

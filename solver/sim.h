@@ -89,7 +89,7 @@ struct sim {
      * near_moved), so no other pair can be in contact: the contacts, their order and every force are those
      * of the whole list, bit for bit. Rebuilt at the next force evaluation after a grain moved that far,
      * after a list build (near_of_build != nb.builds), a change of thread count, or any evaluation the
-     * integrator did not prepare. near_skin >= skin makes it the whole list (tests). */
+     * integrator did not prepare. A near_skin of 1e9 makes it the whole list, never rebuilt (tests). */
     double near_skin;
     double *nx0, *ny0, *nz0;
     int near_moved, near_nt;
