@@ -832,11 +832,6 @@ static void test_a11_threads(int threads, int frozen)
     sim_destroy(s3);
 }
 
-/* The near list (struct sim, near_skin; force.c): the loose packing (contacts open and close), 3000 steps on 1 and on 2 threads, with the near list
- * (SIM_NEAR_SKIN) and without it (near_skin 1e9: every entry of the Verlet list is scanned at every step, and
- * the near list is never rebuilt, as before it existed). Positions, velocities, spins and every spring must be
- * bit-identical: the near list only skips pairs that cannot be in contact. Checked to be exercised: the near
- * list was rebuilt at least 10 times, on at least 2 Verlet lists, and holds fewer entries than the list. */
 /* A loose 512-grain lattice (spacing 1.05, gaps of about 0.05 d) between a frozen floor and lid, fast random
  * velocities (up to 2 (g d)^1/2) and spins: grains collide, stick (N_c = 100) and part. */
 static struct sim *loose_packing(int threads)
@@ -863,6 +858,12 @@ static struct sim *loose_packing(int threads)
     return s;
 }
 
+/* The near list (struct sim, near_skin; force.c): the loose packing (contacts open and close), 3000 steps on
+ * 1 and on 2 threads, with the near list (SIM_NEAR_SKIN) and without it (near_skin 1e9: every entry of the
+ * Verlet list is scanned at every step, and the near list is never rebuilt, as before it existed).
+ * Positions, velocities, spins and every spring must be bit-identical: the near list only skips pairs that
+ * cannot be in contact. Checked to be exercised: the near list was rebuilt at least 10 times, on at least 2
+ * Verlet lists, and holds fewer entries than the list. */
 static void test_near_list(int threads)
 {
     struct sim *a = loose_packing(threads), *b = loose_packing(threads);
