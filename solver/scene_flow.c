@@ -487,6 +487,7 @@ int flow_results(struct flow *f, struct results *res, struct cg_profile **profil
         double A = s->Lx * s->Ly, t = ts * M_PI / 180.0;
         results_add(res, "theta_start", ts);
         results_add(res, "flow_started_fast", (double)fast);
+        results_add(res, "theta_end", f->st.theta_now); /* the last angle held: a lower bound when no flow */
         results_add(res, "base_sigma", f->st.mass * cos(t) / A);
         results_add(res, "base_tau", f->st.mass * sin(t) / A);
         results_add(res, "base_sigma_measured", fast ? NAN : f->st.base_sigma_meas);

@@ -525,6 +525,7 @@ static void test_ramp(void)
           "%s: flow_started %g settled %g timed_out %g", label, key(&r, "flow_started"), key(&r, "settled"),
           key(&r, "timed_out"));
     CHECK(th >= 15 && th <= 35, "%s: theta_start = %g outside [15, 35]", label, th);
+    CHECK(key(&r, "theta_end") == th, "%s: theta_end %g is not theta_start %g", label, key(&r, "theta_end"), th);
     CHECK(fabs(remainder(th - p.theta, p.dtheta)) < 1e-9, "%s: theta_start %g is not on the ramp's grid", label,
           th);
     CHECK_REL(tau / sig, tan(t), 1e-12, "ramp: base_tau / base_sigma = tan(theta_start)");
@@ -581,6 +582,23 @@ static void test_ramp_fast(void)
               isnan(key(&above, "base_tau_measured")),
           "ramp-fast 60: flow_started %g fast %g theta_start %g base_sigma %g", key(&above, "flow_started"),
           key(&above, "flow_started_fast"), key(&above, "theta_start"), key(&above, "base_sigma"));
+    /* (c) the plain ramp cut at t-max = 40, before its start angle: no flow, and theta_end is the last angle
+     * held, on the grid, above the settling angle and below the plain ramp's start */
+    struct params pc = p;
+    pc.t_max = 40;
+    struct run cut;
+    if (run_scene(&pc, &cut, "ramp-cut")) {
+        CHECK(0, "ramp-cut: the ramp did not run");
+    } else {
+        const double te = key(&cut, "theta_end");
+        printf("ramp-cut: flow_started %g timed_out %g theta_end %g\n", key(&cut, "flow_started"),
+               key(&cut, "timed_out"), te);
+        CHECK(key(&cut, "flow_started") == 0 && key(&cut, "timed_out") == 1 && te > p.theta && te < th0 &&
+                  fabs(remainder(te - p.theta, p.dtheta)) < 1e-9,
+              "ramp-cut: flow_started %g timed_out %g theta_end %g (plain start %g)", key(&cut, "flow_started"),
+              key(&cut, "timed_out"), te, th0);
+        run_free(&cut);
+    }
     run_free(&plain);
     run_free(&below);
     run_free(&above);
