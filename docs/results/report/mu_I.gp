@@ -51,26 +51,29 @@ $d4 << EOD
 0.2950393575 0.5785106841 0
 EOD
 $d5 << EOD
+0.1811664813 0.5604385362 0
+0.2012934735 0.5580484308 0
+EOD
+$d6 << EOD
 0.1188337483 0.5532667171 0
 0.1413582763 0.5562399631 0
+0.1596386792 0.5449790001 0
 0.1985335058 0.5780181657 0
 0.2279171976 0.5714219634 0
 EOD
-$d6 << EOD
+$d7 << EOD
 0.06871031716 0.5641837905 0
 0.09304009923 0.556080948 0
+0.1034190483 0.5551394752 0
 0.1238608312 0.5663661683 0
+0.1318359226 0.5553314973 0
 0.1641685379 0.5734774748 0
-EOD
-$d7 << EOD
-0.0535690109 0.5626768355 0
-0.08936492929 0.5621813155 0
 EOD
 plot $d0 using 1:2:3 with yerrorlines pt 1 title "C_eff in [0, 0.02)" noenhanced, \
      $d1 using 1:2:3 with yerrorlines pt 2 title "C_eff in [0.02, 0.04)" noenhanced, \
      $d2 using 1:2:3 with yerrorlines pt 3 title "C_eff in [0.04, 0.06)" noenhanced, \
      $d3 using 1:2:3 with yerrorlines pt 4 title "C_eff in [0.06, 0.08)" noenhanced, \
      $d4 using 1:2:3 with yerrorlines pt 5 title "C_eff in [0.08, 0.1)" noenhanced, \
-     $d5 using 1:2:3 with yerrorlines pt 6 title "C_eff in [0.12, 0.14)" noenhanced, \
-     $d6 using 1:2:3 with yerrorlines pt 7 title "C_eff in [0.14, 0.16)" noenhanced, \
-     $d7 using 1:2:3 with yerrorlines pt 8 title "C_eff in [0.16, 0.18)" noenhanced
+     $d5 using 1:2:3 with yerrorlines pt 6 title "C_eff in [0.1, 0.12)" noenhanced, \
+     $d6 using 1:2:3 with yerrorlines pt 7 title "C_eff in [0.12, 0.14)" noenhanced, \
+     $d7 using 1:2:3 with yerrorlines pt 8 title "C_eff in [0.14, 0.16)" noenhanced

@@ -16,5 +16,9 @@ $d0 << EOD
 4.96898626 2.69752995
 4.876493686 2.797900036
 EOD
+$d2 << EOD
+5.601365432 3.105568219
+EOD
 plot $d0 using 1:2 with points pt 1 ps 1.2 title "hooke_jkr Nc=100 kn=200000 Q=8.7: 8.09 + -1.085 sigma" noenhanced, \
-     [x=0:5.217435573] 8.0897204 + -1.0851691*x with lines dt 2 lw 2 title "" noenhanced
+     [x=0:5.217435573] 8.0897204 + -1.0851691*x with lines dt 2 lw 2 title "" noenhanced, \
+     $d2 using 1:2 with points pt 2 ps 1.2 title "left out (see locus_points.reason)" noenhanced

@@ -1,0 +1,20 @@
+# written by sweep (orchestrator/plot.c); `gnuplot THIS_FILE` redraws the PNG beside it
+if (strstrt(GPVAL_TERMINALS, "pngcairo") > 0) {
+  set terminal pngcairo size 1000,700 enhanced font "Sans,11"
+} else {
+  set terminal png size 1000,700 enhanced
+}
+set output "yield_loci_stat.png"
+set title "static yield loci (ramp), pooled per N_c"
+set xlabel "{/Symbol s}_{zz}^{yield} d^2/(m g)"
+set ylabel "{/Symbol t}_{xz}^{yield} d^2/(m g)"
+set grid
+set key inside left top spacing 1.1 font ",9"
+set xrange [0:]
+set yrange [0:]
+$d0 << EOD
+9.929095291 4.630013173
+19.48353363 9.927356228
+EOD
+plot $d0 using 1:2 with points pt 1 ps 1.2 title "hooke_jkr Nc=0: -0.875 + 0.554 sigma" noenhanced, \
+     [x=0:20.45771031] -0.87505391 + 0.55443793*x with lines dt 2 lw 2 title "" noenhanced
