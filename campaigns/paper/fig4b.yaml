@@ -32,6 +32,12 @@
 #   moves mu_s^stat from 0.466 to 0.384-0.416 depending on how slowly the flow is stopped
 #   (docs/validation.md, D8-flow). Not used here: a cohesive pile needs a theta-flow above its own stopping
 #   angle, which has not been measured.
+# Run on 2026-12-22 (k_n = 2e5, the five cheapest): N_c = 0 started at 25 deg (H = 10) and 27 deg (H = 20);
+# every cohesive pile held until t-max, at the last angle of its time series (result.h5 /timeseries/theta;
+# dem records it as theta_end since): 57.5 deg (N_c = 50, H = 10), 51.5 (N_c = 50, H = 20), 58 (N_c = 100,
+# H = 20), against the paper's predicted 42.3, 33.9 and 42.3. Poured and settled cohesive piles are far
+# stronger than the paper's (left by a stopped flow), so t-max = 1000 is too short for them and the points
+# are missing: the next version of this file should prepare the piles as the paper does (prepare: flow).
 # Hookean-JKR, Q = 8.70, mu_p = 0.5, polydispersity 0.2; 14 jobs.
 # Paper: mu_s^stat ~ 0.38 (N_c = 0), ~ 0.48 (N_c > 0) on the linear thick-pile part; tau_c^stat ~ 0.07 N_c/d^2
 # (Eq. 4) whatever k_n and Q (the loci of two k_n coincide). ACCEPTANCE E7: mu +- 0.04, 0.07 +- 0.015, loci
