@@ -14,7 +14,9 @@ set xrange [0:]
 set yrange [0:]
 $d0 << EOD
 9.929095291 4.630013173
+9.784588836 4.878416036
 19.48353363 9.927356228
+19.79784209 9.443086275
 EOD
-plot $d0 using 1:2 with points pt 1 ps 1.2 title "hooke_jkr Nc=0: -0.875 + 0.554 sigma" noenhanced, \
-     [x=0:20.45771031] -0.87505391 + 0.55443793*x with lines dt 2 lw 2 title "" noenhanced
+plot $d0 using 1:2 with points pt 1 ps 1.2 title "hooke_jkr Nc=0: -0.194 + 0.503 sigma" noenhanced, \
+     [x=0:20.78773419] -0.19445589 + 0.50269794*x with lines dt 2 lw 2 title "" noenhanced
