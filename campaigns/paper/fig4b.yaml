@@ -32,7 +32,8 @@
 #   moves mu_s^stat from 0.466 to 0.384-0.416 depending on how slowly the flow is stopped
 #   (docs/validation.md, D8-flow). Not used here: a cohesive pile needs a theta-flow above its own stopping
 #   angle, which has not been measured.
-# Run on 2026-12-22 (k_n = 2e5, the five cheapest): N_c = 0 started at 25 deg (H = 10) and 27 deg (H = 20);
+# Run on 2026-12-22 (seven jobs): N_c = 0 started at 25 / 27 deg (k_n = 2e5, H = 10 / 20) and 26.5 / 25.5 deg
+# (k_n = 2e6), pooled mu_s^stat 0.503 +- 0.037 (docs/results.md);
 # every cohesive pile held until t-max, at the last angle of its time series (result.h5 /timeseries/theta;
 # dem records it as theta_end since): 57.5 deg (N_c = 50, H = 10), 51.5 (N_c = 50, H = 20), 58 (N_c = 100,
 # H = 20), against the paper's predicted 42.3, 33.9 and 42.3. Poured and settled cohesive piles are far
