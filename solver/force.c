@@ -196,6 +196,19 @@ static inline __attribute__((always_inline)) void batch_flush(struct sim *restri
  * a near list stands, the live flags are its own (near_live); the list's (nb.live) are brought up to date
  * before the next near build (near_writeback). */
 #define BATCH_SLACK 32
+
+/* The branch vector d = r_i - r_j of the list entry (i, e) from the packed positions xr, with the image
+ * offsets (ox, oy) of j; returns R_i + R_j. Shared by the pair search and the near-list build. */
+static inline __attribute__((always_inline)) double entry_branch(const double *restrict xr, const double *ox,
+                                                                 const double *oy, int i, uint32_t e,
+                                                                 double d[3])
+{
+    const int j = (int)(e & NEIGH_J_MASK), img = (int)(e >> NEIGH_IMG_SHIFT);
+    const double *xi = xr + 4 * i, *xj = xr + 4 * j;
+    d[0] = xi[0] - xj[0] - ox[img], d[1] = xi[1] - xj[1] - oy[img], d[2] = xi[2] - xj[2];
+    return xi[3] + xj[3];
+}
+
 static __attribute__((noinline)) int collect(struct sim *restrict s, int t, int64_t *qp, struct batch *restrict b)
 {
     const double *restrict xr = s->xr;
@@ -210,11 +223,9 @@ static __attribute__((noinline)) int collect(struct sim *restrict s, int t, int6
     while (q < nq && nb <= BATCH - BATCH_SLACK) {
         const int64_t qstop = nq - q > BATCH - nb ? q + (BATCH - nb) : nq;
         for (; q < qstop; q++) {
-            const uint32_t e = ne[q];
-            const int i = ni[q], j = (int)(e & NEIGH_J_MASK), img = (int)(e >> NEIGH_IMG_SHIFT);
-            const double *xi = xr + 4 * i, *xj = xr + 4 * j;
-            const double dx = xi[0] - xj[0] - ox[img], dy = xi[1] - xj[1] - oy[img], dz = xi[2] - xj[2];
-            const double rsum = xi[3] + xj[3];
+            double d[3];
+            const double rsum = entry_branch(xr, ox, oy, ni[q], ne[q], d);
+            const double dx = d[0], dy = d[1], dz = d[2];
             const int in = dx * dx + dy * dy + dz * dz < rsum * rsum;
             if (live[q] > in) hist[near[q]] = (struct contact_hist){0, 0, 0}; /* contact opened */
             live[q] = (uint8_t)in;
@@ -254,12 +265,11 @@ static void near_build(struct sim *restrict s, int t, int64_t k0, int64_t k1)
     int64_t n = 0;
     for (int64_t k = k0; k < k1; k++) {
         const uint32_t e = entry[k];
-        const int i = row[k], j = (int)(e & NEIGH_J_MASK), img = (int)(e >> NEIGH_IMG_SHIFT);
-        const double *xi = xr + 4 * i, *xj = xr + 4 * j;
-        const double dx = xi[0] - xj[0] - ox[img], dy = xi[1] - xj[1] - oy[img], dz = xi[2] - xj[2];
-        const double rn = xi[3] + xj[3] + ns;
+        const int i = row[k];
+        double d[3];
+        const double rn = entry_branch(xr, ox, oy, i, e, d) + ns;
         ok[n] = (int32_t)k, oi[n] = i, oe[n] = e, ol[n] = live[k];
-        n += (dx * dx + dy * dy + dz * dz < rn * rn) | live[k];
+        n += (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < rn * rn) | live[k];
     }
     s->near_n[t] = n;
 }
