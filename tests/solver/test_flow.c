@@ -497,13 +497,23 @@ static void test_incline_steady(void)
 
 /* ---- ramp ---------------------------------------------------------------------------------------------- */
 
-static void test_ramp(void)
+/* The ramp test pile: 5 x 5 d, H = 4, cohesionless, soft (k_n 2e4, dt = t_c/10), 2 deg steps from 15 deg. */
+static struct params ramp_test_params(void)
 {
-    const char *label = "ramp";
     struct params p;
     params_defaults(&p, SCENE_RAMP);
     p.Lx = p.Ly = 5, p.H = 4, p.theta = 15, p.dtheta = 2, p.t_step = 5, p.kn = 2e4, p.dt_factor = 10;
     p.t_max = 300;
+    return p;
+}
+
+/* The ramp on the test pile; its start angle and end time go to *th0 and *t0 (NaN when it did not run), the
+ * reference of test_ramp_fast. */
+static void test_ramp(double *th0, double *t0)
+{
+    const char *label = "ramp";
+    const struct params p = ramp_test_params();
+    *th0 = *t0 = NAN;
     printf("--- %s: ramp Lx = Ly = %g, H = %g, N_c = 0, k_n = %g, theta from %g in steps of %g, t-step %g\n", label,
            p.Lx, p.H, p.kn, p.theta, p.dtheta, p.t_step);
     struct run r;
@@ -538,32 +548,31 @@ static void test_ramp(void)
     double V = 0;
     for (int i = 0; i < s->nm; i++) V += 4.0 / 3.0 * M_PI * s->r[i] * s->r[i] * s->r[i];
     CHECK_REL(key(&r, "H_pile"), V / (0.6 * A), 1e-9, "ramp: H_pile = grain volume / (0.6 A)");
+    *th0 = th, *t0 = key(&r, "sim_time");
     run_free(&r);
 }
 
 /* ---- the quick climb (--theta-fast) --------------------------------------------------------------------- */
 
-/* test_ramp's pile, with theta-fast: (a) at 19 deg, below its start angle: the flow starts above theta-fast,
+/* test_ramp's pile (its plain ramp started at th0 and ended at t0), with theta-fast: (a) at 19 deg, below its start angle: the flow starts above theta-fast,
  * on the ramp's grid (at 33 deg against 31 without: the quick climb leaves the pile less crept, a history
  * effect); (b) at 60 deg, above it: the flow starts during the quick climb, much sooner than without it (holds
  * of t-step/10 instead of at least t-step), and is no yield point: flow_started = 1, flow_started_fast = 1,
  * theta_start and the base stresses NaN. */
-static void test_ramp_fast(void)
+static void test_ramp_fast(double th0, double t0)
 {
-    struct params p;
-    params_defaults(&p, SCENE_RAMP);
-    p.Lx = p.Ly = 5, p.H = 4, p.theta = 15, p.dtheta = 2, p.t_step = 5, p.kn = 2e4, p.dt_factor = 10;
-    p.t_max = 300;
-    struct run plain, below, above;
+    const struct params p = ramp_test_params();
+    struct run below, above;
     struct params pb = p, pa = p;
     pb.theta_fast = 19, pa.theta_fast = 60;
-    if (run_scene(&p, &plain, "ramp-plain") || run_scene(&pb, &below, "ramp-fast-19") ||
-        run_scene(&pa, &above, "ramp-fast-60")) {
+    const int fail_b = run_scene(&pb, &below, "ramp-fast-19"), fail_a = run_scene(&pa, &above, "ramp-fast-60");
+    if (fail_b || fail_a) {
         CHECK(0, "ramp-fast: a ramp did not run");
+        run_free(&below);
+        run_free(&above);
         return;
     }
-    const double th0 = key(&plain, "theta_start"), th = key(&below, "theta_start");
-    const double t0 = key(&plain, "sim_time"), t1 = key(&below, "sim_time");
+    const double th = key(&below, "theta_start"), t1 = key(&below, "sim_time");
     printf("ramp-fast: without: theta_start %g at t = %g; theta-fast 19: theta_start %g (fast %g) at t = %g; "
            "theta-fast 60: flow_started %g fast %g theta_start %g base_sigma %g\n",
            th0, t0, th, key(&below, "flow_started_fast"), t1, key(&above, "flow_started"),
@@ -599,7 +608,6 @@ static void test_ramp_fast(void)
               key(&cut, "timed_out"), te, th0);
         run_free(&cut);
     }
-    run_free(&plain);
     run_free(&below);
     run_free(&above);
 }
@@ -847,8 +855,9 @@ int main(void)
     double w0 = wall_seconds(), c0 = cpu_seconds();
     test_pile(0, 8.7, 150, "pile-Nc0");
     test_pile(100, 1.0, 200, "pile-Nc100");
-    test_ramp();
-    test_ramp_fast();
+    double th0, t0;
+    test_ramp(&th0, &t0);
+    test_ramp_fast(th0, t0);
     test_ramp_flow();
     test_ramp_flow_unstopped();
     test_c1_wide_kernel();
