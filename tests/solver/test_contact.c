@@ -743,12 +743,19 @@ static void test_a11_wrap(void)
  * forces and torques, on every grain, frozen ones included, equal the serial ones to 1e-13 of the largest
  * force (only the grouping of a grain's contributions differs); momentum is conserved to 1e-12 per step
  * (without frozen grains); two threaded runs are bit-identical (deterministic for a given thread count). */
-static struct sim *threaded_packing(int threads, int frozen)
+/* An empty periodic L x L box for the packings below: k_n 2e5, N_c = 100, Q 8.70, mu 0.5, on threads threads. */
+static struct sim *packing_box(int threads, double L)
 {
     struct params p = pair_params(2e5, 100, 8.70, 0.5);
     p.threads = threads;
     struct sim *s = sim_create(&p);
-    s->periodic = 1, s->Lx = 8, s->Ly = 8;
+    s->periodic = 1, s->Lx = L, s->Ly = L;
+    return s;
+}
+
+static struct sim *threaded_packing(int threads, int frozen)
+{
+    struct sim *s = packing_box(threads, 8);
     uint64_t keep = rng_state;
     rng_state = 0x853C49E6748FEA9Bull; /* the same packing for every call */
     /* simple cubic lattice of spacing 1 with diameters 1 + [0, 0.004]: overlaps around delta_eq = 0.002 */
@@ -836,10 +843,7 @@ static void test_a11_threads(int threads, int frozen)
  * velocities (up to 2 (g d)^1/2) and spins: grains collide, stick (N_c = 100) and part. */
 static struct sim *loose_packing(int threads)
 {
-    struct params p = pair_params(2e5, 100, 8.70, 0.5);
-    p.threads = threads;
-    struct sim *s = sim_create(&p);
-    s->periodic = 1, s->Lx = 8.4, s->Ly = 8.4;
+    struct sim *s = packing_box(threads, 8.4);
     uint64_t keep = rng_state;
     rng_state = 0x2545F4914F6CDD1Dull;
     for (int a = 0; a < 8; a++)
