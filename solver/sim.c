@@ -395,18 +395,20 @@ static int correct_drift_rows(struct sim *s, int i0, int i1)
 
 /* correct_drift over all mobile grains; returns bit 0 when the list must be rebuilt, bit 1 when the near list
  * must (force.c). With --threads T > 1 (and enough grains) the grains are split into T static contiguous
- * ranges (multiples of 8 grains: whole cache lines), one per thread. Every grain is updated by the same
- * operations whatever the split, so the result does not depend on T. */
+ * ranges, one per thread: those of force.c's integrator_splits when the force evaluation just made used the
+ * row split of the current list for T threads, else even ones (multiples of 8 grains: whole cache lines).
+ * Every grain is updated by the same operations whatever the split, so the result does not depend on T. */
 static int correct_drift(struct sim *s)
 {
     const int nm = s->nm, nt = sim_threads(s);
     if (nt == 1) return correct_drift_rows(s, 0, nm);
+    const int fitted = s->split_nt == nt && s->split_build == s->nb.builds;
     int moved = 0;
 #pragma omp parallel num_threads(nt) reduction(| : moved)
     {
         const int t = thread_num(), nth = thread_count();
-        const int i0 = t == 0 ? 0 : (int)((int64_t)nm * t / nth) & ~7;
-        const int i1 = t == nth - 1 ? nm : (int)((int64_t)nm * (t + 1) / nth) & ~7;
+        const int i0 = fitted ? s->integ_row[t] : t == 0 ? 0 : (int)((int64_t)nm * t / nth) & ~7;
+        const int i1 = fitted ? s->integ_row[t + 1] : t == nth - 1 ? nm : (int)((int64_t)nm * (t + 1) / nth) & ~7;
         moved |= correct_drift_rows(s, i0, i1);
     }
     return moved;

@@ -742,7 +742,9 @@ static void test_a11_wrap(void)
  * touched by the first and the last thread: the spilled path of force.c), on 2 and 3 threads. The first
  * forces and torques, on every grain, frozen ones included, equal the serial ones to 1e-13 of the largest
  * force (only the grouping of a grain's contributions differs); momentum is conserved to 1e-12 per step
- * (without frozen grains); two threaded runs are bit-identical (deterministic for a given thread count). */
+ * (without frozen grains); two threaded runs are bit-identical (deterministic for a given thread count);
+ * 200 steps in one call (the fused threaded integrator and its split of the grains, sim.c correct_drift)
+ * agree with serial to 1e-10 d in position (a grain skipped or integrated twice fails it: tried). */
 /* An empty periodic L x L box for the packings below: k_n 2e5, N_c = 100, Q 8.70, mu 0.5, on threads threads. */
 static struct sim *packing_box(int threads, double L)
 {
@@ -828,6 +830,21 @@ static void test_a11_threads(int threads, int frozen)
           dlate / fbig);
     printf("%s A11 --threads %d%s vs serial after 200 steps: max force/torque difference %.2e of the largest (<= 1e-8)\n",
            !failed && dlate <= 1e-8 * fbig ? "ok  " : "FAIL", threads, frozen ? " with frozen layers" : "", dlate / fbig);
+    /* s2 ran its 200 steps one call at a time (the integrator's unfused path); s4 runs them in one call, as
+     * s1 did: the fused, threaded integrator (sim.c correct_drift, its split of the grains between the
+     * threads) against the serial one. A grain skipped or integrated twice by a thread moves by ~1e-2 d */
+    struct sim *s4 = threaded_packing(threads, frozen);
+    step_or_fail(s4, 200, &failed);
+    double dx4 = 0, dv4 = 0;
+    for (int i = 0; i < s1->nm && !failed; i++) {
+        dx4 = fmax(dx4, fmax(fabs(s1->x[i] - s4->x[i]), fmax(fabs(s1->y[i] - s4->y[i]), fabs(s1->z[i] - s4->z[i]))));
+        dv4 = fmax(dv4, fmax(fabs(s1->vx[i] - s4->vx[i]), fmax(fabs(s1->vy[i] - s4->vy[i]), fabs(s1->vz[i] - s4->vz[i]))));
+    }
+    CHECK(!failed && dx4 <= 1e-10 && dv4 <= 1e-8, "threads %d: 200 steps in one call differ from serial: |dx| %.3e, |dv| %.3e",
+          threads, dx4, dv4);
+    printf("%s A11 --threads %d%s, 200 steps in one call, vs serial: max |dx| %.2e d (<= 1e-10), |dv| %.2e (<= 1e-8)\n",
+           !failed && dx4 <= 1e-10 && dv4 <= 1e-8 ? "ok  " : "FAIL", threads, frozen ? " with frozen layers" : "", dx4, dv4);
+    sim_destroy(s4);
     const int mom_ok = frozen || worst <= 1e-12; /* the frozen layers take momentum */
     CHECK(!failed && mom_ok, "threads: momentum per step %.3e", worst);
     CHECK(same, "threads: two --threads %d runs differ after 200 steps", threads);
