@@ -77,6 +77,7 @@ struct profile {
 struct job {
     long long id;
     char *scene, *model, *run_dir;
+    char *prepare; /* ramp: how the pile was brought to rest (params.prepare; NULL: the default, settle) */
     double Nc, kn, Q, theta, H, seed, replica;
     double nc_eff;
     const char *nc_eff_source;
@@ -378,6 +379,7 @@ static void input_free(struct input *in)
         free(j->scene);
         free(j->model);
         free(j->run_dir);
+        free(j->prepare);
         free(j->prof_note);
         profile_free(&j->prof);
     }
@@ -395,7 +397,8 @@ static const char read_sql[] =
     "(SELECT value FROM result_scalars s WHERE s.job_id = j.id AND s.key = 'z_surface'), "
     "(SELECT value FROM result_scalars s WHERE s.job_id = j.id AND s.key = 'base_top'), "
     "(SELECT value FROM result_scalars s WHERE s.job_id = j.id AND s.key = 'Nc_eff'), "
-    "(SELECT sum(a.wall_s) FROM attempts a WHERE a.job_id = j.id) "
+    "(SELECT sum(a.wall_s) FROM attempts a WHERE a.job_id = j.id), "
+    "json_extract(j.params, '$.params.prepare') "
     "FROM jobs j JOIN results r ON r.job_id = j.id "
     "WHERE j.state = 'done' AND j.scene IN ('incline', 'ramp', 'pile') AND (?1 IS NULL OR EXISTS ("
     "SELECT 1 FROM campaign_jobs cj JOIN campaigns c ON c.id = cj.campaign_id "
@@ -420,6 +423,7 @@ static void job_from_row(sqlite3_stmt *st, struct job *j)
         *res[k] = col_d(st, 12 + k);
     double dem_nc_eff = col_d(st, 33);
     j->wall_s_attempts = col_d(st, 34);
+    j->prepare = col_s(st, 35);
     /* N_c^eff of the job's model: the value sweep stored (jobs.c nc_eff), else the same formula here, else
      * the solver's own (summary.yaml), e.g. for hooke_dmt_hyst, which the formulas of the paper do not cover
      */
@@ -738,6 +742,11 @@ static const char *stat_invalid(const struct job *j)
     return NULL;
 }
 
+static int flow_prepared(const struct job *j)
+{
+    return j->prepare && !strcmp(j->prepare, "flow");
+}
+
 static void note_fit(struct sbuf *b, const struct fit_line *f, const char *what)
 {
     switch (f->status) {
@@ -777,15 +786,22 @@ static void note_reasons(struct sbuf *b, struct job **v, size_t n, int which)
 }
 
 /* the static fit of the points (sigma, tau) of v[0..n) with the thick-pile rule (or sigma >= sigma_min);
- * sets used/reason through pick (1: material fit, 2: pooled fit) */
+ * sets used/reason through pick (1: material fit, 2: pooled fit). The two preparations of a ramp's pile
+ * (dem ramp --prepare) give different loci (docs/validation.md, D8 and D8-flow; docs/results.md, Fig. 4B),
+ * so they are never fitted together: where the set has a valid point of a pile prepared as the paper's
+ * (a stopped flow, prepare = flow), the settled piles are left out ("settle_preparation"). */
 static void static_fit(const struct aggregate_opts *o, struct job **v, size_t n, int pick, struct fit_line *f,
                        size_t *npoints, double *sigma_min)
 {
     double *x = xcalloc(n ? n : 1, sizeof *x), *y = xcalloc(n ? n : 1, sizeof *y);
     unsigned char *used = xcalloc(n ? n : 1, 1);
     size_t m = 0;
+    int any_flow = 0;
+    for (size_t i = 0; i < n; i++)
+        any_flow |= !stat_invalid(v[i]) && flow_prepared(v[i]);
     for (size_t i = 0; i < n; i++) {
         const char *bad = stat_invalid(v[i]);
+        if (!bad && any_flow && !flow_prepared(v[i])) bad = "settle_preparation";
         x[i] = bad ? NAN : v[i]->base_sigma;
         y[i] = bad ? NAN : v[i]->base_tau;
         if (!bad) m++;

@@ -1100,6 +1100,63 @@ static void test_degenerate(void)
     free(out);
 }
 
+/* A static locus with piles of both preparations (dem ramp --prepare): at N_c = 100 settled piles on
+ * tau = 7 + 0.60 sigma and piles left by a stopped flow on 7 + 0.48 sigma, H = 10 ... 40 each; at N_c = 50
+ * settled piles only (0.48). Where flow-prepared points exist the settled ones are left out, in the pooled
+ * and in the material fit ("settle_preparation"); elsewhere settled piles are fitted as before. */
+static void add_ramp_prepared(struct db *db, double Nc, double H, double mu, const char *prep)
+{
+    const double sigma = 0.55 * H, tau = (0.07 * Nc + mu * sigma) * (1.0 + 0.003 * nrand());
+    struct jspec s = {"ramp", "hooke_jkr", Nc,    2e5,   8.7, NAN, H,   0,
+                      NAN,    NAN,         NAN,   NAN,   NAN, NAN, NAN, atan(tau / sigma) * 180 / M_PI,
+                      sigma,  tau,         1,     0};
+    long long id = add_job(db, &s);
+    if (prep) {
+        char *sql = xasprintf("UPDATE jobs SET params = '{\"params\":{\"prepare\":\"%s\"}}' WHERE id = %lld", prep, id);
+        exec_ok(db, sql);
+        free(sql);
+    }
+}
+
+static void test_preparation(void)
+{
+    char *path = xasprintf("%s/prep.db", tmp), *cause = NULL;
+    struct db *db = NULL;
+    CHECK(db_open(path, DB_CREATE, &db, &cause) == 0, "open prep");
+    if (!db) return;
+    prepare(db);
+    exec_ok(db, "BEGIN");
+    for (double H = 10; H <= 40; H += 5) {
+        add_ramp_prepared(db, 100, H, 0.60, H == 10 ? "settle" : NULL); /* explicit or default: settle */
+        add_ramp_prepared(db, 100, H, 0.48, "flow");
+        add_ramp_prepared(db, 50, H, 0.48, NULL);
+    }
+    exec_ok(db, "COMMIT");
+    finish_prepare();
+    struct aggregate_counts cn;
+    CHECK(aggregate_run(db, NULL, &cn, &cause) == 0, "preparations aggregate: %s", cause ? cause : "");
+    const double mu100 = qd(db, "SELECT mu_s_stat FROM static_fits WHERE Nc = 100");
+    const double se100 = qd(db, "SELECT mu_s_stat_se FROM static_fits WHERE Nc = 100");
+    const double mu50 = qd(db, "SELECT mu_s_stat FROM static_fits WHERE Nc = 50");
+    printf("preparations: N_c = 100 mu %.4f +- %.4f (flow piles: 0.48), N_c = 50 mu %.4f (settled only: 0.48)\n",
+           mu100, se100, mu50);
+    CHECK(fabs(mu100 - 0.48) <= 4 * se100 && se100 < 0.02, "N_c = 100: the flow-prepared locus, mu %g +- %g", mu100,
+          se100);
+    CHECK(fabs(mu50 - 0.48) < 0.02, "N_c = 50: settled piles alone are fitted, mu %g", mu50);
+    CHECK(qd(db, "SELECT count(*) FROM locus_points WHERE kind = 'stat' AND Nc = 100 AND used_pooled = 0 AND "
+                 "reason_pooled = 'settle_preparation' AND used = 0 AND reason = 'settle_preparation'") == 7,
+          "N_c = 100: the 7 settled piles are left out of both fits, with the reason");
+    CHECK(qd(db, "SELECT n_points FROM static_fits WHERE Nc = 100") == 7 &&
+              qd(db, "SELECT n_points FROM static_fits WHERE Nc = 50") == 7,
+          "7 valid points per N_c");
+    CHECK(qd(db, "SELECT count(*) FROM locus_points WHERE kind = 'stat' AND reason_pooled = 'settle_preparation' "
+                 "AND Nc = 50") == 0,
+          "N_c = 50: no settled pile left out");
+    db_close(db);
+    free(cause);
+    free(path);
+}
+
 /* plot.c on its own: literal text for enhanced labels, quotes in titles, nothing-to-draw, log axes */
 static void test_plot(void)
 {
@@ -1150,6 +1207,7 @@ int main(void)
     test_full();
     test_pile();
     test_degenerate();
+    test_preparation();
     if (getenv("KEEP")) return test_report();
     char *cmd = xasprintf("rm -rf '%s'", tmp);
     if (system(cmd) != 0) printf("could not remove %s\n", tmp);
