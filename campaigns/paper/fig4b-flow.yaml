@@ -16,11 +16,14 @@
 #   200 arrests at 30), with tan theta_stop = 0.42 + tau_c/(0.58 H cos theta) and tau_c 0.48, 0.92, 1.8 for
 #   N_c = 50, 100, 200 at k_n = 2e5 (at k_n = 2e6 the N_c^eff of N_c / 2.15). A pilot run (N_c = 50, H = 10,
 #   k_n = 2e5, theta-flow 31; not in a database) flowed at a kinetic energy of 7.5 m g d per grain, stopped
-#   at 25.0 deg after the lowering (the stopping angle predicted: 27), and then, raised in 0.5 deg steps
-#   from 25 deg without a quick climb, was still at rest at 48 deg (t = 1245; KE 1e-6 m g d per grain),
-#   against the paper's predicted onset of 42.3 deg: the flow-prepared cohesive pile is also stronger than
-#   the paper's, by at least 6 deg here, so the quick climb to 5 deg below the paper's onset (as in
-#   fig4b.yaml) loses nothing.
+#   at 25.0 deg after the lowering (the stopping angle predicted: 27; ke_flow 5.9), and then, raised in
+#   0.5 deg steps from 25 deg without a quick climb, was still at rest when t-max = 1500 came, at 54.5 deg
+#   (theta_end; KE about 1e-6 m g d per grain), against the paper's predicted onset of 42.3 deg. There the
+#   base carried tau/sigma = 9.02/6.56, so tau_c^stat >= 9.02 - 0.48 x 6.56 = 5.9 m g/d^2 = 0.12 N_c (the
+#   paper: 0.07 N_c). The flow-prepared cohesive pile is also far stronger than the paper's, so the quick
+#   climb to 5 deg below the paper's onset (as in fig4b.yaml) loses nothing. 1765 s of wall time, 1.34e7
+#   particle-steps per second on a core shared by three processes. Reproduce: build/dem ramp --out R --Nc 50
+#   --H 10 --Lx 10 --Ly 10 --dtheta 0.5 --t-step 20 --t-max 1500 --prepare flow --theta-flow 31.
 # - t-max 2000: the slow climb then covers about 30 deg above theta-fast.
 # - The heights are those of fig4b.yaml at k_n = 2e5; at k_n = 2e6 only H <= 20 (N_c = 0, 50 at H = 10 and
 #   20, N_c = 100 at H = 20): a 3,300-grain pile at k_n = 2e6 and t-max 2000 would take about 5 h on one
