@@ -184,7 +184,7 @@ static void reorder(struct sim *s)
             for (int c = 0; c < 3; c++) tmp[3 * q + c] = s->ext[3 * old_of_new[q] + c];
         memcpy(s->ext, tmp, (size_t)nm * 3 * sizeof *tmp);
     }
-    neigh_permute(&s->nb, nm, new_of_old);
+    if (s->nb.builds > 0) neigh_permute(&s->nb, nm, new_of_old); /* before the first build: no list yet */
     free(itmp);
     free(tmp);
     free(new_of_old);
@@ -198,6 +198,19 @@ void sim_rebuild(struct sim *s)
     char *cause = NULL;
     wrap_positions(s);
     if (s->sort_every > 0 && s->nb.builds > 0 && s->nb.builds % s->sort_every == 0) reorder(s);
+    struct neigh_input in = neigh_input_of(s);
+    if (neigh_build(&s->nb, &in, &cause)) die(EXIT_BADINPUT, "%s", cause); /* validated at sim_prepare */
+}
+
+void sim_sort(struct sim *s)
+{
+    if (s->nb.builds == 0) {
+        reorder(s);
+        return;
+    }
+    wrap_positions(s);
+    reorder(s);
+    char *cause = NULL;
     struct neigh_input in = neigh_input_of(s);
     if (neigh_build(&s->nb, &in, &cause)) die(EXIT_BADINPUT, "%s", cause); /* validated at sim_prepare */
 }

@@ -132,5 +132,8 @@ void sim_record_pairs(struct sim *s, int on);
 void sim_set_theta(struct sim *s, double theta_deg);
 /* Wrap mobile positions into the periodic box and rebuild the neighbour list (history kept). */
 void sim_rebuild(struct sim *s);
+/* Spatially sort the mobile grains now, as sim_rebuild does every sort_every builds (grain indices change,
+ * ids do not); after the first build the list is rebuilt with the history kept. */
+void sim_sort(struct sim *s);
 
 #endif

@@ -755,7 +755,7 @@ static struct sim *packing_box(int threads, double L)
     return s;
 }
 
-static struct sim *threaded_packing(int threads, int frozen)
+static struct sim *threaded_packing_sorted(int threads, int frozen, int sort)
 {
     struct sim *s = packing_box(threads, 8);
     uint64_t keep = rng_state;
@@ -776,8 +776,51 @@ static struct sim *threaded_packing(int threads, int frozen)
                     sim_add_grain(s, a + 0.5 + 2e-4 * urand(), b + 0.5 + 2e-4 * urand(), lid ? 8.0 : -1.0,
                                   1.0 + 0.004 * urand(), 1);
     rng_state = keep;
+    if (sort) sim_sort(s);
     prepare_or_die(s);
     return s;
+}
+
+static struct sim *threaded_packing(int threads, int frozen)
+{
+    return threaded_packing_sorted(threads, frozen, 0);
+}
+
+/* sim_sort before sim_prepare (dem bench sorts a data file's grains so): the grains are permuted (z-major
+ * cells instead of the lattice's x-major order) and nothing else changes. Per grain id, position and the
+ * first forces equal those of the unsorted packing (1e-13 of the largest force: only the order of a grain's
+ * contributions differs), and 100 steps later the positions still agree to 1e-10 d. */
+static void test_sort_before_prepare(void)
+{
+    struct sim *a = threaded_packing_sorted(1, 1, 0), *b = threaded_packing_sorted(1, 1, 1);
+    int moved = 0, failed = 0;
+    int64_t nmax = 0;
+    for (int i = 0; i < a->n; i++) nmax = a->id[i] > nmax ? a->id[i] : nmax;
+    int *at = xmalloc((size_t)(nmax + 1) * sizeof *at); /* a's index of each id */
+    for (int i = 0; i < a->n; i++) at[a->id[i]] = i;
+    double fbig = 0, df = 0, dx = 0;
+    for (int i = 0; i < b->n; i++) {
+        const int k = at[b->id[i]];
+        moved += k != i;
+        fbig = fmax(fbig, fabs(a->fz[k]));
+        df = fmax(df, fmax(fabs(a->fx[k] - b->fx[i]), fmax(fabs(a->fy[k] - b->fy[i]), fabs(a->fz[k] - b->fz[i]))));
+    }
+    step_or_fail(a, 100, &failed);
+    step_or_fail(b, 100, &failed);
+    for (int i = 0; i < b->n && !failed; i++) { /* a's order is kept for 100 steps (no sort before 20 builds) */
+        const int k = at[b->id[i]];
+        dx = fmax(dx, fmax(fabs(a->x[k] - b->x[i]), fmax(fabs(a->y[k] - b->y[i]), fabs(a->z[k] - b->z[i]))));
+    }
+    const int ok = moved > b->nm / 2 && df <= 1e-13 * fbig && !failed && dx <= 1e-10;
+    CHECK(moved > b->nm / 2, "sim_sort permuted only %d of %d grains", moved, b->nm);
+    CHECK(df <= 1e-13 * fbig, "sorted first forces differ by %.3e of the largest", df / fbig);
+    CHECK(!failed && dx <= 1e-10, "sorted positions after 100 steps differ by %.3e d", dx);
+    printf("%s sim_sort before prepare: %d of %d grains moved; first forces %.2e of the largest (<= 1e-13), "
+           "positions after 100 steps %.2e d (<= 1e-10)\n",
+           ok ? "ok  " : "FAIL", moved, b->nm, df / fbig, dx);
+    free(at);
+    sim_destroy(a);
+    sim_destroy(b);
 }
 
 static void test_a11_threads(int threads, int frozen)
@@ -931,6 +974,7 @@ int main(void)
     test_a11_periodic();
     test_a11_wrap();
     test_a11_threads(2, 0);
+    test_sort_before_prepare();
     test_a11_threads(2, 1);
     test_a11_threads(3, 1);
     test_near_list(1);
