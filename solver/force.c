@@ -477,7 +477,99 @@ static void pack_positions(struct sim *s, int g0, int g1)
  * (the spilled contributions of a grain are grouped per thread). The spill is zeroed over its band and the
  * frozen grains only: a few hundred grains instead of every grain. The pair-force record (tests) is serial
  * only. In the one parallel region each thread first packs its share of the grains (then a barrier),
- * unless the integrator already wrote xr (force_compute_prepacked: no barrier). */
+ * unless the integrator already wrote xr (force_compute_prepacked: no barrier). The per-thread parts
+ * (force_thread_pairs, force_thread_spills) also serve sim.c's fused loop, which runs many steps in one
+ * parallel region; F is the six force arrays (fx, fy, fz, tx, ty, tz) the evaluation accumulates into. */
+void force_threads_begin(struct sim *s, int nt)
+{
+    pack_alloc(s);
+    if (s->tbuf_n < nt || s->tbuf_cap < s->cap) {
+        for (int t = 0; t < s->tbuf_n; t++) free(s->tbuf[t]);
+        free(s->tbuf);
+        s->tbuf_n = nt;
+        s->tbuf_cap = s->cap;
+        s->tbuf = xmalloc((size_t)s->tbuf_n * sizeof *s->tbuf);
+        for (int t = 0; t < s->tbuf_n; t++) s->tbuf[t] = xmalloc((size_t)s->cap * 6 * sizeof(double));
+    }
+    row_splits(s, nt);
+}
+
+/* The frozen grains thread t writes: all of them (direct) if it owns them, else its share of the spill
+ * sums; [*f0, *f1), and whether the frozen grains are spilled. */
+static int frozen_share(const struct sim *s, int t, int nt, int *f0, int *f1)
+{
+    const int nm = s->nm, nf = s->n - nm, fown = s->split_frozen, spill_f = fown < 0;
+    *f0 = spill_f ? nm + (int)((int64_t)nf * t / nt) : (fown == t ? nm : s->n);
+    *f1 = spill_f ? nm + (int)((int64_t)nf * (t + 1) / nt) : s->n;
+    return spill_f;
+}
+
+/* Thread t's zeroing and pair loop (after force_threads_begin; with packed = 0 the caller packed xr and
+ * placed a barrier between this thread's zeroing and any thread's pair loop: see force_run). near_ok: the
+ * near lists stand (force_run). With !near_ok on the same list, thread t first writes its own near list's
+ * live flags back (its entries are those of its rows: no other thread's). */
+void force_thread_zero(struct sim *s, int t, int nt, int packed, double *const F[6])
+{
+    const size_t n = (size_t)s->n;
+    const int r0 = s->split_row[t], r1 = s->split_row[t + 1], band = s->split_band[t];
+    double *b = s->tbuf[t];
+    int f0, f1;
+    const int spill_f = frozen_share(s, t, nt, &f0, &f1);
+    for (int k = 0; k < 6; k++) {
+        memset(F[k] + f0, 0, (size_t)(f1 - f0) * sizeof(double));
+        if (!packed) memset(F[k] + r0, 0, (size_t)(r1 - r0) * sizeof(double));
+        memset(b + (size_t)k * n + r1, 0, (size_t)(band - r1) * sizeof(double));
+        if (spill_f) memset(b + (size_t)k * n + s->nm, 0, (size_t)(s->n - s->nm) * sizeof(double));
+    }
+}
+
+void force_thread_pairs(struct sim *s, int t, int nt, int near_ok, double *const F[6], double *max_overlap,
+                        int64_t *ncontacts)
+{
+    const size_t n = (size_t)s->n;
+    const int nm = s->nm, r0 = s->split_row[t], r1 = s->split_row[t + 1], fown = s->split_frozen;
+    double *b = s->tbuf[t];
+    /* on this thread's stack: the threads' diagnostics in one array would share a cache line, written at
+     * every batch */
+    struct force_out mine = {.fx = F[0], .fy = F[1], .fz = F[2], .tx = F[3], .ty = F[4], .tz = F[5],
+                             .sfx = b, .sfy = b + n, .sfz = b + 2 * n, .stx = b + 3 * n, .sty = b + 4 * n,
+                             .stz = b + 5 * n, .jend = r1, .jfrozen = fown == t ? nm : s->n};
+    pair_rows(s, t, r0, r1, (int)((int64_t)nm * t / nt), (int)((int64_t)nm * (t + 1) / nt), near_ok, &mine);
+    *max_overlap = mine.max_overlap;
+    *ncontacts = mine.ncontacts;
+}
+
+/* After every thread's pair loop (a barrier): the spills, thread order 0 .. T-1 for every grain, into
+ * thread t's rows and its share of the frozen grains. */
+void force_thread_spills(struct sim *s, int t, int nt, double *const F[6])
+{
+    const size_t n = (size_t)s->n;
+    const int r0 = s->split_row[t], r1 = s->split_row[t + 1];
+    int f0, f1;
+    const int spill_f = frozen_share(s, t, nt, &f0, &f1);
+    for (int q = 0; q < nt; q++) {
+        const double *src0 = s->tbuf[q];
+        const int m0 = r0 > s->split_row[q + 1] ? r0 : s->split_row[q + 1]; /* spilled by q: >= its end */
+        const int m1 = r1 < s->split_band[q] ? r1 : s->split_band[q];
+        for (int k = 0; k < 6; k++) {
+            double *dst = F[k];
+            const double *src = src0 + (size_t)k * n;
+            for (int i = m0; i < m1; i++) dst[i] += src[i];
+            if (spill_f)
+                for (int i = f0; i < f1; i++) dst[i] += src[i];
+        }
+    }
+}
+
+/* Thread t's part of near_writeback: the live flags of its own near list. */
+void force_thread_writeback(struct sim *s, int t)
+{
+    uint8_t *restrict live = s->nb.live;
+    const int32_t *restrict k = s->near_k[t];
+    const uint8_t *restrict l = s->near_live[t];
+    for (int64_t q = 0; q < s->near_n[t]; q++) live[k[q]] = l[q];
+}
+
 static void force_run(struct sim *s, int packed)
 {
     const size_t n = (size_t)s->n;
@@ -500,64 +592,27 @@ static void force_run(struct sim *s, int packed)
         s->max_overlap = o.max_overlap;
         s->ncontacts = o.ncontacts;
     } else {
-        if (s->tbuf_n < nt || s->tbuf_cap < s->cap) {
-            for (int t = 0; t < s->tbuf_n; t++) free(s->tbuf[t]);
-            free(s->tbuf);
-            s->tbuf_n = nt;
-            s->tbuf_cap = s->cap;
-            s->tbuf = xmalloc((size_t)s->tbuf_n * sizeof *s->tbuf);
-            for (int t = 0; t < s->tbuf_n; t++) s->tbuf[t] = xmalloc((size_t)s->cap * 6 * sizeof(double));
-        }
-        struct force_out out[SIM_THREADS_MAX];
-        row_splits(s, nt);
-        const int nm = s->nm, nf = s->n - nm;
-        double *const sim6[6] = {s->fx, s->fy, s->fz, s->tx, s->ty, s->tz};
+        force_threads_begin(s, nt);
+        double mo[SIM_THREADS_MAX];
+        int64_t nc[SIM_THREADS_MAX];
+        double *const F[6] = {s->fx, s->fy, s->fz, s->tx, s->ty, s->tz};
 #pragma omp parallel num_threads(nt)
         {
             const int t = thread_num();
             if (!packed) pack_positions(s, (int)((int64_t)s->n * t / nt), (int)((int64_t)s->n * (t + 1) / nt));
-            const int r0 = s->split_row[t], r1 = s->split_row[t + 1], band = s->split_band[t];
-            double *b = s->tbuf[t];
-            /* the frozen grains: all mine (direct) if I own them, else my share of the spill sums */
-            const int fown = s->split_frozen, spill_f = fown < 0;
-            const int f0 = spill_f ? nm + (int)((int64_t)nf * t / nt) : (fown == t ? nm : s->n);
-            const int f1 = spill_f ? nm + (int)((int64_t)nf * (t + 1) / nt) : s->n;
-            for (int k = 0; k < 6; k++) {
-                memset(sim6[k] + f0, 0, (size_t)(f1 - f0) * sizeof(double));
-                if (!z0) memset(sim6[k] + r0, 0, (size_t)(r1 - r0) * sizeof(double));
-                memset(b + (size_t)k * n + r1, 0, (size_t)(band - r1) * sizeof(double));
-                if (spill_f) memset(b + (size_t)k * n + nm, 0, (size_t)nf * sizeof(double));
-            }
-            /* on this thread's stack, copied out at the end: the threads' diagnostics in one array would
-             * share a cache line, written at every batch */
-            struct force_out mine = {.fx = s->fx, .fy = s->fy, .fz = s->fz, .tx = s->tx, .ty = s->ty, .tz = s->tz,
-                                     .sfx = b, .sfy = b + n, .sfz = b + 2 * n, .stx = b + 3 * n, .sty = b + 4 * n,
-                                     .stz = b + 5 * n, .jend = r1, .jfrozen = fown == t ? nm : s->n};
+            force_thread_zero(s, t, nt, packed, F);
             if (!packed) {
 #pragma omp barrier
             }
-            pair_rows(s, t, r0, r1, (int)((int64_t)nm * t / nt), (int)((int64_t)nm * (t + 1) / nt), near_ok, &mine);
-            out[t] = mine;
+            force_thread_pairs(s, t, nt, near_ok, F, &mo[t], &nc[t]);
 #pragma omp barrier
-            /* the spills, thread order 0 .. T-1 for every grain: into my rows, and my share of the frozen */
-            for (int q = 0; q < nt; q++) {
-                const double *src0 = s->tbuf[q];
-                const int m0 = r0 > s->split_row[q + 1] ? r0 : s->split_row[q + 1]; /* spilled by q: >= its end */
-                const int m1 = r1 < s->split_band[q] ? r1 : s->split_band[q];
-                for (int k = 0; k < 6; k++) {
-                    double *dst = sim6[k];
-                    const double *src = src0 + (size_t)k * n;
-                    for (int i = m0; i < m1; i++) dst[i] += src[i];
-                    if (spill_f)
-                        for (int i = f0; i < f1; i++) dst[i] += src[i];
-                }
-            }
+            force_thread_spills(s, t, nt, F);
         }
         s->max_overlap = 0;
         s->ncontacts = 0;
         for (int t = 0; t < nt; t++) {
-            if (out[t].max_overlap > s->max_overlap) s->max_overlap = out[t].max_overlap;
-            s->ncontacts += out[t].ncontacts;
+            if (mo[t] > s->max_overlap) s->max_overlap = mo[t];
+            s->ncontacts += nc[t];
         }
     }
     s->near_builds += !near_ok;

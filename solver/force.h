@@ -1,6 +1,7 @@
 /* force.h: the contact force loop over the Verlet list (contact.h gives the laws and their order). */
 #ifndef COHESIM_FORCE_H
 #define COHESIM_FORCE_H
+#include <stdint.h>
 struct sim;
 /* Zero and accumulate the contact forces and torques of every grain (frozen ones included, which gives the
  * base traction) for the current positions and velocities, updating the contact history. The model and
@@ -10,4 +11,17 @@ void force_compute(struct sim *s);
  * since: it wrote the packed positions s->xr of the mobile grains and zeroed their force and torque
  * arrays, so the pack pass (and with threads its barrier) and their zeroing are skipped. */
 void force_compute_prepacked(struct sim *s);
+
+/* The threaded evaluation in parts, for sim.c's fused loop (many steps in one parallel region; force.c,
+ * force_run, describes the method). force_threads_begin (outside the region) sizes the spill buffers and
+ * makes the row split of the current list; then, per step, every thread t calls force_thread_zero and
+ * force_thread_pairs, a barrier, force_thread_spills, a barrier. F: the six arrays fx, fy, fz, tx, ty, tz
+ * the forces accumulate into (the integrator zeroed their mobile part and packed xr: packed = 1). When the
+ * near lists do not stand (near_ok = 0) on the same list, each thread first calls force_thread_writeback. */
+void force_threads_begin(struct sim *s, int nt);
+void force_thread_zero(struct sim *s, int t, int nt, int packed, double *const F[6]);
+void force_thread_pairs(struct sim *s, int t, int nt, int near_ok, double *const F[6], double *max_overlap,
+                        int64_t *ncontacts);
+void force_thread_spills(struct sim *s, int t, int nt, double *const F[6]);
+void force_thread_writeback(struct sim *s, int t);
 #endif

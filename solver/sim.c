@@ -366,7 +366,7 @@ static void correct(struct sim *s)
  * that the next force evaluation needs no pack pass (force_compute_prepacked), and the old forces, read for
  * the last time, are zeroed: after the swap they are the buffer the next evaluation accumulates into, which
  * then needs no zeroing pass of its mobile grains (force_compute_prepacked). */
-static int correct_drift_rows(struct sim *s, int i0, int i1)
+static int correct_drift_rows_of(struct sim *s, int i0, int i1, double *const f[6], double *const of[6])
 {
     const double dt = s->dt, hdt = 0.5 * dt, hdt2 = 0.5 * dt * dt, gx = s->g[0], gy = s->g[1], gz = s->g[2];
     const double half_skin2 = 0.25 * s->nb.skin * s->nb.skin, half_near2 = 0.25 * s->near_skin * s->near_skin;
@@ -374,10 +374,10 @@ static int correct_drift_rows(struct sim *s, int i0, int i1)
     double *restrict vx = s->vx, *restrict vy = s->vy, *restrict vz = s->vz;
     double *restrict wx = s->wx, *restrict wy = s->wy, *restrict wz = s->wz;
     const double *restrict nx0 = s->nx0, *restrict ny0 = s->ny0, *restrict nz0 = s->nz0;
-    const double *restrict fx = s->fx, *restrict fy = s->fy, *restrict fz = s->fz;
-    const double *restrict tx = s->tx, *restrict ty = s->ty, *restrict tz = s->tz;
-    double *restrict ofx = s->ofx, *restrict ofy = s->ofy, *restrict ofz = s->ofz;
-    double *restrict otx = s->otx, *restrict oty = s->oty, *restrict otz = s->otz;
+    const double *restrict fx = f[0], *restrict fy = f[1], *restrict fz = f[2];
+    const double *restrict tx = f[3], *restrict ty = f[4], *restrict tz = f[5];
+    double *restrict ofx = of[0], *restrict ofy = of[1], *restrict ofz = of[2];
+    double *restrict otx = of[3], *restrict oty = of[4], *restrict otz = of[5];
     const double *restrict invm = s->invm, *restrict invI = s->invI;
     const double *restrict x0 = s->nb.x0, *restrict y0 = s->nb.y0, *restrict z0 = s->nb.z0;
     double *restrict xr = s->xr;
@@ -406,6 +406,14 @@ static int correct_drift_rows(struct sim *s, int i0, int i1)
     return moved | near << 1;
 }
 
+/* correct_drift_rows_of with the sim's current and previous force arrays */
+static int correct_drift_rows(struct sim *s, int i0, int i1)
+{
+    double *const f[6] = {s->fx, s->fy, s->fz, s->tx, s->ty, s->tz};
+    double *const of[6] = {s->ofx, s->ofy, s->ofz, s->otx, s->oty, s->otz};
+    return correct_drift_rows_of(s, i0, i1, f, of);
+}
+
 /* correct_drift over all mobile grains; returns bit 0 when the list must be rebuilt, bit 1 when the near list
  * must (force.c). With --threads T > 1 (and enough grains) the grains are split into T static contiguous
  * ranges, one per thread: those of force.c's integrator_splits when the force evaluation just made used the
@@ -427,6 +435,100 @@ static int correct_drift(struct sim *s)
     return moved;
 }
 
+/* The fused loop on threads: up to k steps in one parallel region, each exactly the work of sim_run's
+ * prepacked step followed by its fused integrator step (force_compute_prepacked, correct_drift, swap_forces),
+ * with three barriers per step (after the pair loops, after the spill sums, after the integrator; util.h's
+ * spinning team_barrier) instead of two parallel regions and an OpenMP barrier (docs/performance.md, session
+ * 6: a region costs about 2.8 us, an OpenMP barrier 1.35 us). The caller passes k steps that are neither the last of its call nor a check step, so none needs
+ * the serial correct. Every thread decides from the same shared values (the threads' overlap and moved
+ * flags), so all leave the loop together. Each thread keeps its own copy of the force-array pointers and
+ * swaps them as swap_forces would; thread 0 writes the sim's fields back at the end. Returns the steps begun;
+ * *overlap = 1 when the last of them stopped after its forces (an overlap beyond the limit: the caller does
+ * the serial rest of that step), else every step begun was integrated and *moved holds the last one's bit 0
+ * (a list build is due). The results are those of the unfused loop, bit for bit. */
+static int64_t fused_steps(struct sim *s, int64_t k, int *moved, int *overlap)
+{
+    const int nt = sim_threads(s);
+    force_threads_begin(s, nt);
+    double mo[SIM_THREADS_MAX];
+    int64_t nc[SIM_THREADS_MAX];
+    int mv[SIM_THREADS_MAX];
+    int64_t begun = 0;
+    int stop_overlap = 0, last_moved = 0;
+    const int near_entry = !s->near_moved && s->near_of_build == s->nb.builds && s->near_nt == nt;
+    const int writeback_ok = s->near_of_build == s->nb.builds; /* on the same list (else a fresh build) */
+    struct team_barrier bar;
+    team_barrier_init(&bar, nt);
+#pragma omp parallel num_threads(nt)
+    {
+        const int t = thread_num();
+        int phase = 0;
+        double *f[6] = {s->fx, s->fy, s->fz, s->tx, s->ty, s->tz};
+        double *of[6] = {s->ofx, s->ofy, s->ofz, s->otx, s->oty, s->otz};
+        const int i0 = s->integ_row[t], i1 = s->integ_row[t + 1];
+        int near_ok = near_entry, m = 0;
+        int64_t q, near_builds = 0;
+        for (q = 0; q < k; q++) {
+            if (!near_ok && (q > 0 || writeback_ok)) force_thread_writeback(s, t);
+            force_thread_zero(s, t, nt, 1, f);
+            force_thread_pairs(s, t, nt, near_ok, f, &mo[t], &nc[t]);
+            near_builds += !near_ok;
+            team_barrier(&bar, &phase);
+            force_thread_spills(s, t, nt, f);
+            team_barrier(&bar, &phase);
+            double over = 0;
+            for (int u = 0; u < nt; u++) over = mo[u] > over ? mo[u] : over;
+            if (over > s->p.overlap_limit) break; /* the caller does this step's serial correct and stops */
+            mv[t] = correct_drift_rows_of(s, i0, i1, f, of);
+            team_barrier(&bar, &phase);
+            m = 0;
+            for (int u = 0; u < nt; u++) m |= mv[u];
+            for (int c = 0; c < 6; c++) {
+                double *tmp = f[c];
+                f[c] = of[c], of[c] = tmp;
+            }
+            near_ok = !(m >> 1); /* same list, same thread count: only the displacement test can fail */
+            if (m & 1) {
+                q++;
+                break;
+            }
+        }
+        if (t == 0) {
+            const int over_stop = q < k && !(m & 1);
+            begun = over_stop ? q + 1 : q;
+            stop_overlap = over_stop;
+            last_moved = m;
+            s->fx = f[0], s->fy = f[1], s->fz = f[2], s->tx = f[3], s->ty = f[4], s->tz = f[5];
+            s->ofx = of[0], s->ofy = of[1], s->ofz = of[2], s->otx = of[3], s->oty = of[4], s->otz = of[5];
+            s->near_builds += near_builds;
+        }
+    }
+    s->max_overlap = 0;
+    s->ncontacts = 0;
+    for (int t = 0; t < nt; t++) {
+        if (mo[t] > s->max_overlap) s->max_overlap = mo[t];
+        s->ncontacts += nc[t];
+    }
+    for (int64_t q = 0; q < begun; q++) s->time += s->dt, s->step++;
+    s->near_of_build = s->nb.builds, s->near_nt = nt;
+    s->near_moved = stop_overlap ? 0 : last_moved >> 1;
+    *moved = stop_overlap ? 0 : last_moved & 1;
+    *overlap = stop_overlap;
+    return begun;
+}
+
+/* Steps from the next one on that are neither the last of the call (st of nsteps) nor a check step (every
+ * 128): the fused loop may take them. */
+static int64_t fusable_steps(const struct sim *s, int64_t st, int64_t nsteps)
+{
+    int64_t k = 0;
+    while (st + k < nsteps - 1 && ((s->step + k + 1) & 127) != 0) k++;
+    return k;
+}
+
+#ifndef FUSED_ON
+#define FUSED_ON 1
+#endif
 int sim_run(struct sim *s, int64_t nsteps)
 {
     if (nsteps <= 0) return 0;
@@ -443,10 +545,23 @@ int sim_run(struct sim *s, int64_t nsteps)
                 }
             sim_rebuild(s);
         }
+        if (packed && sim_threads(s) > 1 && s->near_nt == sim_threads(s) && !s->ext && !s->record &&
+            s->xr_cap >= s->cap && FUSED_ON) {
+            const int64_t k = fusable_steps(s, st, nsteps);
+            if (k > 0) {
+                int overlap = 0;
+                const int64_t begun = fused_steps(s, k, &moved, &overlap);
+                st += begun - 1;
+                if (!overlap) continue; /* packed stays 1: xr current, the next force arrays zero */
+                packed = 0;
+                goto forces_done;
+            }
+        }
         s->time += s->dt;
         s->step++;
         if (packed) force_compute_prepacked(s);
         else force_compute(s);
+    forces_done:
         packed = 0;
         /* the velocities are completed (correct) at the end of the call and every 128 steps, for the
          * checks; in between, correct and the next drift are fused */

@@ -4,6 +4,7 @@
 #ifdef _OPENMP
 #include <omp.h>
 #endif
+#include <sched.h>
 
 #include <stdarg.h>
 #include <stdio.h>
@@ -98,4 +99,44 @@ int thread_count(void)
 #else
     return 1;
 #endif
+}
+
+int cpus_usable(void)
+{
+    cpu_set_t set;
+    if (sched_getaffinity(0, sizeof set, &set) != 0) return 1;
+    const int n = CPU_COUNT(&set);
+    return n > 0 ? n : 1;
+}
+
+void team_barrier_init(struct team_barrier *b, int n)
+{
+    atomic_init(&b->arrived, 0);
+    atomic_init(&b->phase, 0);
+    b->n = n;
+    b->spin = n <= cpus_usable();
+}
+
+/* Sense by counting: the last thread to arrive resets the count and advances the phase (release); the
+ * others wait for the phase to move (acquire). The arrivals' acquire-release increments carry every
+ * thread's earlier writes to the last one, and its release of the phase carries them on to all. */
+void team_barrier(struct team_barrier *b, int *phase)
+{
+    if (!b->spin) {
+#pragma omp barrier
+        return;
+    }
+    const int ph = *phase;
+    *phase = ph + 1;
+    if (atomic_fetch_add_explicit(&b->arrived, 1, memory_order_acq_rel) == b->n - 1) {
+        atomic_store_explicit(&b->arrived, 0, memory_order_relaxed);
+        atomic_store_explicit(&b->phase, ph + 1, memory_order_release);
+        return;
+    }
+    for (unsigned spins = 0; atomic_load_explicit(&b->phase, memory_order_acquire) == ph; spins++) {
+        if (spins >= 1u << 14) sched_yield();
+#if defined(__x86_64__) || defined(__i386__)
+        else __builtin_ia32_pause();
+#endif
+    }
 }

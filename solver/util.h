@@ -3,6 +3,7 @@
  * from an out-of-memory condition inside a time step. */
 #ifndef COHESIM_UTIL_H
 #define COHESIM_UTIL_H
+#include <stdatomic.h>
 #include <stddef.h>
 
 void *xmalloc(size_t n);
@@ -22,5 +23,22 @@ double cpu_seconds(void);
  * and without OpenMP). */
 int thread_num(void);
 int thread_count(void);
+
+/* A barrier for the threads of one OpenMP parallel region that spins on two cache lines instead of calling
+ * the runtime: about one core-to-core round trip (0.12-0.45 us on the 2-core test machine) instead of
+ * 1.35 us (docs/performance.md, session 6). It spins only when the team fits the CPUs this process may
+ * use (else it is an OpenMP barrier), and yields the CPU after about 2^14 spins, so that an oversubscribed
+ * machine is slowed, not stalled. Initialise once outside the region for a team of n; every thread of the
+ * team then calls team_barrier with its own phase counter (starting at 0), the same number of times.
+ * Memory: everything a thread wrote before the barrier is visible to every thread after it. */
+struct team_barrier {
+    _Alignas(64) atomic_int arrived;
+    _Alignas(64) atomic_int phase;
+    int n, spin;
+};
+void team_barrier_init(struct team_barrier *b, int n);
+void team_barrier(struct team_barrier *b, int *phase);
+/* CPUs in this process's affinity mask (at least 1). */
+int cpus_usable(void);
 
 #endif

@@ -823,6 +823,33 @@ static void test_sort_before_prepare(void)
     sim_destroy(b);
 }
 
+/* The overlap limit inside sim.c's fused threaded loop: a loose packing whose grains collide, with the limit
+ * just above its overlap after 20 steps, stops on 2 threads at the same step, with the same overlap (to
+ * 1e-12), as on 1 thread; and the limit is found in the middle of the fused steps, not at a check step
+ * (every 128), where the loop hands over to the serial code anyway. */
+static struct sim *loose_packing(int threads);
+static void test_fused_overlap(void)
+{
+    struct sim *a = loose_packing(1), *b = loose_packing(2);
+    int failed = 0;
+    step_or_fail(a, 20, &failed);
+    step_or_fail(b, 20, &failed);
+    const double limit = 1.02 * fmax(a->max_overlap, 1e-4);
+    a->p.overlap_limit = b->p.overlap_limit = limit;
+    const int64_t s0 = a->step;
+    const int ra = failed ? 0 : sim_run(a, 5000), rb = failed ? 0 : sim_run(b, 5000);
+    const int ok = ra == EXIT_UNSTABLE && rb == EXIT_UNSTABLE && a->step == b->step &&
+                   fabs(a->max_overlap - b->max_overlap) <= 1e-12 * limit && (a->step & 127) != 0;
+    CHECK(ok, "fused overlap stop: 1 thread rc %d step %lld overlap %.15g, 2 threads rc %d step %lld overlap %.15g",
+          ra, (long long)a->step, a->max_overlap, rb, (long long)b->step, b->max_overlap);
+    printf("%s overlap limit %.4g on 1 and 2 threads: stopped at step %lld and %lld (%lld steps on), overlap "
+           "%.6g and %.6g\n",
+           ok ? "ok  " : "FAIL", limit, (long long)a->step, (long long)b->step, (long long)(a->step - s0),
+           a->max_overlap, b->max_overlap);
+    sim_destroy(a);
+    sim_destroy(b);
+}
+
 static void test_a11_threads(int threads, int frozen)
 {
     struct sim *s1 = threaded_packing(1, frozen), *s2 = threaded_packing(threads, frozen);
@@ -975,6 +1002,7 @@ int main(void)
     test_a11_wrap();
     test_a11_threads(2, 0);
     test_sort_before_prepare();
+    test_fused_overlap();
     test_a11_threads(2, 1);
     test_a11_threads(3, 1);
     test_near_list(1);
