@@ -54,6 +54,7 @@ int main(void)
     }
     clock_gettime(CLOCK_MONOTONIC, &b);
     pthread_join(t, NULL);
-    printf("pingpong_round_trip_ns: %.1f\n", ((b.tv_sec - a.tv_sec) * 1e9 + (b.tv_nsec - a.tv_nsec)) / ROUNDS);
+    const double ns = (b.tv_sec - a.tv_sec) * 1e9 + (b.tv_nsec - a.tv_nsec);
+    printf("pingpong_round_trip_ns: %.1f\n", ns / ROUNDS);
     return 0;
 }

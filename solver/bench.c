@@ -110,7 +110,7 @@ int bench_chute(const struct params *p, const char *lammps_data)
         }
     } else flow_build(s);
     s->sort_every = 20;
-    sim_sort(s); /* a data file's grains come in its own order; LAMMPS also sorts at set-up (atom_modify sort) */
+    sim_sort(s); /* a data file's grains come in its own order; LAMMPS sorts at set-up too (atom_modify) */
     sim_set_theta(s, p->theta);
     int rc = sim_prepare(s, &cause);
     if (rc) {

@@ -428,24 +428,26 @@ static int correct_drift(struct sim *s)
 #pragma omp parallel num_threads(nt) reduction(| : moved)
     {
         const int t = thread_num(), nth = thread_count();
-        const int i0 = fitted ? s->integ_row[t] : t == 0 ? 0 : (int)((int64_t)nm * t / nth) & ~7;
-        const int i1 = fitted ? s->integ_row[t + 1] : t == nth - 1 ? nm : (int)((int64_t)nm * (t + 1) / nth) & ~7;
+        const int even0 = t == 0 ? 0 : (int)((int64_t)nm * t / nth) & ~7;
+        const int even1 = t == nth - 1 ? nm : (int)((int64_t)nm * (t + 1) / nth) & ~7;
+        const int i0 = fitted ? s->integ_row[t] : even0, i1 = fitted ? s->integ_row[t + 1] : even1;
         moved |= correct_drift_rows(s, i0, i1);
     }
     return moved;
 }
 
 /* The fused loop on threads: up to k steps in one parallel region, each exactly the work of sim_run's
- * prepacked step followed by its fused integrator step (force_compute_prepacked, correct_drift, swap_forces),
- * with three barriers per step (after the pair loops, after the spill sums, after the integrator; util.h's
- * spinning team_barrier) instead of two parallel regions and an OpenMP barrier (docs/performance.md, session
- * 6: a region costs about 2.8 us, an OpenMP barrier 1.35 us). The caller passes k steps that are neither the last of its call nor a check step, so none needs
- * the serial correct. Every thread decides from the same shared values (the threads' overlap and moved
- * flags), so all leave the loop together. Each thread keeps its own copy of the force-array pointers and
- * swaps them as swap_forces would; thread 0 writes the sim's fields back at the end. Returns the steps begun;
- * *overlap = 1 when the last of them stopped after its forces (an overlap beyond the limit: the caller does
- * the serial rest of that step), else every step begun was integrated and *moved holds the last one's bit 0
- * (a list build is due). The results are those of the unfused loop, bit for bit. */
+ * prepacked step followed by its fused integrator step (force_compute_prepacked, correct_drift,
+ * swap_forces), with three barriers per step (after the pair loops, after the spill sums, after the
+ * integrator; util.h's spinning team_barrier) instead of two parallel regions and an OpenMP barrier
+ * (docs/performance.md, session 6: a region costs about 2.8 us, an OpenMP barrier 1.35 us). The caller
+ * passes k steps that are neither the last of its call nor a check step, so none needs the serial correct.
+ * Every thread decides from the same shared values (the threads' overlap and moved flags), so all leave the
+ * loop together. Each thread keeps its own copy of the force-array pointers and swaps them as swap_forces
+ * would; thread 0 writes the sim's fields back at the end. Returns the steps begun; *overlap = 1 when the
+ * last of them stopped after its forces (an overlap beyond the limit: the caller does the serial rest of
+ * that step), else every step begun was integrated and *moved holds the last one's bit 0 (a list build is
+ * due). The results are those of the unfused loop, bit for bit. */
 static int64_t fused_steps(struct sim *s, int64_t k, int *moved, int *overlap)
 {
     const int nt = sim_threads(s);
@@ -526,9 +528,6 @@ static int64_t fusable_steps(const struct sim *s, int64_t st, int64_t nsteps)
     return k;
 }
 
-#ifndef FUSED_ON
-#define FUSED_ON 1
-#endif
 int sim_run(struct sim *s, int64_t nsteps)
 {
     if (nsteps <= 0) return 0;
@@ -546,7 +545,7 @@ int sim_run(struct sim *s, int64_t nsteps)
             sim_rebuild(s);
         }
         if (packed && sim_threads(s) > 1 && s->near_nt == sim_threads(s) && !s->ext && !s->record &&
-            s->xr_cap >= s->cap && FUSED_ON) {
+            s->xr_cap >= s->cap) {
             const int64_t k = fusable_steps(s, st, nsteps);
             if (k > 0) {
                 int overlap = 0;

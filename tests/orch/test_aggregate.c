@@ -1112,7 +1112,8 @@ static void add_ramp_prepared(struct db *db, double Nc, double H, double mu, con
                       sigma,  tau,         1,     0};
     long long id = add_job(db, &s);
     if (prep) {
-        char *sql = xasprintf("UPDATE jobs SET params = '{\"params\":{\"prepare\":\"%s\"}}' WHERE id = %lld", prep, id);
+        char *sql = xasprintf("UPDATE jobs SET params = '{\"params\":{\"prepare\":\"%s\"}}' "
+                              "WHERE id = %lld", prep, id);
         exec_ok(db, sql);
         free(sql);
     }
@@ -1138,10 +1139,10 @@ static void test_preparation(void)
     const double mu100 = qd(db, "SELECT mu_s_stat FROM static_fits WHERE Nc = 100");
     const double se100 = qd(db, "SELECT mu_s_stat_se FROM static_fits WHERE Nc = 100");
     const double mu50 = qd(db, "SELECT mu_s_stat FROM static_fits WHERE Nc = 50");
-    printf("preparations: N_c = 100 mu %.4f +- %.4f (flow piles: 0.48), N_c = 50 mu %.4f (settled only: 0.48)\n",
-           mu100, se100, mu50);
-    CHECK(fabs(mu100 - 0.48) <= 4 * se100 && se100 < 0.02, "N_c = 100: the flow-prepared locus, mu %g +- %g", mu100,
-          se100);
+    printf("preparations: N_c = 100 mu %.4f +- %.4f (flow piles: 0.48), N_c = 50 mu %.4f (settled only: "
+           "0.48)\n", mu100, se100, mu50);
+    CHECK(fabs(mu100 - 0.48) <= 4 * se100 && se100 < 0.02, "N_c = 100: the flow-prepared locus, mu %g +- %g",
+          mu100, se100);
     CHECK(fabs(mu50 - 0.48) < 0.02, "N_c = 50: settled piles alone are fitted, mu %g", mu50);
     CHECK(qd(db, "SELECT count(*) FROM locus_points WHERE kind = 'stat' AND Nc = 100 AND used_pooled = 0 AND "
                  "reason_pooled = 'settle_preparation' AND used = 0 AND reason = 'settle_preparation'") == 7,
@@ -1149,8 +1150,8 @@ static void test_preparation(void)
     CHECK(qd(db, "SELECT n_points FROM static_fits WHERE Nc = 100") == 7 &&
               qd(db, "SELECT n_points FROM static_fits WHERE Nc = 50") == 7,
           "7 valid points per N_c");
-    CHECK(qd(db, "SELECT count(*) FROM locus_points WHERE kind = 'stat' AND reason_pooled = 'settle_preparation' "
-                 "AND Nc = 50") == 0,
+    CHECK(qd(db, "SELECT count(*) FROM locus_points WHERE kind = 'stat' AND "
+                 "reason_pooled = 'settle_preparation' AND Nc = 50") == 0,
           "N_c = 50: no settled pile left out");
     db_close(db);
     free(cause);

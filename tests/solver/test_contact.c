@@ -803,11 +803,12 @@ static void test_sort_before_prepare(void)
         const int k = at[b->id[i]];
         moved += k != i;
         fbig = fmax(fbig, fabs(a->fz[k]));
-        df = fmax(df, fmax(fabs(a->fx[k] - b->fx[i]), fmax(fabs(a->fy[k] - b->fy[i]), fabs(a->fz[k] - b->fz[i]))));
+        df = fmax(df, fmax(fabs(a->fx[k] - b->fx[i]),
+                           fmax(fabs(a->fy[k] - b->fy[i]), fabs(a->fz[k] - b->fz[i]))));
     }
     step_or_fail(a, 100, &failed);
     step_or_fail(b, 100, &failed);
-    for (int i = 0; i < b->n && !failed; i++) { /* a's order is kept for 100 steps (no sort before 20 builds) */
+    for (int i = 0; i < b->n && !failed; i++) { /* a keeps its order for 100 steps (a sort needs 20 builds) */
         const int k = at[b->id[i]];
         dx = fmax(dx, fmax(fabs(a->x[k] - b->x[i]), fmax(fabs(a->y[k] - b->y[i]), fabs(a->z[k] - b->z[i]))));
     }
@@ -840,8 +841,8 @@ static void test_fused_overlap(void)
     const int ra = failed ? 0 : sim_run(a, 5000), rb = failed ? 0 : sim_run(b, 5000);
     const int ok = ra == EXIT_UNSTABLE && rb == EXIT_UNSTABLE && a->step == b->step &&
                    fabs(a->max_overlap - b->max_overlap) <= 1e-12 * limit && (a->step & 127) != 0;
-    CHECK(ok, "fused overlap stop: 1 thread rc %d step %lld overlap %.15g, 2 threads rc %d step %lld overlap %.15g",
-          ra, (long long)a->step, a->max_overlap, rb, (long long)b->step, b->max_overlap);
+    CHECK(ok, "fused overlap stop: 1 thread rc %d step %lld overlap %.15g, 2 threads rc %d step %lld "
+          "overlap %.15g", ra, (long long)a->step, a->max_overlap, rb, (long long)b->step, b->max_overlap);
     printf("%s overlap limit %.4g on 1 and 2 threads: stopped at step %lld and %lld (%lld steps on), overlap "
            "%.6g and %.6g\n",
            ok ? "ok  " : "FAIL", limit, (long long)a->step, (long long)b->step, (long long)(a->step - s0),
@@ -907,13 +908,17 @@ static void test_a11_threads(int threads, int frozen)
     step_or_fail(s4, 200, &failed);
     double dx4 = 0, dv4 = 0;
     for (int i = 0; i < s1->nm && !failed; i++) {
-        dx4 = fmax(dx4, fmax(fabs(s1->x[i] - s4->x[i]), fmax(fabs(s1->y[i] - s4->y[i]), fabs(s1->z[i] - s4->z[i]))));
-        dv4 = fmax(dv4, fmax(fabs(s1->vx[i] - s4->vx[i]), fmax(fabs(s1->vy[i] - s4->vy[i]), fabs(s1->vz[i] - s4->vz[i]))));
+        dx4 = fmax(dx4, fmax(fabs(s1->x[i] - s4->x[i]),
+                             fmax(fabs(s1->y[i] - s4->y[i]), fabs(s1->z[i] - s4->z[i]))));
+        dv4 = fmax(dv4, fmax(fabs(s1->vx[i] - s4->vx[i]),
+                             fmax(fabs(s1->vy[i] - s4->vy[i]), fabs(s1->vz[i] - s4->vz[i]))));
     }
-    CHECK(!failed && dx4 <= 1e-10 && dv4 <= 1e-8, "threads %d: 200 steps in one call differ from serial: |dx| %.3e, |dv| %.3e",
-          threads, dx4, dv4);
-    printf("%s A11 --threads %d%s, 200 steps in one call, vs serial: max |dx| %.2e d (<= 1e-10), |dv| %.2e (<= 1e-8)\n",
-           !failed && dx4 <= 1e-10 && dv4 <= 1e-8 ? "ok  " : "FAIL", threads, frozen ? " with frozen layers" : "", dx4, dv4);
+    CHECK(!failed && dx4 <= 1e-10 && dv4 <= 1e-8,
+          "threads %d: 200 steps in one call differ from serial: |dx| %.3e, |dv| %.3e", threads, dx4, dv4);
+    printf("%s A11 --threads %d%s, 200 steps in one call, vs serial: max |dx| %.2e d (<= 1e-10), |dv| %.2e "
+           "(<= 1e-8)\n",
+           !failed && dx4 <= 1e-10 && dv4 <= 1e-8 ? "ok  " : "FAIL", threads,
+           frozen ? " with frozen layers" : "", dx4, dv4);
     sim_destroy(s4);
     const int mom_ok = frozen || worst <= 1e-12; /* the frozen layers take momentum */
     CHECK(!failed && mom_ok, "threads: momentum per step %.3e", worst);
