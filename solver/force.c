@@ -69,11 +69,8 @@ __attribute__((noinline, optimize("no-tree-vectorize"))) static void gather_inpu
     const double *restrict wx = s->wx, *restrict wy = s->wy, *restrict wz = s->wz;
     const double *restrict r = s->r, *restrict invm = s->invm;
     const struct contact_hist *restrict hist = s->nb.hist;
-    const uint32_t *restrict entry = s->nb.entry;
-    const int32_t *restrict row = s->nb.row;
     for (int q = 0; q < nb; q++) {
-        const int k = b->k[q], i = row[k], j = (int)(entry[k] & NEIGH_J_MASK);
-        b->i[q] = i, b->j[q] = j;
+        const int k = b->k[q], i = b->i[q], j = b->j[q]; /* written by collect */
         const double ri = r[i], rj = r[j];
         b->ri[q] = ri, b->rj[q] = rj, b->sm[q] = invm[i] + invm[j];
         b->vrx[q] = vx[i] - vx[j], b->vry[q] = vy[i] - vy[j], b->vrz[q] = vz[i] - vz[j];
@@ -230,6 +227,7 @@ static __attribute__((noinline)) int collect(struct sim *restrict s, int t, int6
             if (live[q] > in) hist[near[q]] = (struct contact_hist){0, 0, 0}; /* contact opened */
             live[q] = (uint8_t)in;
             b->k[nb] = near[q];
+            b->i[nb] = ni[q], b->j[nb] = (int32_t)(ne[q] & NEIGH_J_MASK);
             b->dx[nb] = dx, b->dy[nb] = dy, b->dz[nb] = dz;
             nb += in;
         }
