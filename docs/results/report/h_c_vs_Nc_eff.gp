@@ -20,16 +20,28 @@ $d1 << EOD
 0.460320372 0
 1.301982626 6.296655786
 1.164528663 3.733605626
+1.301982626 5.798644377
+1.164184113 4.612494787
+1.164184113 4.39500562
+1.164528663 3.800523358
+1.301588604 4.89633272
+1.301588604 5.224726485
+0.6287167148 0
+0.1988176822 0
+0.1455660829 0
+0.5623413252 0
+0.4117230573 0
 EOD
-$d2 << EOD
+$d3 << EOD
 0.460320372 0
 1.301982626 6.034951706
 EOD
-$d3 << EOD
+$d4 << EOD
 0.6 0
 0.6 6.296655786
 EOD
 plot $d0 using 1:2 with points pt 1 ps 1.2 title "theta = 27 deg" noenhanced, \
      $d1 using 1:2 with points pt 2 ps 1.2 title "theta = 29 deg" noenhanced, \
-     $d2 using 1:2 with points pt 3 ps 1.2 title "theta = 30 deg" noenhanced, \
-     $d3 using 1:2 with lines lw 2 title "paper: plug onset Nc_eff = 0.6 (29 deg)" noenhanced
+     [x=1.164184113:1.301982626] 2.75616*x**(2.63917) with lines dt 2 lw 2 title "29 deg plug flow: 2.76 Nc_eff^2.639 (R2 0.712)" noenhanced, \
+     $d3 using 1:2 with points pt 3 ps 1.2 title "theta = 30 deg" noenhanced, \
+     $d4 using 1:2 with lines lw 2 title "paper: plug onset Nc_eff = 0.6 (29 deg)" noenhanced

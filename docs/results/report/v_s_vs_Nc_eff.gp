@@ -21,11 +21,23 @@ $d1 << EOD
 0.460320372 9.308134775
 1.301982626 3.642235083
 1.164528663 5.16029733
+1.301982626 3.215368493
+1.164184113 2.957030622
+1.164184113 2.665297702
+1.164528663 5.484339628
+1.301588604 4.237724347
+1.301588604 4.13941253
+0.6287167148 7.206243956
+0.1988176822 9.49807457
+0.1455660829 9.852335811
+0.5623413252 7.607869327
+0.4117230573 9.25070874
 EOD
-$d2 << EOD
+$d3 << EOD
 0.460320372 12.2945569
 1.301982626 5.761744763
 EOD
 plot $d0 using 1:2 with points pt 1 ps 1.2 title "theta = 27 deg" noenhanced, \
      $d1 using 1:2 with points pt 2 ps 1.2 title "theta = 29 deg" noenhanced, \
-     $d2 using 1:2 with points pt 3 ps 1.2 title "theta = 30 deg" noenhanced
+     [x=1.164184113:1.301982626] 3.97026*x**(-0.179211) with lines dt 2 lw 2 title "29 deg plug flow: 3.97 Nc_eff^-0.179 (R2 0.002)" noenhanced, \
+     $d3 using 1:2 with points pt 3 ps 1.2 title "theta = 30 deg" noenhanced

@@ -15,10 +15,29 @@ set yrange [0:]
 $d0 << EOD
 4.96898626 2.69752995
 4.876493686 2.797900036
+4.586835091 2.545803826
 EOD
 $d2 << EOD
+3.727488685 2.07115486
+3.397501434 1.917569905
+EOD
+$d4 << EOD
+3.201474155 1.703011445
+3.3111605 1.74156328
+EOD
+$d6 << EOD
+3.791327288 2.200985421
+4.372573859 2.325928223
+EOD
+$d8 << EOD
 5.601365432 3.105568219
 EOD
-plot $d0 using 1:2 with points pt 1 ps 1.2 title "hooke_jkr Nc=100 kn=200000 Q=8.7: 8.09 + -1.085 sigma" noenhanced, \
-     [x=0:5.217435573] 8.0897204 + -1.0851691*x with lines dt 2 lw 2 title "" noenhanced, \
-     $d2 using 1:2 with points pt 2 ps 1.2 title "left out (see locus_points.reason)" noenhanced
+plot $d0 using 1:2 with points pt 1 ps 1.2 title "hooke_jkr Nc=100 kn=200000 Q=8.7: 0.225 + 0.510 sigma" noenhanced, \
+     [x=0:5.217435573] 0.22515374 + 0.51036667*x with lines dt 2 lw 2 title "" noenhanced, \
+     $d2 using 1:2 with points pt 2 ps 1.2 title "hooke_jkr Nc=138 kn=2e+06 Q=0.94: 0.336 + 0.465 sigma" noenhanced, \
+     [x=0:3.91386312] 0.33628123 + 0.46542694*x with lines dt 2 lw 2 title "" noenhanced, \
+     $d4 using 1:2 with points pt 3 ps 1.2 title "hooke_jkr Nc=200 kn=2e+06 Q=8.7: 0.578 + 0.351 sigma" noenhanced, \
+     [x=0:3.476718525] 0.57777838 + 0.35147342*x with lines dt 2 lw 2 title "" noenhanced, \
+     $d6 using 1:2 with points pt 4 ps 1.2 title "hooke_jkr Nc=215.4 kn=2e+06 Q=8.7: 1.39 + 0.215 sigma" noenhanced, \
+     [x=0:4.591202552] 1.3860145 + 0.21495663*x with lines dt 2 lw 2 title "" noenhanced, \
+     $d8 using 1:2 with points pt 5 ps 1.2 title "left out (see locus_points.reason)" noenhanced
