@@ -112,6 +112,8 @@ int sim_threads(const struct sim *s)
 {
     int nt = (int)s->p.threads;
     if (nt < 1 || s->nm < SIM_PARALLEL_MIN) return 1;
+    const int limit = thread_limit(); /* every region's work is split for exactly nt threads */
+    if (nt > limit) nt = limit;
     return nt > SIM_THREADS_MAX ? SIM_THREADS_MAX : nt;
 }
 
@@ -447,7 +449,8 @@ static int correct_drift(struct sim *s)
  * would; thread 0 writes the sim's fields back at the end. Returns the steps begun; *overlap = 1 when the
  * last of them stopped after its forces (an overlap beyond the limit: the caller does the serial rest of
  * that step), else every step begun was integrated and *moved holds the last one's bit 0 (a list build is
- * due). The results are those of the unfused loop, bit for bit. */
+ * due); 0 when the runtime gave a smaller team than asked for (nothing done). The results are those of the
+ * unfused loop, bit for bit. */
 static int64_t fused_steps(struct sim *s, int64_t k, int *moved, int *overlap)
 {
     const int nt = sim_threads(s);
@@ -470,7 +473,10 @@ static int64_t fused_steps(struct sim *s, int64_t k, int *moved, int *overlap)
         const int i0 = s->integ_row[t], i1 = s->integ_row[t + 1];
         int near_ok = near_entry, m = 0;
         int64_t q, near_builds = 0;
-        for (q = 0; q < k; q++) {
+        /* a team smaller than asked for (a thread limit of the runtime) would wait at the first barrier
+         * forever: then no step is taken here, and sim_run takes them one by one */
+        const int short_team = thread_count() != nt;
+        for (q = 0; q < k && !short_team; q++) {
             if (!near_ok && (q > 0 || writeback_ok)) force_thread_writeback(s, t);
             force_thread_zero(s, t, nt, 1, f);
             force_thread_pairs(s, t, nt, near_ok, f, &mo[t], &nc[t]);
@@ -495,7 +501,8 @@ static int64_t fused_steps(struct sim *s, int64_t k, int *moved, int *overlap)
                 break;
             }
         }
-        if (t == 0) {
+        if (t == 0 && short_team) begun = 0, stop_overlap = 0, last_moved = 0;
+        if (t == 0 && !short_team) {
             const int over_stop = q < k && !(m & 1);
             begun = over_stop ? q + 1 : q;
             stop_overlap = over_stop;
@@ -505,6 +512,7 @@ static int64_t fused_steps(struct sim *s, int64_t k, int *moved, int *overlap)
             s->near_builds += near_builds;
         }
     }
+    if (begun == 0) return 0;
     s->max_overlap = 0;
     s->ncontacts = 0;
     for (int t = 0; t < nt; t++) {
@@ -550,10 +558,12 @@ int sim_run(struct sim *s, int64_t nsteps)
             if (k > 0) {
                 int overlap = 0;
                 const int64_t begun = fused_steps(s, k, &moved, &overlap);
-                st += begun - 1;
-                if (!overlap) continue; /* packed stays 1: xr current, the next force arrays zero */
-                packed = 0;
-                goto forces_done;
+                if (begun > 0) {
+                    st += begun - 1;
+                    if (!overlap) continue; /* packed stays 1: xr current, the next force arrays zero */
+                    packed = 0;
+                    goto forces_done;
+                }
             }
         }
         s->time += s->dt;

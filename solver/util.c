@@ -92,6 +92,16 @@ int thread_num(void)
 #endif
 }
 
+int thread_limit(void)
+{
+#ifdef _OPENMP
+    const int n = omp_get_thread_limit();
+    return n > 0 ? n : 1;
+#else
+    return 1;
+#endif
+}
+
 int thread_count(void)
 {
 #ifdef _OPENMP

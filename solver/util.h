@@ -23,6 +23,8 @@ double cpu_seconds(void);
  * and without OpenMP). */
 int thread_num(void);
 int thread_count(void);
+/* The most threads a parallel region can have (OMP_THREAD_LIMIT; 1 without OpenMP). */
+int thread_limit(void);
 
 /* A barrier for the threads of one OpenMP parallel region that spins on two cache lines instead of calling
  * the runtime: about one core-to-core round trip (0.12-0.45 us on the 2-core test machine) instead of
