@@ -133,4 +133,11 @@ check "--dt refusal writes no summary.yaml" test ! -e "$TMP/bigdt/summary.yaml"
 run_dem okdt collision --out "$TMP/okdt" --dt 1e-5 --v 1
 check "--dt 1e-5 (stable) runs and exits 0" test "$RC" -eq 0
 
+# --- --threads above the OpenMP runtime's thread limit: run on as many as it allows -------------------
+# (a 500-grain incline, enough for threads; OMP_THREAD_LIMIT=1 once crashed the threaded list build)
+OMP_THREAD_LIMIT=1 run_dem tlimit incline --out "$TMP/tlimit" --Lx 10 --Ly 10 --H 6 --t-max 0.3 --t-collapse 0.1 \
+    --window 0.1 --t-avg 0.1 --threads 2
+check "--threads 2 under OMP_THREAD_LIMIT=1 runs and exits 0 (rc $RC)" test "$RC" -eq 0
+check "--threads 2 under OMP_THREAD_LIMIT=1 writes summary.yaml" test -s "$TMP/tlimit/summary.yaml"
+
 finish
