@@ -272,15 +272,46 @@ static void near_build(struct sim *restrict s, int t, int64_t k0, int64_t k1)
     s->near_n[t] = n;
 }
 
+/* Thread t's part of near_writeback: the live flags of its own near list (its entries are those of its
+ * rows: no other thread's). */
+void force_thread_writeback(struct sim *s, int t)
+{
+    uint8_t *restrict live = s->nb.live;
+    const int32_t *restrict k = s->near_k[t];
+    const uint8_t *restrict l = s->near_live[t];
+    for (int64_t q = 0; q < s->near_n[t]; q++) live[k[q]] = l[q];
+}
+
 /* Before a near list is rebuilt on the same Verlet list: the live flags, kept in the near lists since
  * their build, back into the list's (a list build derives them from the springs instead). */
 static void near_writeback(struct sim *s)
 {
-    uint8_t *restrict live = s->nb.live;
-    for (int t = 0; t < s->near_nt; t++) {
-        const int32_t *restrict k = s->near_k[t];
-        const uint8_t *restrict l = s->near_live[t];
-        for (int64_t q = 0; q < s->near_n[t]; q++) live[k[q]] = l[q];
+    for (int t = 0; t < s->near_nt; t++) force_thread_writeback(s, t);
+}
+
+/* The near lists stand when the integrator prepared the evaluation (the caller's part) and found no grain
+ * beyond near_skin/2 of its reference, on the same list and thread count. */
+int force_near_stands(const struct sim *s, int nt)
+{
+    return !s->near_moved && s->near_of_build == s->nb.builds && s->near_nt == nt;
+}
+
+/* After force evaluations on nt threads, near_builds of which rebuilt the near lists: they are the lists of
+ * the current Verlet list, and nothing has moved since (the integrator sets near_moved). */
+void force_near_done(struct sim *s, int nt, int64_t near_builds)
+{
+    s->near_builds += near_builds;
+    s->near_of_build = s->nb.builds, s->near_nt = nt, s->near_moved = 0;
+}
+
+/* The step's diagnostics from the threads' own: the largest overlap, the contacts. */
+void force_threads_diag(struct sim *s, int nt, const double *max_overlap, const int64_t *ncontacts)
+{
+    s->max_overlap = 0;
+    s->ncontacts = 0;
+    for (int t = 0; t < nt; t++) {
+        if (max_overlap[t] > s->max_overlap) s->max_overlap = max_overlap[t];
+        s->ncontacts += ncontacts[t];
     }
 }
 
@@ -384,8 +415,7 @@ static void integrator_splits(struct sim *s, int nt, double *cum)
 {
     const struct neigh *nb = &s->nb;
     const int nm = s->nm;
-    uint8_t *shared = xmalloc((size_t)nm + 1);
-    memset(shared, 0, (size_t)nm + 1);
+    uint8_t *shared = xcalloc((size_t)nm + 1, 1);
     for (int t = 0; t < nt; t++)
         for (int64_t k = nb->start[s->split_row[t]]; k < nb->start[s->split_row[t + 1]]; k++) {
             const int j = (int)(nb->entry[k] & NEIGH_J_MASK);
@@ -502,10 +532,9 @@ static int frozen_share(const struct sim *s, int t, int nt, int *f0, int *f1)
     return spill_f;
 }
 
-/* Thread t's zeroing and pair loop (after force_threads_begin; with packed = 0 the caller packed xr and
- * placed a barrier between this thread's zeroing and any thread's pair loop: see force_run). near_ok: the
- * near lists stand (force_run). With !near_ok on the same list, thread t first writes its own near list's
- * live flags back (its entries are those of its rows: no other thread's). */
+/* Thread t's zeroing: its share of the frozen grains' forces, its spill band, and with packed = 0 its rows
+ * (after force_threads_begin; with packed = 0 the caller packs xr and places a barrier between every
+ * thread's zeroing and any thread's pair loop: see force_run). */
 void force_thread_zero(struct sim *s, int t, int nt, int packed, double *const F[6])
 {
     const size_t n = (size_t)s->n;
@@ -521,6 +550,8 @@ void force_thread_zero(struct sim *s, int t, int nt, int packed, double *const F
     }
 }
 
+/* Thread t's pair loop over its rows, into F and its spill buffer; near_ok: its near list stands (else it
+ * is rebuilt first). Its largest overlap and contact count go to *max_overlap and *ncontacts. */
 void force_thread_pairs(struct sim *s, int t, int nt, int near_ok, double *const F[6], double *max_overlap,
                         int64_t *ncontacts)
 {
@@ -559,15 +590,6 @@ void force_thread_spills(struct sim *s, int t, int nt, double *const F[6])
     }
 }
 
-/* Thread t's part of near_writeback: the live flags of its own near list. */
-void force_thread_writeback(struct sim *s, int t)
-{
-    uint8_t *restrict live = s->nb.live;
-    const int32_t *restrict k = s->near_k[t];
-    const uint8_t *restrict l = s->near_live[t];
-    for (int64_t q = 0; q < s->near_n[t]; q++) live[k[q]] = l[q];
-}
-
 static void force_run(struct sim *s, int packed)
 {
     const size_t n = (size_t)s->n;
@@ -576,9 +598,7 @@ static void force_run(struct sim *s, int packed)
     const int nt = s->record ? 1 : sim_threads(s); /* the pair-force record is serial */
     s->nrec = 0;
     const int z0 = packed ? s->nm : 0; /* first grain of the sim's force arrays still to zero */
-    /* the near list stands when the integrator prepared this evaluation and found no grain beyond
-     * near_skin/2 of its reference, on the same list and thread count */
-    const int near_ok = packed && !s->near_moved && s->near_of_build == s->nb.builds && s->near_nt == nt;
+    const int near_ok = packed && force_near_stands(s, nt);
     if (!near_ok && s->near_of_build == s->nb.builds) near_writeback(s);
     if (nt == 1) {
         if (!packed) pack_positions(s, 0, s->n);
@@ -606,15 +626,9 @@ static void force_run(struct sim *s, int packed)
 #pragma omp barrier
             force_thread_spills(s, t, nt, F);
         }
-        s->max_overlap = 0;
-        s->ncontacts = 0;
-        for (int t = 0; t < nt; t++) {
-            if (mo[t] > s->max_overlap) s->max_overlap = mo[t];
-            s->ncontacts += nc[t];
-        }
+        force_threads_diag(s, nt, mo, nc);
     }
-    s->near_builds += !near_ok;
-    s->near_of_build = s->nb.builds, s->near_nt = nt, s->near_moved = 0;
+    force_near_done(s, nt, !near_ok);
     if (s->ext) add_external(s);
 }
 

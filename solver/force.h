@@ -24,4 +24,8 @@ void force_thread_pairs(struct sim *s, int t, int nt, int near_ok, double *const
                         int64_t *ncontacts);
 void force_thread_spills(struct sim *s, int t, int nt, double *const F[6]);
 void force_thread_writeback(struct sim *s, int t);
+/* The near-list state and the diagnostics around threaded evaluations (force.c, force_run). */
+int force_near_stands(const struct sim *s, int nt);
+void force_near_done(struct sim *s, int nt, int64_t near_builds);
+void force_threads_diag(struct sim *s, int nt, const double *max_overlap, const int64_t *ncontacts);
 #endif

@@ -195,26 +195,25 @@ static void reorder(struct sim *s)
     free(key);
 }
 
-void sim_rebuild(struct sim *s)
+/* Wrap, re-sort when sort is set, and build the list (the history carried through the sort). */
+static void rebuild(struct sim *s, int sort)
 {
     char *cause = NULL;
     wrap_positions(s);
-    if (s->sort_every > 0 && s->nb.builds > 0 && s->nb.builds % s->sort_every == 0) reorder(s);
+    if (sort) reorder(s);
     struct neigh_input in = neigh_input_of(s);
     if (neigh_build(&s->nb, &in, &cause)) die(EXIT_BADINPUT, "%s", cause); /* validated at sim_prepare */
 }
 
+void sim_rebuild(struct sim *s)
+{
+    rebuild(s, s->sort_every > 0 && s->nb.builds > 0 && s->nb.builds % s->sort_every == 0);
+}
+
 void sim_sort(struct sim *s)
 {
-    if (s->nb.builds == 0) {
-        reorder(s);
-        return;
-    }
-    wrap_positions(s);
-    reorder(s);
-    char *cause = NULL;
-    struct neigh_input in = neigh_input_of(s);
-    if (neigh_build(&s->nb, &in, &cause)) die(EXIT_BADINPUT, "%s", cause); /* validated at sim_prepare */
+    if (s->nb.builds == 0) reorder(s); /* before sim_prepare: no list to build yet */
+    else rebuild(s, 1);
 }
 
 int sim_prepare(struct sim *s, char **cause)
@@ -458,9 +457,9 @@ static int64_t fused_steps(struct sim *s, int64_t k, int *moved, int *overlap)
     double mo[SIM_THREADS_MAX];
     int64_t nc[SIM_THREADS_MAX];
     int mv[SIM_THREADS_MAX];
-    int64_t begun = 0;
+    int64_t begun = 0, nb_total = 0;
     int stop_overlap = 0, last_moved = 0;
-    const int near_entry = !s->near_moved && s->near_of_build == s->nb.builds && s->near_nt == nt;
+    const int near_entry = force_near_stands(s, nt);
     const int writeback_ok = s->near_of_build == s->nb.builds; /* on the same list (else a fresh build) */
     struct team_barrier bar;
     team_barrier_init(&bar, nt);
@@ -501,7 +500,6 @@ static int64_t fused_steps(struct sim *s, int64_t k, int *moved, int *overlap)
                 break;
             }
         }
-        if (t == 0 && short_team) begun = 0, stop_overlap = 0, last_moved = 0;
         if (t == 0 && !short_team) {
             const int over_stop = q < k && !(m & 1);
             begun = over_stop ? q + 1 : q;
@@ -509,18 +507,13 @@ static int64_t fused_steps(struct sim *s, int64_t k, int *moved, int *overlap)
             last_moved = m;
             s->fx = f[0], s->fy = f[1], s->fz = f[2], s->tx = f[3], s->ty = f[4], s->tz = f[5];
             s->ofx = of[0], s->ofy = of[1], s->ofz = of[2], s->otx = of[3], s->oty = of[4], s->otz = of[5];
-            s->near_builds += near_builds;
+            nb_total = near_builds;
         }
     }
     if (begun == 0) return 0;
-    s->max_overlap = 0;
-    s->ncontacts = 0;
-    for (int t = 0; t < nt; t++) {
-        if (mo[t] > s->max_overlap) s->max_overlap = mo[t];
-        s->ncontacts += nc[t];
-    }
+    force_threads_diag(s, nt, mo, nc);
     for (int64_t q = 0; q < begun; q++) s->time += s->dt, s->step++;
-    s->near_of_build = s->nb.builds, s->near_nt = nt;
+    force_near_done(s, nt, nb_total);
     s->near_moved = stop_overlap ? 0 : last_moved >> 1;
     *moved = stop_overlap ? 0 : last_moved & 1;
     *overlap = stop_overlap;
