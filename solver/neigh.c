@@ -19,6 +19,7 @@ void neigh_init(struct neigh *nb, int nm_cap, int n_cap, double skin)
     nb->z0 = xcalloc((size_t)n_cap, sizeof(double));
     nb->cell_of = xcalloc((size_t)n_cap, sizeof(int));
     nb->cell_list = xcalloc((size_t)n_cap, sizeof(int));
+    nb->cell_xr = xcalloc((size_t)n_cap * 4, sizeof(double));
 }
 
 void neigh_free(struct neigh *nb)
@@ -36,6 +37,7 @@ void neigh_free(struct neigh *nb)
     free(nb->cell_of);
     free(nb->cell_start);
     free(nb->cell_list);
+    free(nb->cell_xr);
     free(nb->live);
     free(nb->row);
     memset(nb, 0, sizeof *nb);
@@ -143,8 +145,9 @@ static int64_t build_row(const struct neigh *nb, const struct neigh_input *in, c
                          int i, struct entries *a, int64_t ne, int64_t *start_i)
 {
     const int ncx = g->ncx, ncy = g->ncy, ncz = g->ncz;
+    const int *restrict cell_list = nb->cell_list, *restrict cell_start = nb->cell_start;
+    const double *restrict cxr = nb->cell_xr;
     *start_i = ne;
-    ensure_entries(a, ne + 512);
     const double xi = in->x[i], yi = in->y[i], zi = in->z[i], ri = in->r[i] + nb->skin;
     const int ci = nb->cell_of[i];
     const int cx = ci % ncx, cy = (ci / ncx) % ncy, cz = ci / (ncx * ncy);
@@ -159,18 +162,22 @@ static int64_t build_row(const struct neigh *nb, const struct neigh_input *in, c
                 int sx;
                 const int xx = neighbour_cell(&g->ax, cx + dx, &sx);
                 if (xx < 0) continue;
-                const int img = (sx + 1) * 3 + (sy + 1);
-                const double oxv = sx * in->Lx, oyv = sy * in->Ly;
                 const int c = (zz * ncy + yy) * ncx + xx;
-                for (int q = nb->cell_start[c]; q < nb->cell_start[c + 1]; q++) {
-                    const int j = nb->cell_list[q];
-                    if (j <= i) continue;
-                    double ddx = xi - in->x[j] - oxv, ddy = yi - in->y[j] - oyv, ddz = zi - in->z[j];
-                    double cut = ri + in->r[j];
-                    if (ddx * ddx + ddy * ddy + ddz * ddz < cut * cut) {
-                        if (ne >= a->cap) ensure_entries(a, ne + 512);
-                        a->e[ne++] = (uint32_t)j | ((uint32_t)img << NEIGH_IMG_SHIFT);
-                    }
+                /* a cell lists its grains in increasing index: only its grains j > i, from q0 on */
+                const int qend = cell_start[c + 1];
+                if (qend == cell_start[c] || cell_list[qend - 1] <= i) continue;
+                int q0 = cell_start[c];
+                while (cell_list[q0] <= i) q0++;
+                ensure_entries(a, ne + (qend - q0));
+                const uint32_t img = (uint32_t)((sx + 1) * 3 + (sy + 1)) << NEIGH_IMG_SHIFT;
+                const double oxv = sx * in->Lx, oyv = sy * in->Ly;
+                uint32_t *restrict e = a->e;
+                for (int q = q0; q < qend; q++) { /* branch-free: the entry is written, kept when close */
+                    const double *p = cxr + 4 * q;
+                    const double ddx = xi - p[0] - oxv, ddy = yi - p[1] - oyv, ddz = zi - p[2];
+                    const double cut = ri + p[3];
+                    e[ne] = (uint32_t)cell_list[q] | img;
+                    ne += ddx * ddx + ddy * ddy + ddz * ddz < cut * cut;
                 }
             }
         }
@@ -225,6 +232,12 @@ int neigh_build(struct neigh *nb, const struct neigh_input *in, char **cause)
         memcpy(cursor, nb->cell_start, (size_t)ncells * sizeof(int));
         for (int i = 0; i < n; i++) fill[cursor[nb->cell_of[i]]++] = i;
         free(cursor);
+    }
+    /* positions and radii in cell order, so that the stencil's candidates are read sequentially */
+    for (int q = 0; q < n; q++) {
+        const int j = nb->cell_list[q];
+        double *p = nb->cell_xr + 4 * q;
+        p[0] = in->x[j], p[1] = in->y[j], p[2] = in->z[j], p[3] = in->r[j];
     }
 
     /* Keep the old list for the history transfer. */

@@ -9,7 +9,8 @@
  * The list is rebuilt when some mobile grain has moved more than skin/2 since the last build (then no pair
  * can have come into contact unseen). Rebuilding carries the history (contact_hist) of every pair present
  * in both lists: the sorted per-i lists are merged, so the cost is linear. Building is O(N): counting sort of
- * the grains into cells of side >= 2 R_max + skin, and a 27-cell stencil.
+ * the grains into cells of side >= 2 R_max + skin, a copy of (x, y, z, R) in cell order, and a 27-cell
+ * stencil that reads each cell's candidates j > i sequentially from that copy, branch-free.
  * Service module over the visible struct; the caller owns the grain arrays. */
 #ifndef COHESIM_NEIGH_H
 #define COHESIM_NEIGH_H
@@ -40,6 +41,7 @@ struct neigh {
     int64_t builds;
     /* scratch (cells, old list for history transfer) */
     int *cell_of, *cell_start, *cell_list;
+    double *cell_xr; /* (x, y, z, R) of cell_list[q] at 4 q: the candidates in cell order */
     int ncells_cap;
     uint32_t *old_entry;
     struct contact_hist *old_hist;
