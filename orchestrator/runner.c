@@ -22,6 +22,7 @@
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <dirent.h>
 
 #include "campaign.h"
 #include "ingest.h"
@@ -466,6 +467,63 @@ static int update_attempt(struct runner *r, struct live *l, const char *state, i
     return db_step_done(r->db, st);
 }
 
+/* Newest modification time (wall seconds) of the regular files of dir whose names start with prefix
+ * (NULL: all), or lo when none is newer. */
+static double newest_mtime(const char *dir, const char *prefix, double lo)
+{
+    DIR *d = opendir(dir);
+    if (!d) return lo;
+    const size_t np = prefix ? strlen(prefix) : 0;
+    for (struct dirent *e; (e = readdir(d));) {
+        if (prefix && strncmp(e->d_name, prefix, np) != 0) continue;
+        char *p = path_join(dir, e->d_name);
+        struct stat st;
+        if (stat(p, &st) == 0 && S_ISREG(st.st_mode)) {
+            const double t = (double)st.st_mtim.tv_sec + 1e-9 * (double)st.st_mtim.tv_nsec;
+            if (t > lo) lo = t;
+        }
+        free(p);
+    }
+    closedir(d);
+    return lo;
+}
+
+/* A lost attempt (its processes vanished without an exit record, as with a reboot or a wiped machine) ended
+ * at an unknown time between its last sign of life and now. Its record takes the last sign of life: the
+ * newest file dem wrote in the run directory (checkpoint, result, log) or the shim wrote for this attempt
+ * (its start record and dem's captured output), never before the start nor after now. So wall_s is a lower
+ * bound of the time it ran, not the time until somebody noticed (which once recorded 188 h for a job of
+ * less than one). user_s and sys_s stay unknown (NULL). */
+static int record_lost(struct runner *r, struct live *l, const char *tail)
+{
+    const double now = now_wall(), start = l->started_wall > 0 && l->started_wall < now ? l->started_wall : now;
+    char *sweep_dir = path_join(l->run_dir, ".sweep"), *prefix = xasprintf("attempt-%lld.", l->attempt_id);
+    double seen = newest_mtime(l->run_dir, NULL, start);
+    seen = newest_mtime(sweep_dir, prefix, seen);
+    free(sweep_dir);
+    free(prefix);
+    if (seen > now) seen = now;
+    char *reason = xasprintf("its processes vanished without an exit record; last sign of life (newest file "
+                             "of the attempt) %.0f s after its start, noticed %.0f s after that",
+                             seen - start, now - seen);
+    sqlite3_stmt *st = db_stmt(r->db, "UPDATE attempts SET state = 'lost', ended_at = ?, reason = ?, wall_s = ?, "
+                                      "stderr_tail = ?, pid = coalesce(pid, ?), pgid = coalesce(pgid, ?) "
+                                      "WHERE id = ?");
+    if (!st) {
+        free(reason);
+        return -1;
+    }
+    sqlite3_bind_double(st, 1, seen);
+    sqlite3_bind_text(st, 2, reason, -1, SQLITE_TRANSIENT);
+    sqlite3_bind_double(st, 3, seen - start);
+    if (tail && *tail) sqlite3_bind_text(st, 4, tail, -1, SQLITE_TRANSIENT);
+    if (l->pid > 0) sqlite3_bind_int(st, 5, l->pid);
+    if (l->pgid > 0) sqlite3_bind_int(st, 6, l->pgid);
+    sqlite3_bind_int64(st, 7, l->attempt_id);
+    free(reason);
+    return db_step_done(r->db, st);
+}
+
 static int job_failures(struct runner *r, long long job_id, int *failures, int *max_attempts)
 {
     sqlite3_stmt *st = db_stmt(r->db, "SELECT failures, max_attempts FROM jobs WHERE id = ?");
@@ -557,8 +615,7 @@ static int record_end(struct runner *r, struct live *l)
                                      * shim could write an exit record; classified below as the stop says */
             if (l->killed) sig = SIGKILL;
         } else {
-            if (update_attempt(r, l, "lost", 0, 0, 0, "its processes vanished without an exit record", NULL,
-                               tail) ||
+            if (record_lost(r, l, tail) ||
                 jobs_end_running(r->db, l->job_id, "pending", 0, "resuming: the previous attempt was lost",
                                  0))
                 goto done;

@@ -12,7 +12,8 @@
 #      once on adoption.
 #   5. PID reuse: an attempt left 'running' whose processes are gone and whose recorded pid (and group) now
 #      belongs to an unrelated process with another start time is not adopted: it is recorded 'lost', the job
-#      resumes from its checkpoint and is done, and the unrelated process is not signalled.
+#      resumes from its checkpoint and is done, and the unrelated process is not signalled. Its wall time
+#      ends at its last sign of life (the newest file it wrote), not when the loss was noticed seconds later.
 source "$COHESIM_ROOT/tests/lib.sh"
 source "$COHESIM_ROOT/tests/orch/orchlib.sh"
 T_SKIP=0
@@ -168,7 +169,18 @@ sed -i "s/^pid .*/pid $other/; s/^pgid .*/pgid $other/" "$sf"
 command -v sqlite3 >/dev/null && sqlite3 campaign.db "UPDATE attempts SET pid = $other, pgid = $other WHERE id = $a"
 check "setup: the attempt's start record now names pid $other (was $old_pid), with the old start time $old_start != $other_start" \
     [ "$(sed -n 's/^pid //p' "$sf")" = "$other" -a "$old_start" != "$other_start" ]
+# the attempt's last sign of life: every file it wrote, 2 s after its recorded start; noticed 3 s or more later
+started=$(sed -n 's/^started_at //p' "$sf")
+seen=$(awk -v s="$started" 'BEGIN { printf "%.0f", s + 2 }')
+find "$(dirname "$(dirname "$sf")")" -maxdepth 1 -type f -exec touch -d "@$seen" {} +
+touch -d "@$seen" "$(dirname "$sf")"/attempt-$a.*
+sleep 3
 timeout 60 "$SWEEP" resume -j 1 >reuse.out 2>&1; rc=$?
+check "lost: its wall time ends at its last sign of life (newest file of the attempt), not when noticed" \
+    awk -v w="$(q "SELECT wall_s FROM attempts WHERE id = $a")" -v e="$(q "SELECT ended_at FROM attempts WHERE id = $a")" \
+        -v s="$started" -v t="$seen" 'BEGIN { exit !(w > t - s - 0.6 && w < t - s + 0.01 && e > t - 0.6 && e < t + 0.01) }'
+check "lost: the reason says when it was last seen, user time unknown" \
+    has "last sign of life" q "SELECT reason || '|' || coalesce(user_s, 'unknown') FROM attempts WHERE id = $a"
 check "pid reuse: resume finishes the job (exit $rc)" [ $rc -eq 0 -a "$(q "SELECT state FROM jobs")" = done ]
 check "pid reuse: the attempt was not adopted but recorded lost, the next one resumed from the checkpoint" \
     [ "$(att "state || ':' || resumed" | tr '\n' ' ')" = "lost:0 done:1 " ]
