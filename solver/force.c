@@ -568,26 +568,43 @@ void force_thread_pairs(struct sim *s, int t, int nt, int near_ok, double *const
     *ncontacts = mine.ncontacts;
 }
 
-/* After every thread's pair loop (a barrier): the spills, thread order 0 .. T-1 for every grain, into
- * thread t's rows and its share of the frozen grains. */
-void force_thread_spills(struct sim *s, int t, int nt, double *const F[6])
+/* After every thread's pair loop (a barrier): the spills, thread order 0 .. T-1 for every grain, into the
+ * mobile grains g0 <= i < g1 (any range: each grain's spills are added once, by whichever thread's range
+ * holds it, in the same order, so the sums do not depend on the ranges). */
+void force_thread_spills_into(struct sim *s, int nt, double *const F[6], int g0, int g1)
 {
     const size_t n = (size_t)s->n;
-    const int r0 = s->split_row[t], r1 = s->split_row[t + 1];
-    int f0, f1;
-    const int spill_f = frozen_share(s, t, nt, &f0, &f1);
     for (int q = 0; q < nt; q++) {
         const double *src0 = s->tbuf[q];
-        const int m0 = r0 > s->split_row[q + 1] ? r0 : s->split_row[q + 1]; /* spilled by q: >= its end */
-        const int m1 = r1 < s->split_band[q] ? r1 : s->split_band[q];
-        for (int k = 0; k < 6; k++) {
+        const int m0 = g0 > s->split_row[q + 1] ? g0 : s->split_row[q + 1]; /* spilled by q: >= its end */
+        const int m1 = g1 < s->split_band[q] ? g1 : s->split_band[q];
+        for (int k = 0; k < 6 && m0 < m1; k++) {
             double *dst = F[k];
             const double *src = src0 + (size_t)k * n;
             for (int i = m0; i < m1; i++) dst[i] += src[i];
-            if (spill_f)
-                for (int i = f0; i < f1; i++) dst[i] += src[i];
         }
     }
+}
+
+/* The same for thread t's share of the frozen grains, when they are spilled (nothing otherwise). */
+void force_thread_spills_frozen(struct sim *s, int t, int nt, double *const F[6])
+{
+    const size_t n = (size_t)s->n;
+    int f0, f1;
+    if (!frozen_share(s, t, nt, &f0, &f1)) return;
+    for (int q = 0; q < nt; q++)
+        for (int k = 0; k < 6; k++) {
+            double *dst = F[k];
+            const double *src = s->tbuf[q] + (size_t)k * n;
+            for (int i = f0; i < f1; i++) dst[i] += src[i];
+        }
+}
+
+/* Both, into thread t's rows and its share of the frozen grains. */
+void force_thread_spills(struct sim *s, int t, int nt, double *const F[6])
+{
+    force_thread_spills_into(s, nt, F, s->split_row[t], s->split_row[t + 1]);
+    force_thread_spills_frozen(s, t, nt, F);
 }
 
 static void force_run(struct sim *s, int packed)

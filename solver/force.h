@@ -23,6 +23,11 @@ void force_thread_zero(struct sim *s, int t, int nt, int packed, double *const F
 void force_thread_pairs(struct sim *s, int t, int nt, int near_ok, double *const F[6], double *max_overlap,
                         int64_t *ncontacts);
 void force_thread_spills(struct sim *s, int t, int nt, double *const F[6]);
+/* force_thread_spills in two parts: into any range g0 <= i < g1 of mobile grains (sim.c's fused loop adds
+ * them right before it integrates those grains, with no barrier between), and into thread t's share of the
+ * frozen grains. */
+void force_thread_spills_into(struct sim *s, int nt, double *const F[6], int g0, int g1);
+void force_thread_spills_frozen(struct sim *s, int t, int nt, double *const F[6]);
 void force_thread_writeback(struct sim *s, int t);
 /* The near-list state and the diagnostics around threaded evaluations (force.c, force_run). */
 int force_near_stands(const struct sim *s, int nt);

@@ -439,9 +439,12 @@ static int correct_drift(struct sim *s)
 
 /* The fused loop on threads: up to k steps in one parallel region, each exactly the work of sim_run's
  * prepacked step followed by its fused integrator step (force_compute_prepacked, correct_drift,
- * swap_forces), with three barriers per step (after the pair loops, after the spill sums, after the
- * integrator; util.h's spinning team_barrier) instead of two parallel regions and an OpenMP barrier
- * (docs/performance.md, session 6: a region costs about 2.8 us, an OpenMP barrier 1.35 us). The caller
+ * swap_forces), with two barriers per step (after the pair loops, after the integrator; util.h's spinning
+ * team_barrier) instead of two parallel regions and an OpenMP barrier (docs/performance.md, session 6: a
+ * region costs about 2.8 us, an OpenMP barrier 1.35 us). Each thread adds the spills of the grains it
+ * integrates right before integrating them (force_thread_spills_into), so the spill sums need no phase and
+ * no barrier of their own: the thread holding the band no longer sums it alone while the others wait
+ * (docs/performance.md, session 7). The caller
  * passes k steps that are neither the last of its call nor a check step, so none needs the serial correct.
  * Every thread decides from the same shared values (the threads' overlap and moved flags), so all leave the
  * loop together. Each thread keeps its own copy of the force-array pointers and swaps them as swap_forces
@@ -481,11 +484,15 @@ static int64_t fused_steps(struct sim *s, int64_t k, int *moved, int *overlap)
             force_thread_pairs(s, t, nt, near_ok, f, &mo[t], &nc[t]);
             near_builds += !near_ok;
             team_barrier(&bar, &phase);
-            force_thread_spills(s, t, nt, f);
-            team_barrier(&bar, &phase);
             double over = 0;
             for (int u = 0; u < nt; u++) over = mo[u] > over ? mo[u] : over;
-            if (over > s->p.overlap_limit) break; /* the caller does this step's serial correct and stops */
+            if (over > s->p.overlap_limit) { /* the caller does this step's serial correct and stops */
+                force_thread_spills(s, t, nt, f);
+                break;
+            }
+            /* the spills into the grains this thread integrates, then those grains: no barrier between */
+            force_thread_spills_frozen(s, t, nt, f);
+            force_thread_spills_into(s, nt, f, i0, i1);
             mv[t] = correct_drift_rows_of(s, i0, i1, f, of);
             team_barrier(&bar, &phase);
             m = 0;
