@@ -224,8 +224,10 @@ static __attribute__((noinline)) int collect(struct sim *restrict s, int t, int6
             const double rsum = entry_branch(xr, ox, oy, ni[q], ne[q], d);
             const double dx = d[0], dy = d[1], dz = d[2];
             const int in = dx * dx + dy * dy + dz * dz < rsum * rsum;
-            if (live[q] > in) hist[near[q]] = (struct contact_hist){0, 0, 0}; /* contact opened */
-            live[q] = (uint8_t)in;
+            if (live[q] != in) { /* rare: a contact opened (its spring reset) or closed */
+                if (!in) hist[near[q]] = (struct contact_hist){0, 0, 0};
+                live[q] = (uint8_t)in;
+            }
             b->k[nb] = near[q];
             b->i[nb] = ni[q], b->j[nb] = (int32_t)(ne[q] & NEIGH_J_MASK);
             b->dx[nb] = dx, b->dy[nb] = dy, b->dz[nb] = dz;
