@@ -435,14 +435,14 @@ static void row_splits(struct sim *s, int nt)
     if (s->split_nt == nt && s->split_build == nb->builds) return;
     const double *x0 = nb->x0, *y0 = nb->y0, *z0 = nb->z0, *r = s->r;
     const int nm = s->nm;
-    double total = 0;
     double *cum = xmalloc(((size_t)nm + 1) * sizeof *cum);
     int *jmax = xmalloc(((size_t)nm + 1) * sizeof *jmax); /* largest mobile j of rows 0 .. i - 1 */
-    int ffirst = -1, flast = -1; /* the first and the last row with a frozen j */
-    cum[0] = 0;
-    jmax[0] = -1;
+    int *contacts = xmalloc(((size_t)nm + 1) * sizeof *contacts);
+    /* per row, on the nt threads (each row by itself: the same values whatever the count): its contacts at
+     * the build positions, its largest mobile j (in jmax[i + 1] for now), whether it has a frozen j (sign) */
+#pragma omp parallel for num_threads(nt) schedule(static)
     for (int i = 0; i < nm; i++) {
-        int contacts = 0, jm = jmax[i], frozen = 0;
+        int c = 0, jm = -1, frozen = 0;
         for (int64_t k = nb->start[i]; k < nb->start[i + 1]; k++) {
             const uint32_t e = nb->entry[k];
             const int j = (int)(e & NEIGH_J_MASK), img = (int)(e >> NEIGH_IMG_SHIFT);
@@ -450,13 +450,23 @@ static void row_splits(struct sim *s, int nt)
             frozen |= j >= nm;
             const double dx = x0[i] - x0[j] - nb->ox[img], dy = y0[i] - y0[j] - nb->oy[img], dz = z0[i] - z0[j];
             const double rs = r[i] + r[j];
-            contacts += dx * dx + dy * dy + dz * dz < rs * rs;
+            c += dx * dx + dy * dy + dz * dz < rs * rs;
         }
-        total += (double)(nb->start[i + 1] - nb->start[i]) + SPLIT_W * contacts;
-        cum[i + 1] = total;
+        contacts[i] = frozen ? -1 - c : c;
         jmax[i + 1] = jm;
+    }
+    int ffirst = -1, flast = -1; /* the first and the last row with a frozen j */
+    double total = 0;
+    cum[0] = 0;
+    jmax[0] = -1;
+    for (int i = 0; i < nm; i++) { /* in row order: the cumulative cost and the running largest j */
+        const int frozen = contacts[i] < 0, c = frozen ? -1 - contacts[i] : contacts[i];
+        total += (double)(nb->start[i + 1] - nb->start[i]) + SPLIT_W * c;
+        cum[i + 1] = total;
+        if (jmax[i] > jmax[i + 1]) jmax[i + 1] = jmax[i];
         if (frozen) flast = i, ffirst = ffirst < 0 ? i : ffirst;
     }
+    free(contacts);
     equal_shares(cum, nm, nt, s->split_row);
     /* thread t spills the mobile grains split_row[t + 1] <= j < split_band[t] (its rows' j beyond them) */
     for (int t = 0; t < nt; t++) {

@@ -194,6 +194,31 @@ static int64_t build_row(const struct neigh *nb, const struct neigh_input *in, c
     return ne;
 }
 
+/* live[] and row[] sized for nentries */
+static void derive_alloc(struct neigh *nb)
+{
+    if (nb->derived_cap < nb->nentries || !nb->live) {
+        nb->derived_cap = nb->nentries > nb->derived_cap * 2 ? nb->nentries : nb->derived_cap * 2 + 1;
+        free(nb->live);
+        free(nb->row);
+        nb->live = xmalloc((size_t)nb->derived_cap * sizeof *nb->live);
+        nb->row = xmalloc((size_t)nb->derived_cap * sizeof *nb->row);
+    }
+}
+
+/* live[] and row[] of rows i0 <= i < i1, whose entries end at kend (start[i1] when it is set) */
+static void derive_rows(struct neigh *nb, int i0, int i1, int64_t kend)
+{
+    for (int64_t k = i0 < i1 ? nb->start[i0] : kend; k < kend; k++) {
+        const struct contact_hist *h = &nb->hist[k];
+        nb->live[k] = h->sx != 0 || h->sy != 0 || h->sz != 0;
+    }
+    for (int i = i0; i < i1; i++) {
+        const int64_t e = i + 1 < i1 ? nb->start[i + 1] : kend;
+        for (int64_t k = nb->start[i]; k < e; k++) nb->row[k] = i;
+    }
+}
+
 int neigh_build(struct neigh *nb, const struct neigh_input *in, char **cause)
 {
     const int n = in->n, nm = in->nm;
@@ -287,6 +312,8 @@ int neigh_build(struct neigh *nb, const struct neigh_input *in, char **cause)
                 struct entries a = {nb->entry, nb->hist, nb->cap};
                 ensure_entries(&a, off[nt] + 1);
                 nb->entry = a.e, nb->hist = a.h, nb->cap = a.cap;
+                nb->nentries = off[nt];
+                derive_alloc(nb);
             }
             if (len[t]) {
                 memcpy(nb->entry + off[t], part[t].e, (size_t)len[t] * sizeof *nb->entry);
@@ -295,12 +322,13 @@ int neigh_build(struct neigh *nb, const struct neigh_input *in, char **cause)
             for (int i = i0; i < i1; i++) nb->start[i] += off[t];
             free(part[t].e);
             free(part[t].h);
+            derive_rows(nb, i0, i1, off[t] + len[t]); /* each thread its rows: no serial pass */
         }
         ne = off[nt];
     }
     nb->start[nm] = ne;
     nb->nentries = ne;
-    neigh_derive(nb);
+    if (nt == 1) neigh_derive(nb);
     memcpy(nb->x0, in->x, (size_t)n * sizeof(double));
     memcpy(nb->y0, in->y, (size_t)n * sizeof(double));
     memcpy(nb->z0, in->z, (size_t)n * sizeof(double));
@@ -392,17 +420,6 @@ void neigh_permute(struct neigh *nb, int nm, const int *new_of_old)
 
 void neigh_derive(struct neigh *nb)
 {
-    if (nb->derived_cap < nb->nentries || !nb->live) {
-        nb->derived_cap = nb->nentries > nb->derived_cap * 2 ? nb->nentries : nb->derived_cap * 2 + 1;
-        free(nb->live);
-        free(nb->row);
-        nb->live = xmalloc((size_t)nb->derived_cap * sizeof *nb->live);
-        nb->row = xmalloc((size_t)nb->derived_cap * sizeof *nb->row);
-    }
-    for (int64_t k = 0; k < nb->nentries; k++) {
-        const struct contact_hist *h = &nb->hist[k];
-        nb->live[k] = h->sx != 0 || h->sy != 0 || h->sz != 0;
-    }
-    for (int i = 0; i < nb->nm; i++)
-        for (int64_t k = nb->start[i]; k < nb->start[i + 1]; k++) nb->row[k] = i;
+    derive_alloc(nb);
+    derive_rows(nb, 0, nb->nm, nb->start[nb->nm]);
 }

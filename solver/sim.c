@@ -267,18 +267,37 @@ double sim_kinetic_energy(const struct sim *s)
     return ke;
 }
 
-double sim_contact_energy(const struct sim *s)
+/* The contact potential energy, summed per block of 1024 rows (each block in row order) and then over the
+ * blocks in order: the same value on any number of threads, which share the blocks. */
+#define ENERGY_BLOCK 1024
+static double rows_contact_energy(const struct sim *s, int i0, int i1)
 {
     double u = 0;
-    for (int i = 0; i < s->nm; i++)
+    for (int i = i0; i < i1; i++)
         for (int64_t k = s->nb.start[i]; k < s->nb.start[i + 1]; k++) {
             uint32_t e = s->nb.entry[k];
             int j = (int)(e & NEIGH_J_MASK), img = (int)(e >> NEIGH_IMG_SHIFT);
             double dx = s->x[i] - s->x[j] - s->nb.ox[img], dy = s->y[i] - s->y[j] - s->nb.oy[img];
             double dz = s->z[i] - s->z[j];
-            double delta = s->r[i] + s->r[j] - sqrt(dx * dx + dy * dy + dz * dz);
-            u += contact_energy(&s->cp, delta);
+            const double rs = s->r[i] + s->r[j], d2 = dx * dx + dy * dy + dz * dz;
+            if (d2 > rs * rs * (1 + 1e-9)) continue; /* apart beyond rounding: contact_energy would give 0 */
+            u += contact_energy(&s->cp, rs - sqrt(d2));
         }
+    return u;
+}
+
+double sim_contact_energy(const struct sim *s)
+{
+    const int nm = s->nm, nblk = (nm + ENERGY_BLOCK - 1) / ENERGY_BLOCK;
+    double *part = xmalloc(((size_t)nblk + 1) * sizeof *part);
+#pragma omp parallel for num_threads(sim_threads(s)) schedule(static)
+    for (int b = 0; b < nblk; b++) {
+        const int i0 = b * ENERGY_BLOCK, i1 = i0 + ENERGY_BLOCK < nm ? i0 + ENERGY_BLOCK : nm;
+        part[b] = rows_contact_energy(s, i0, i1);
+    }
+    double u = 0;
+    for (int b = 0; b < nblk; b++) u += part[b];
+    free(part);
     return u;
 }
 

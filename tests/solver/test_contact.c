@@ -786,6 +786,49 @@ static struct sim *threaded_packing(int threads, int frozen)
     return threaded_packing_sorted(threads, frozen, 0);
 }
 
+/* The contact energy of the stability check (sim.c sim_contact_energy, summed per block of 1024 rows): a
+ * 1,728-grain packing (two blocks) gives the same value bit for bit on 1, 2 and 3 threads, and agrees to
+ * 1e-12 with U summed here over the whole list in row order (REFERENCE 2.1's U(delta), contact.c). */
+static void test_energy_threads(void)
+{
+    double u[4] = {0, 0, 0, 0}, naive = 0;
+    int64_t contacts = 0;
+    for (int threads = 1; threads <= 3; threads++) {
+        struct sim *s = packing_box(threads, 12);
+        uint64_t keep = rng_state;
+        rng_state = 0x2545F4914F6CDD1Dull;
+        for (int a = 0; a < 12; a++)
+            for (int b = 0; b < 12; b++)
+                for (int c = 0; c < 12; c++)
+                    sim_add_grain(s, a + 0.5 + 2e-4 * urand(), b + 0.5 + 2e-4 * urand(), c + 2e-4 * urand(),
+                                  1.0 + 0.004 * urand(), 0);
+        rng_state = keep;
+        prepare_or_die(s);
+        u[threads] = sim_contact_energy(s);
+        if (threads == 1) {
+            for (int i = 0; i < s->nm; i++)
+                for (int64_t k = s->nb.start[i]; k < s->nb.start[i + 1]; k++) {
+                    const uint32_t e = s->nb.entry[k];
+                    const int j = (int)(e & NEIGH_J_MASK), img = (int)(e >> NEIGH_IMG_SHIFT);
+                    const double dx = s->x[i] - s->x[j] - s->nb.ox[img], dy = s->y[i] - s->y[j] - s->nb.oy[img];
+                    const double dz = s->z[i] - s->z[j];
+                    const double delta = s->r[i] + s->r[j] - sqrt(dx * dx + dy * dy + dz * dz);
+                    naive += contact_energy(&s->cp, delta);
+                    contacts += delta > 0;
+                }
+        }
+        sim_destroy(s);
+    }
+    const int same = u[1] == u[2] && u[1] == u[3];
+    CHECK(contacts > 3000, "energy: only %lld contacts (set-up)", (long long)contacts);
+    CHECK(same, "energy: %.17g (1 thread), %.17g (2), %.17g (3) differ", u[1], u[2], u[3]);
+    CHECK_REL(u[1], naive, 1e-12, "energy: blocked sum vs the whole list in row order");
+    printf("%s contact energy of the check, 1,728 grains, %lld contacts: %.12g on 1, 2 and 3 threads (%s), "
+           "whole-list sum %.12g\n",
+           same && fabs(u[1] - naive) <= 1e-12 * fabs(naive) ? "ok  " : "FAIL", (long long)contacts, u[1],
+           same ? "equal" : "DIFFER", naive);
+}
+
 /* sim_sort before sim_prepare (dem bench sorts a data file's grains so): the grains are permuted (z-major
  * cells instead of the lattice's x-major order) and nothing else changes. Per grain id, position and the
  * first forces equal those of the unsorted packing (1e-13 of the largest force: only the order of a grain's
@@ -1008,6 +1051,7 @@ int main(void)
     test_a11_threads(2, 0);
     test_sort_before_prepare();
     test_fused_overlap();
+    test_energy_threads();
     test_a11_threads(2, 1);
     test_a11_threads(3, 1);
     test_near_list(1);

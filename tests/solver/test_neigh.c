@@ -254,7 +254,8 @@ static void test_history(void)
 }
 
 /* Threads: two lists, one built serially and one on T threads, through a build, a history-carrying rebuild
- * after the grains moved, equal entry for entry (j, image, spring) and row for row. */
+ * after the grains moved, equal entry for entry (j, image, spring, and the derived live flag and row) and
+ * row for row. */
 static void test_threads(int threads)
 {
     const double skin = 0.2;
@@ -276,6 +277,7 @@ static void test_threads(int threads)
         for (int64_t e = 0; e < a.nentries && e < b.nentries; e++, checked++) {
             diff += a.entry[e] != b.entry[e];
             diff += memcmp(&a.hist[e], &b.hist[e], sizeof a.hist[e]) != 0;
+            diff += a.live[e] != b.live[e] || a.row[e] != b.row[e]; /* derived per thread in b */
             if (round == 0) { /* springs to carry through the rebuild */
                 const struct contact_hist h = {urand(), urand(), urand()};
                 a.hist[e] = b.hist[e] = h;
