@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "eta.h"
 #include "jobs.h"
 #include "proc.h"
 #include "shim.h"
@@ -122,30 +123,27 @@ int report_status(struct db *db, int verbose, FILE *out)
         nr++;
     }
     sqlite3_finalize(st);
-    /* ETA: unfinished jobs x mean wall time of recent successful attempts / slots of the live runner */
+    /* ETA (eta.h): the unfinished jobs' predicted wall times on the slots of the live runner */
     st = NULL;
-    sqlite3_prepare_v2(
-        h,
-        "SELECT (SELECT count(*) FROM jobs WHERE state IN ('pending', 'running')), "
-        "(SELECT avg(wall_s) FROM (SELECT wall_s FROM attempts WHERE state = 'done' AND wall_s "
-        "IS NOT NULL ORDER BY id DESC LIMIT 200)), (SELECT r.slots FROM lease l JOIN runners r "
-        "ON r.id = l.runner_id)",
-        -1, &st, NULL);
-    if (st && sqlite3_step(st) == SQLITE_ROW) {
-        long long left = sqlite3_column_int64(st, 0);
-        int slots = sqlite3_column_type(st, 2) == SQLITE_NULL ? 1 : sqlite3_column_int(st, 2);
-        if (left == 0)
-            fprintf(out, "nothing left to run\n");
-        else if (sqlite3_column_type(st, 1) != SQLITE_NULL) {
-            double m = sqlite3_column_double(st, 1);
-            char eta[32];
-            fmt_dur((double)left * m / (slots > 0 ? slots : 1), eta, sizeof eta);
-            fprintf(out, "ETA %s (%lld jobs left, mean %.1f s per job, %d slot(s))\n", eta, left, m, slots);
-        } else {
-            fprintf(out, "ETA unknown (%lld jobs left, none finished yet)\n", left);
-        }
-    }
+    int slots = 1;
+    sqlite3_prepare_v2(h, "SELECT r.slots FROM lease l JOIN runners r ON r.id = l.runner_id", -1, &st, NULL);
+    if (st && sqlite3_step(st) == SQLITE_ROW && sqlite3_column_type(st, 0) != SQLITE_NULL)
+        slots = sqlite3_column_int(st, 0);
     sqlite3_finalize(st);
+    struct eta e;
+    if (eta_estimate(db, 0, slots > 0 ? slots : 1, now_wall(), &e) != 0)
+        fprintf(out, "ETA unknown (%s)\n", db_errmsg(db));
+    else if (e.left == 0)
+        fprintf(out, "nothing left to run\n");
+    else if (e.seconds >= 0) {
+        char eta[32];
+        fmt_dur(e.seconds, eta, sizeof eta);
+        fprintf(out, "ETA %s (%lld jobs left, %lld of them predicted from done jobs of their own scene and k_n; "
+                     "%lld done jobs; %d slot(s))\n",
+                eta, e.left, e.same_class, e.basis, slots);
+    } else {
+        fprintf(out, "ETA unknown (%lld jobs left, none finished yet)\n", e.left);
+    }
     if (verbose) {
         st = NULL;
         sqlite3_prepare_v2(h, "SELECT hash, scene, message FROM jobs WHERE state = 'failed' ORDER BY id", -1,

@@ -25,6 +25,7 @@
 #include <dirent.h>
 
 #include "campaign.h"
+#include "eta.h"
 #include "ingest.h"
 #include "jobclock.h"
 #include "jobs.h"
@@ -191,18 +192,6 @@ static int scope_counts(struct runner *r, long long n[JS_NSTATES])
     return 0;
 }
 
-static double mean_wall(struct runner *r)
-{
-    sqlite3_stmt *st =
-        db_stmt(r->db, "SELECT avg(wall_s) FROM (SELECT wall_s FROM attempts WHERE state = 'done' "
-                       "AND wall_s IS NOT NULL ORDER BY id DESC LIMIT 200)");
-    double m = -1;
-    if (st && sqlite3_step(st) == SQLITE_ROW && sqlite3_column_type(st, 0) != SQLITE_NULL)
-        m = sqlite3_column_double(st, 0);
-    if (st) sqlite3_reset(st);
-    return m;
-}
-
 static void show_progress(struct runner *r, int force)
 {
     double now = now_mono();
@@ -214,11 +203,10 @@ static void show_progress(struct runner *r, int force)
     for (int i = 0; i < JS_NSTATES; i++)
         total += n[i];
     long long finished = n[JS_DONE] + n[JS_FAILED] + n[JS_CANCELLED];
-    double m = mean_wall(r);
-    double eta =
-        m >= 0 ? (double)(n[JS_PENDING] + n[JS_RUNNING]) * m / (r->o->slots > 0 ? r->o->slots : 1) : -1;
+    struct eta e;
+    if (eta_estimate(r->db, r->o->campaign_id, r->o->slots, now_wall(), &e) != 0) e.seconds = -1;
     char es[32];
-    fmt_duration(eta, es, sizeof es);
+    fmt_duration(e.seconds, es, sizeof es);
     if (r->o->progress) {
         int width = 30;
         int fill = total ? (int)(width * finished / total) : 0;

@@ -1,8 +1,8 @@
 /* test_store.c: the database layer and its helpers: SHA-256 vectors, canonical floats, N_c^eff, core
  * detection from cgroup/SLURM fixtures, schema creation and migration from version 1, refusal of newer or
  * foreign files, the state-machine trigger, idempotent and shared job insertion, summary ingestion and its
- * contract checks (garbage stores nothing), and the lease (alive, dead, other host). Scratch files under
- * /tmp/sweep-test-store-PID. */
+ * contract checks (garbage stores nothing), the lease (alive, dead, other host), and the ETA. Scratch files
+ * under /tmp/sweep-test-store-PID. */
 #include <hdf5.h>
 #include <math.h>
 #include <stdint.h>
@@ -15,6 +15,7 @@
 #include "cores.h"
 #include "db.h"
 #include "dbq.h"
+#include "eta.h"
 #include "fixtures.h"
 #include "harness.h"
 #include "ingest.h"
@@ -535,6 +536,79 @@ static void test_lease(void)
     free(cause);
 }
 
+/* The ETA (eta.h): the slot schedule, and the predictions from finished jobs: own scene and k_n (a resumed
+ * job's attempts add up, a lost attempt's time is left out), the scene scaled by (k_n/k_n')^1/2, all jobs; a
+ * running job counts what it has left. */
+static void test_eta(void)
+{
+    const double run10[] = {10}, five[] = {5, 5, 5};
+    CHECK(eta_schedule(run10, 1, five, 3, 2) == 15, "eta_schedule 2 slots: %g (want 15)",
+          eta_schedule(run10, 1, five, 3, 2));
+    CHECK(eta_schedule(run10, 1, five, 3, 1) == 25, "eta_schedule 1 slot: %g (want 25)",
+          eta_schedule(run10, 1, five, 3, 1));
+    CHECK(eta_schedule(NULL, 0, NULL, 0, 4) == 0, "eta_schedule of nothing");
+    char *path = xasprintf("%s/eta.db", tmp), *cause = NULL;
+    struct db *db = NULL;
+    CHECK(db_open(path, DB_CREATE, &db, &cause) == 0, "eta: create: %s", cause ? cause : "");
+    if (!db) return;
+    struct eta e;
+    CHECK(eta_estimate(db, 0, 1, 1000, &e) == 0 && e.left == 0 && e.seconds < 0, "eta: empty database");
+    db_exec(db, "ALTER TABLE jobs ADD COLUMN \"kn\" REAL");
+    const char *rows[][4] = {/* hash, scene, kn, final state */
+                             {"a", "incline", "2e5", "done"},    {"b", "incline", "2e5", "done"},
+                             {"c", "incline", "2e6", "done"},    {"p1", "incline", "2e5", "pending"},
+                             {"p2", "incline", "2e6", "pending"}, {"p3", "incline", "2e7", "pending"},
+                             {"p4", "ramp", "2e5", "pending"},   {"r1", "incline", "2e5", "running"}};
+    for (size_t k = 0; k < sizeof rows / sizeof rows[0]; k++) {
+        char *sql = xasprintf("INSERT INTO jobs(hash, scene, params, run_dir, created_at, state_changed_at, kn) "
+                              "VALUES ('%s', '%s', '{}', 'r%zu', 0, 0, %s)",
+                              rows[k][0], rows[k][1], k, rows[k][2]);
+        db_exec(db, sql);
+        free(sql);
+        if (strcmp(rows[k][3], "pending") != 0) {
+            sql = xasprintf("UPDATE jobs SET state = 'running' WHERE hash = '%s'", rows[k][0]);
+            db_exec(db, sql);
+            free(sql);
+        }
+        if (!strcmp(rows[k][3], "done")) {
+            sql = xasprintf("UPDATE jobs SET state = 'done' WHERE hash = '%s'", rows[k][0]);
+            db_exec(db, sql);
+            free(sql);
+        }
+    }
+    /* a: 100 s and a lost attempt of 1e6 s; b: 300 s; c: resumed, 200 + 400 s; r1: running for 50 s */
+    db_exec(db, "INSERT INTO attempts(job_id, attempt_no, state, wall_s, started_at) SELECT id, 1, 'lost', 1e6, 0 "
+                "FROM jobs WHERE hash = 'a'");
+    db_exec(db, "INSERT INTO attempts(job_id, attempt_no, state, wall_s, started_at) SELECT id, 2, 'done', 100, 0 "
+                "FROM jobs WHERE hash = 'a'");
+    db_exec(db, "INSERT INTO attempts(job_id, attempt_no, state, wall_s, started_at) SELECT id, 1, 'done', 300, 0 "
+                "FROM jobs WHERE hash = 'b'");
+    db_exec(db, "INSERT INTO attempts(job_id, attempt_no, state, wall_s, started_at) SELECT id, 1, "
+                "'interrupted', 200, 0 FROM jobs WHERE hash = 'c'");
+    db_exec(db, "INSERT INTO attempts(job_id, attempt_no, state, wall_s, started_at) SELECT id, 2, 'done', 400, 0 "
+                "FROM jobs WHERE hash = 'c'");
+    db_exec(db, "INSERT INTO attempts(job_id, attempt_no, state, started_at) SELECT id, 1, 'running', 950 "
+                "FROM jobs WHERE hash = 'r1'");
+    /* predictions: p1 200 (own class), p2 600 (own), p3 (1000 + 3000 + 600 sqrt(10)) / 3 (the scene scaled
+     * to 2e7), p4 (100 + 300 + 600) / 3 (all: no ramp done); r1 200 - 50 left */
+    const double p3 = (1000 + 3000 + 600 * sqrt(10.0)) / 3, p4 = 1000.0 / 3;
+    const double want1 = 150 + 200 + 600 + p3 + p4;
+    CHECK(eta_estimate(db, 0, 1, 1000, &e) == 0 && fabs(e.seconds - want1) < 1e-6 && e.left == 5 &&
+              e.basis == 3 && e.same_class == 3,
+          "eta on 1 slot: %.6g s (want %.6g), %lld left, %lld done, %lld own class", e.seconds, want1, e.left,
+          e.basis, e.same_class);
+    /* 2 slots: r1 (150) on one, p1 (200) on the other; p2 (600) after r1 at 750; p3 (1965.8) after p1 at
+     * 2165.8; p4 (333.3) after p2 at 1083.3: the end is 2165.8 */
+    const double want2 = 200 + p3;
+    CHECK(eta_estimate(db, 0, 2, 1000, &e) == 0 && fabs(e.seconds - want2) < 1e-6,
+          "eta on 2 slots: %.6g s (want %.6g)", e.seconds, want2);
+    /* a job that has outlived its prediction keeps a tenth of it */
+    CHECK(eta_estimate(db, 0, 1, 1000 + 1000, &e) == 0 && fabs(e.seconds - (want1 - 150 + 20)) < 1e-6,
+          "eta with a running job past its prediction: %.6g s (want %.6g)", e.seconds, want1 - 150 + 20);
+    db_close(db);
+    free(path);
+}
+
 int main(void)
 {
     tmp = xasprintf("/tmp/sweep-test-store-%d", (int)getpid());
@@ -547,6 +621,7 @@ int main(void)
     test_lease();
     test_profiles();
     test_ingest_run();
+    test_eta();
     tables_free(&T);
     char *cmd = xasprintf("rm -rf '%s'", tmp);
     if (system(cmd) != 0) printf("could not remove %s\n", tmp);

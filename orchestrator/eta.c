@@ -1,0 +1,113 @@
+/* eta.c: see eta.h. */
+#include "eta.h"
+
+#include <math.h>
+#include <sqlite3.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "xalloc.h"
+
+double eta_schedule(const double *running, int nr, const double *pending, int np, int slots)
+{
+    if (slots < 1) slots = 1;
+    double *free_at = xcalloc((size_t)slots, sizeof *free_at); /* when each slot is next free */
+    double end = 0;
+    for (int q = 0; q < nr + np; q++) {
+        int s = 0; /* the slot that frees first */
+        for (int k = 1; k < slots; k++)
+            if (free_at[k] < free_at[s]) s = k;
+        free_at[s] += q < nr ? running[q] : pending[q - nr];
+        if (free_at[s] > end) end = free_at[s];
+    }
+    free(free_at);
+    return end;
+}
+
+/* one finished job: its scene, k_n (NaN when not set) and total wall time */
+struct done_job {
+    char *scene;
+    double kn, wall;
+};
+
+static int same_kn(double a, double b)
+{
+    return (isnan(a) && isnan(b)) || (!isnan(a) && !isnan(b) && fabs(a - b) <= 1e-9 * fabs(b));
+}
+
+/* The predicted wall time of a job of scene and kn from the done jobs d[0..nd) (eta.h); *own = 1 when it
+ * comes from its own scene and k_n. nd > 0. */
+static double predict(const struct done_job *d, int nd, const char *scene, double kn, int *own)
+{
+    double sum = 0, scaled = 0, all = 0;
+    int n = 0, ns = 0;
+    for (int k = 0; k < nd; k++) {
+        all += d[k].wall;
+        if (strcmp(d[k].scene, scene) != 0) continue;
+        if (same_kn(d[k].kn, kn)) sum += d[k].wall, n++;
+        if (!isnan(kn) && !isnan(d[k].kn) && d[k].kn > 0) scaled += d[k].wall * sqrt(kn / d[k].kn), ns++;
+    }
+    *own = n > 0;
+    if (n > 0) return sum / n;
+    if (ns > 0) return scaled / ns;
+    return all / nd;
+}
+
+int eta_estimate(struct db *db, long long campaign_id, int slots, double now, struct eta *out)
+{
+    memset(out, 0, sizeof *out);
+    out->seconds = -1;
+    sqlite3_stmt *st = db_stmt(db, "SELECT j.scene, j.kn, t.total FROM jobs j JOIN (SELECT job_id, sum(wall_s) "
+                                   "AS total FROM attempts WHERE state <> 'lost' AND wall_s IS NOT NULL GROUP "
+                                   "BY job_id) t ON t.job_id = j.id WHERE j.state = 'done'");
+    if (!st) return -1;
+    struct done_job *d = NULL;
+    double *running = NULL, *pending = NULL;
+    int nd = 0, cap = 0, rc = -1, nr = 0, np = 0, cr = 0, cp = 0;
+    while (sqlite3_step(st) == SQLITE_ROW) {
+        if (nd == cap) d = xrealloc(d, (size_t)(cap = cap ? 2 * cap : 64) * sizeof *d);
+        d[nd].scene = xstrdup((const char *)sqlite3_column_text(st, 0));
+        d[nd].kn = sqlite3_column_type(st, 1) == SQLITE_NULL ? NAN : sqlite3_column_double(st, 1);
+        d[nd].wall = sqlite3_column_double(st, 2);
+        nd++;
+    }
+    sqlite3_reset(st);
+    st = db_stmt(db, "SELECT j.scene, j.kn, j.state, (SELECT coalesce(sum(a.wall_s), 0) FROM attempts a WHERE "
+                     "a.job_id = j.id AND a.state NOT IN ('lost', 'running', 'launching') AND a.wall_s IS NOT "
+                     "NULL), (SELECT max(a.started_at) FROM attempts a WHERE a.job_id = j.id AND a.state IN "
+                     "('running', 'launching')) FROM jobs j WHERE j.state IN ('pending', 'running') AND (?1 = 0 "
+                     "OR j.id IN (SELECT job_id FROM campaign_jobs WHERE campaign_id = ?1)) ORDER BY j.id");
+    if (!st) goto done;
+    sqlite3_bind_int64(st, 1, campaign_id);
+    while (sqlite3_step(st) == SQLITE_ROW) {
+        out->left++;
+        if (nd == 0) continue;
+        const char *scene = (const char *)sqlite3_column_text(st, 0);
+        const double kn = sqlite3_column_type(st, 1) == SQLITE_NULL ? NAN : sqlite3_column_double(st, 1);
+        int own = 0;
+        const double p = predict(d, nd, scene, kn, &own);
+        out->same_class += own;
+        if (strcmp((const char *)sqlite3_column_text(st, 2), "running") == 0) {
+            double ran = sqlite3_column_double(st, 3);
+            if (sqlite3_column_type(st, 4) != SQLITE_NULL) {
+                const double since = now - sqlite3_column_double(st, 4);
+                ran += since > 0 ? since : 0;
+            }
+            if (nr == cr) running = xrealloc(running, (size_t)(cr = cr ? 2 * cr : 16) * sizeof *running);
+            running[nr++] = p - ran > 0.1 * p ? p - ran : 0.1 * p;
+        } else {
+            if (np == cp) pending = xrealloc(pending, (size_t)(cp = cp ? 2 * cp : 64) * sizeof *pending);
+            pending[np++] = p;
+        }
+    }
+    sqlite3_reset(st);
+    out->basis = nd;
+    if (nd > 0) out->seconds = out->left ? eta_schedule(running, nr, pending, np, slots) : 0;
+    rc = 0;
+done:
+    free(running);
+    free(pending);
+    for (int k = 0; k < nd; k++) free(d[k].scene);
+    free(d);
+    return rc;
+}
