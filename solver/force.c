@@ -28,9 +28,9 @@ static void record_pair(struct sim *s, int i, int j, double fx, double fy, doubl
 
 /* Output of one thread's share of the pair loop: where its forces and torques go, its diagnostics. */
 struct force_out {
-    double *fx, *fy, *fz, *tx, *ty, *tz;       /* grains j < jend (and every i): the sim's own arrays */
-    double *sfx, *sfy, *sfz, *stx, *sty, *stz; /* the other j: the thread's spill buffer */
-    int jend, jfrozen; /* j goes to the sim's arrays when j < jend or j >= jfrozen */
+    double *f8;    /* the rows of grains j < jend (and of every i): the sim's own (s->f8) */
+    double *spill; /* the rows of the other j: the thread's spill buffer */
+    int jend, jfrozen; /* j goes to the sim's rows when j < jend or j >= jfrozen */
     double max_overlap;
     int64_t ncontacts;
 };
@@ -44,6 +44,8 @@ struct force_out {
  *      order (GCC does not vectorise scatters, so every scattered store is here).
  * The batch order is the list order, so the result does not depend on the batch size. */
 #define BATCH 256
+
+typedef double v8d __attribute__((vector_size(64))); /* one row of f8 */
 
 struct batch {
     int32_t i[BATCH], j[BATCH];
@@ -153,25 +155,21 @@ static inline __attribute__((always_inline)) void batch_flush(struct sim *restri
     gather_inputs(s, b, nb);
     double ov = batch_law(s, b, nb, model, cohesive);
     if (ov > o->max_overlap) o->max_overlap = ov;
-    double *restrict fx = o->fx, *restrict fy = o->fy, *restrict fz = o->fz;
-    double *restrict tx = o->tx, *restrict ty = o->ty, *restrict tz = o->tz;
-    double *restrict sfx = o->sfx, *restrict sfy = o->sfy, *restrict sfz = o->sfz;
-    double *restrict stx = o->stx, *restrict sty = o->sty, *restrict stz = o->stz;
     const int jend = o->jend, jfrozen = o->jfrozen;
     struct contact_hist *restrict hist = s->nb.hist;
+    /* a grain's force and torque are one row, added with vector operations; per component these are the
+     * operations F_i += F, T_i -= R_i c, F_j -= F, T_j -= R_j c (T - R c is T + c (-R), exactly) */
+    double *restrict f8 = o->f8, *restrict spill = o->spill;
     for (int q = 0; q < nb; q++) {
         const int i = b->i[q], j = b->j[q];
         hist[b->k[q]] = (struct contact_hist){b->sx[q], b->sy[q], b->sz[q]};
-        fx[i] += b->Fx[q], fy[i] += b->Fy[q], fz[i] += b->Fz[q];
         const double ri = b->ri[q], rj = b->rj[q];
-        tx[i] -= ri * b->cx[q], ty[i] -= ri * b->cy[q], tz[i] -= ri * b->cz[q];
-        if (j < jend || j >= jfrozen) { /* always on one thread; with threads, j of my rows or frozen ones I own */
-            fx[j] -= b->Fx[q], fy[j] -= b->Fy[q], fz[j] -= b->Fz[q];
-            tx[j] -= rj * b->cx[q], ty[j] -= rj * b->cy[q], tz[j] -= rj * b->cz[q];
-        } else {
-            sfx[j] -= b->Fx[q], sfy[j] -= b->Fy[q], sfz[j] -= b->Fz[q];
-            stx[j] -= rj * b->cx[q], sty[j] -= rj * b->cy[q], stz[j] -= rj * b->cz[q];
-        }
+        const v8d F = {b->Fx[q], b->Fy[q], b->Fz[q], b->cx[q], b->cy[q], b->cz[q], 0, 0};
+        const v8d si = {1, 1, 1, -ri, -ri, -ri, 0, 0}, sj = {1, 1, 1, rj, rj, rj, 0, 0};
+        *(v8d *)(f8 + 8 * (size_t)i) += F * si;
+        /* always on one thread; with threads, j of my rows or frozen ones I own */
+        double *rows = j < jend || j >= jfrozen ? f8 : spill;
+        *(v8d *)(rows + 8 * (size_t)j) -= F * sj;
     }
     if (s->record) {
         const double *z = s->z;
@@ -343,10 +341,13 @@ static inline __attribute__((always_inline)) void pair_loop(struct sim *restrict
 }
 
 /* The optional external force (tests, scenes) is part of F so that a_old and a_new both contain it. */
-static void add_external(struct sim *s)
+static void add_external_rows(struct sim *s)
 {
     const double *e = s->ext;
-    for (int i = 0; i < s->nm; i++) s->fx[i] += e[3 * i], s->fy[i] += e[3 * i + 1], s->fz[i] += e[3 * i + 2];
+    for (int i = 0; i < s->nm; i++) {
+        double *r = s->f8 + 8 * (size_t)i;
+        r[0] += e[3 * i], r[1] += e[3 * i + 1], r[2] += e[3 * i + 2];
+    }
 }
 
 /* Thread t's rows i0 <= i < i1: its near list rebuilt first when stale (with the reference positions of
@@ -485,13 +486,18 @@ static void row_splits(struct sim *s, int nt)
     s->split_build = nb->builds;
 }
 
-static void zero6(double *const a[6], size_t n)
-{
-    for (int k = 0; k < 6; k++) memset(a[k], 0, n * sizeof(double));
-}
-
 /* Pack positions and radii (x, y, z, R) per grain for the pair search: one cache line per neighbour.
  * pack_alloc sizes xr; pack_positions fills grains g0 <= i < g1. */
+/* n zeroed rows of 8 doubles, 64-byte aligned (one cache line each) */
+static double *rows_alloc(int n)
+{
+    const size_t bytes = (size_t)(n > 0 ? n : 1) * 8 * sizeof(double);
+    double *p = aligned_alloc(64, bytes);
+    if (!p) die(EXIT_FAILURE, "out of memory (%zu bytes)", bytes);
+    memset(p, 0, bytes);
+    return p;
+}
+
 static void pack_alloc(struct sim *s)
 {
     if (s->xr_cap < s->cap) {
@@ -499,6 +505,24 @@ static void pack_alloc(struct sim *s)
         s->xr = xmalloc((size_t)s->cap * 4 * sizeof *s->xr);
         s->xr_cap = s->cap;
     }
+    if (s->f8_cap < s->cap) {
+        free(s->f8);
+        s->f8 = rows_alloc(s->cap);
+        s->f8_cap = s->cap;
+    }
+}
+
+/* The rows of f8 into fx..tz, and f8 zeroed (sim.h). */
+void force_publish(struct sim *s)
+{
+    double *restrict f8 = s->f8;
+    double *restrict fx = s->fx, *restrict fy = s->fy, *restrict fz = s->fz;
+    double *restrict tx = s->tx, *restrict ty = s->ty, *restrict tz = s->tz;
+    for (int i = 0; i < s->n; i++) {
+        const double *r = f8 + 8 * (size_t)i;
+        fx[i] = r[0], fy[i] = r[1], fz[i] = r[2], tx[i] = r[3], ty[i] = r[4], tz[i] = r[5];
+    }
+    memset(f8, 0, (size_t)s->n * 8 * sizeof *f8);
 }
 
 static void pack_positions(struct sim *s, int g0, int g1)
@@ -529,7 +553,7 @@ void force_threads_begin(struct sim *s, int nt)
         s->tbuf_n = nt;
         s->tbuf_cap = s->cap;
         s->tbuf = xmalloc((size_t)s->tbuf_n * sizeof *s->tbuf);
-        for (int t = 0; t < s->tbuf_n; t++) s->tbuf[t] = xmalloc((size_t)s->cap * 6 * sizeof(double));
+        for (int t = 0; t < s->tbuf_n; t++) s->tbuf[t] = rows_alloc(s->cap);
     }
     row_splits(s, nt);
 }
@@ -544,37 +568,40 @@ static int frozen_share(const struct sim *s, int t, int nt, int *f0, int *f1)
     return spill_f;
 }
 
-/* Thread t's zeroing: its share of the frozen grains' forces, its spill band, and with packed = 0 its rows
- * (after force_threads_begin; with packed = 0 the caller packs xr and places a barrier between every
- * thread's zeroing and any thread's pair loop: see force_run). */
-void force_thread_zero(struct sim *s, int t, int nt, int packed, double *const F[6])
+static void zero_rows(double *rows, int g0, int g1)
 {
-    const size_t n = (size_t)s->n;
-    const int r0 = s->split_row[t], r1 = s->split_row[t + 1], band = s->split_band[t];
-    double *b = s->tbuf[t];
-    int f0, f1;
-    const int spill_f = frozen_share(s, t, nt, &f0, &f1);
-    for (int k = 0; k < 6; k++) {
-        memset(F[k] + f0, 0, (size_t)(f1 - f0) * sizeof(double));
-        if (!packed) memset(F[k] + r0, 0, (size_t)(r1 - r0) * sizeof(double));
-        memset(b + (size_t)k * n + r1, 0, (size_t)(band - r1) * sizeof(double));
-        if (spill_f) memset(b + (size_t)k * n + s->nm, 0, (size_t)(s->n - s->nm) * sizeof(double));
-    }
+    if (g1 > g0) memset(rows + 8 * (size_t)g0, 0, (size_t)(g1 - g0) * 8 * sizeof *rows);
 }
 
-/* Thread t's pair loop over its rows, into F and its spill buffer; near_ok: its near list stands (else it
- * is rebuilt first). Its largest overlap and contact count go to *max_overlap and *ncontacts. */
-void force_thread_pairs(struct sim *s, int t, int nt, int near_ok, double *const F[6], double *max_overlap,
-                        int64_t *ncontacts)
+/* rows g0 <= i < g1 of dst += those of src (per component, in this order) */
+static void add_rows(double *restrict dst, const double *restrict src, int g0, int g1)
 {
-    const size_t n = (size_t)s->n;
+    for (size_t k = 8 * (size_t)g0; k < 8 * (size_t)g1; k++) dst[k] += src[k];
+}
+
+/* Thread t's zeroing: its share of the frozen grains' rows, its spill band, and with packed = 0 its rows
+ * (after force_threads_begin; with packed = 0 the caller packs xr and places a barrier between every
+ * thread's zeroing and any thread's pair loop: see force_run). */
+void force_thread_zero(struct sim *s, int t, int nt, int packed)
+{
+    const int r0 = s->split_row[t], r1 = s->split_row[t + 1], band = s->split_band[t];
+    int f0, f1;
+    const int spill_f = frozen_share(s, t, nt, &f0, &f1);
+    zero_rows(s->f8, f0, f1);
+    if (!packed) zero_rows(s->f8, r0, r1);
+    zero_rows(s->tbuf[t], r1, band);
+    if (spill_f) zero_rows(s->tbuf[t], s->nm, s->n);
+}
+
+/* Thread t's pair loop over its rows, into the rows s->f8 and its spill rows; near_ok: its near list
+ * stands (else it is rebuilt first). Its largest overlap and contact count go to *max_overlap and
+ * *ncontacts. */
+void force_thread_pairs(struct sim *s, int t, int nt, int near_ok, double *max_overlap, int64_t *ncontacts)
+{
     const int nm = s->nm, r0 = s->split_row[t], r1 = s->split_row[t + 1], fown = s->split_frozen;
-    double *b = s->tbuf[t];
     /* on this thread's stack: the threads' diagnostics in one array would share a cache line, written at
      * every batch */
-    struct force_out mine = {.fx = F[0], .fy = F[1], .fz = F[2], .tx = F[3], .ty = F[4], .tz = F[5],
-                             .sfx = b, .sfy = b + n, .sfz = b + 2 * n, .stx = b + 3 * n, .sty = b + 4 * n,
-                             .stz = b + 5 * n, .jend = r1, .jfrozen = fown == t ? nm : s->n};
+    struct force_out mine = {.f8 = s->f8, .spill = s->tbuf[t], .jend = r1, .jfrozen = fown == t ? nm : s->n};
     pair_rows(s, t, r0, r1, (int)((int64_t)nm * t / nt), (int)((int64_t)nm * (t + 1) / nt), near_ok, &mine);
     *max_overlap = mine.max_overlap;
     *ncontacts = mine.ncontacts;
@@ -583,58 +610,44 @@ void force_thread_pairs(struct sim *s, int t, int nt, int near_ok, double *const
 /* After every thread's pair loop (a barrier): the spills, thread order 0 .. T-1 for every grain, into the
  * mobile grains g0 <= i < g1 (any range: each grain's spills are added once, by whichever thread's range
  * holds it, in the same order, so the sums do not depend on the ranges). */
-void force_thread_spills_into(struct sim *s, int nt, double *const F[6], int g0, int g1)
+void force_thread_spills_into(struct sim *s, int nt, int g0, int g1)
 {
-    const size_t n = (size_t)s->n;
     for (int q = 0; q < nt; q++) {
-        const double *src0 = s->tbuf[q];
         const int m0 = g0 > s->split_row[q + 1] ? g0 : s->split_row[q + 1]; /* spilled by q: >= its end */
         const int m1 = g1 < s->split_band[q] ? g1 : s->split_band[q];
-        for (int k = 0; k < 6 && m0 < m1; k++) {
-            double *dst = F[k];
-            const double *src = src0 + (size_t)k * n;
-            for (int i = m0; i < m1; i++) dst[i] += src[i];
-        }
+        if (m0 < m1) add_rows(s->f8, s->tbuf[q], m0, m1);
     }
 }
 
 /* The same for thread t's share of the frozen grains, when they are spilled (nothing otherwise). */
-void force_thread_spills_frozen(struct sim *s, int t, int nt, double *const F[6])
+void force_thread_spills_frozen(struct sim *s, int t, int nt)
 {
-    const size_t n = (size_t)s->n;
     int f0, f1;
     if (!frozen_share(s, t, nt, &f0, &f1)) return;
-    for (int q = 0; q < nt; q++)
-        for (int k = 0; k < 6; k++) {
-            double *dst = F[k];
-            const double *src = s->tbuf[q] + (size_t)k * n;
-            for (int i = f0; i < f1; i++) dst[i] += src[i];
-        }
+    for (int q = 0; q < nt; q++) add_rows(s->f8, s->tbuf[q], f0, f1);
 }
 
 /* Both, into thread t's rows and its share of the frozen grains. */
-void force_thread_spills(struct sim *s, int t, int nt, double *const F[6])
+void force_thread_spills(struct sim *s, int t, int nt)
 {
-    force_thread_spills_into(s, nt, F, s->split_row[t], s->split_row[t + 1]);
-    force_thread_spills_frozen(s, t, nt, F);
+    force_thread_spills_into(s, nt, s->split_row[t], s->split_row[t + 1]);
+    force_thread_spills_frozen(s, t, nt);
 }
 
-static void force_run(struct sim *s, int packed)
+static void force_run(struct sim *s, int packed, int publish)
 {
     const size_t n = (size_t)s->n;
     if (s->xr_cap < s->cap) packed = 0;
     pack_alloc(s);
     const int nt = s->record ? 1 : sim_threads(s); /* the pair-force record is serial */
     s->nrec = 0;
-    const int z0 = packed ? s->nm : 0; /* first grain of the sim's force arrays still to zero */
+    const int z0 = packed ? s->nm : 0; /* first grain whose row is still to zero */
     const int near_ok = packed && force_near_stands(s, nt);
     if (!near_ok && s->near_of_build == s->nb.builds) near_writeback(s);
     if (nt == 1) {
         if (!packed) pack_positions(s, 0, s->n);
-        double *own[6] = {s->fx + z0, s->fy + z0, s->fz + z0, s->tx + z0, s->ty + z0, s->tz + z0};
-        zero6(own, n - (size_t)z0);
-        struct force_out o = {.fx = s->fx, .fy = s->fy, .fz = s->fz, .tx = s->tx, .ty = s->ty, .tz = s->tz,
-                              .jend = s->n, .jfrozen = s->n}; /* every j direct */
+        zero_rows(s->f8, z0, (int)n); /* the mobile rows are zero when packed */
+        struct force_out o = {.f8 = s->f8, .jend = s->n, .jfrozen = s->n}; /* every j direct */
         pair_rows(s, 0, 0, s->nm, 0, s->nm, near_ok, &o);
         s->max_overlap = o.max_overlap;
         s->ncontacts = o.ncontacts;
@@ -642,25 +655,27 @@ static void force_run(struct sim *s, int packed)
         force_threads_begin(s, nt);
         double mo[SIM_THREADS_MAX];
         int64_t nc[SIM_THREADS_MAX];
-        double *const F[6] = {s->fx, s->fy, s->fz, s->tx, s->ty, s->tz};
 #pragma omp parallel num_threads(nt)
         {
             const int t = thread_num();
             if (!packed) pack_positions(s, (int)((int64_t)s->n * t / nt), (int)((int64_t)s->n * (t + 1) / nt));
-            force_thread_zero(s, t, nt, packed, F);
+            force_thread_zero(s, t, nt, packed);
             if (!packed) {
 #pragma omp barrier
             }
-            force_thread_pairs(s, t, nt, near_ok, F, &mo[t], &nc[t]);
+            force_thread_pairs(s, t, nt, near_ok, &mo[t], &nc[t]);
 #pragma omp barrier
-            force_thread_spills(s, t, nt, F);
+            force_thread_spills(s, t, nt);
         }
         force_threads_diag(s, nt, mo, nc);
     }
     force_near_done(s, nt, !near_ok);
-    if (s->ext) add_external(s);
+    if (s->ext) add_external_rows(s);
+    if (publish) force_publish(s);
 }
 
-void force_compute(struct sim *s) { force_run(s, 0); }
+void force_compute(struct sim *s) { force_run(s, 0, 1); }
 
-void force_compute_prepacked(struct sim *s) { force_run(s, 1); }
+void force_compute_prepacked(struct sim *s) { force_run(s, 1, 1); }
+
+void force_evaluate(struct sim *s, int packed) { force_run(s, packed, 0); }

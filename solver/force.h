@@ -11,23 +11,27 @@ void force_compute(struct sim *s);
  * since: it wrote the packed positions s->xr of the mobile grains and zeroed their force and torque
  * arrays, so the pack pass (and with threads its barrier) and their zeroing are skipped. */
 void force_compute_prepacked(struct sim *s);
+/* sim_run's evaluation (packed: as force_compute_prepacked): the forces stay in the rows s->f8 (sim.h);
+ * force_publish copies them into fx..tz and zeroes the rows. force_compute and force_compute_prepacked
+ * publish. */
+void force_evaluate(struct sim *s, int packed);
+void force_publish(struct sim *s);
 
 /* The threaded evaluation in parts, for sim.c's fused loop (many steps in one parallel region; force.c,
  * force_run, describes the method). force_threads_begin (outside the region) sizes the spill buffers and
  * makes the row split of the current list; then, per step, every thread t calls force_thread_zero and
- * force_thread_pairs, a barrier, force_thread_spills, a barrier. F: the six arrays fx, fy, fz, tx, ty, tz
- * the forces accumulate into (the integrator zeroed their mobile part and packed xr: packed = 1). When the
- * near lists do not stand (near_ok = 0) on the same list, each thread first calls force_thread_writeback. */
+ * force_thread_pairs, a barrier, force_thread_spills, a barrier. The forces accumulate into the rows s->f8
+ * (the integrator zeroed their mobile part and packed xr: packed = 1). When the near lists do not stand
+ * (near_ok = 0) on the same list, each thread first calls force_thread_writeback. */
 void force_threads_begin(struct sim *s, int nt);
-void force_thread_zero(struct sim *s, int t, int nt, int packed, double *const F[6]);
-void force_thread_pairs(struct sim *s, int t, int nt, int near_ok, double *const F[6], double *max_overlap,
-                        int64_t *ncontacts);
-void force_thread_spills(struct sim *s, int t, int nt, double *const F[6]);
+void force_thread_zero(struct sim *s, int t, int nt, int packed);
+void force_thread_pairs(struct sim *s, int t, int nt, int near_ok, double *max_overlap, int64_t *ncontacts);
+void force_thread_spills(struct sim *s, int t, int nt);
 /* force_thread_spills in two parts: into any range g0 <= i < g1 of mobile grains (sim.c's fused loop adds
  * them right before it integrates those grains, with no barrier between), and into thread t's share of the
  * frozen grains. */
-void force_thread_spills_into(struct sim *s, int nt, double *const F[6], int g0, int g1);
-void force_thread_spills_frozen(struct sim *s, int t, int nt, double *const F[6]);
+void force_thread_spills_into(struct sim *s, int nt, int g0, int g1);
+void force_thread_spills_frozen(struct sim *s, int t, int nt);
 void force_thread_writeback(struct sim *s, int t);
 /* The near-list state and the diagnostics around threaded evaluations (force.c, force_run). */
 int force_near_stands(const struct sim *s, int nt);

@@ -63,6 +63,7 @@ void sim_destroy(struct sim *s)
         free(s->near_e[t]), free(s->near_live[t]);
     }
     free(s->xr);
+    free(s->f8);
     free(s->error);
     free(s);
 }
@@ -381,12 +382,12 @@ static void correct(struct sim *s)
 
 /* correct() of this step followed by drift() of the next one, in one pass over memory (the integrator is
  * memory-bound): per grain exactly the operations of correct, swap, drift, in that order, so the result is
- * bit-identical to calling them one after the other. The caller swaps the force buffers afterwards.
- * Grains i0 <= i < i1. The new positions are also written into the packed s->xr (x, y, z; R unchanged), so
- * that the next force evaluation needs no pack pass (force_compute_prepacked), and the old forces, read for
- * the last time, are zeroed: after the swap they are the buffer the next evaluation accumulates into, which
- * then needs no zeroing pass of its mobile grains (force_compute_prepacked). */
-static int correct_drift_rows_of(struct sim *s, int i0, int i1, double *const f[6], double *const of[6])
+ * bit-identical to calling them one after the other. Grains i0 <= i < i1. The step's forces are read from
+ * their rows s->f8 (sim.h); they become the old forces ofx..otz (no swap needed) and their rows are zeroed
+ * for the next evaluation, which so needs no zeroing pass of its mobile grains (force_evaluate with packed =
+ * 1). The new positions are also written into the packed s->xr (x, y, z; R unchanged), so that the next
+ * force evaluation needs no pack pass. */
+static int correct_drift_rows_f8(struct sim *s, int i0, int i1)
 {
     const double dt = s->dt, hdt = 0.5 * dt, hdt2 = 0.5 * dt * dt, gx = s->g[0], gy = s->g[1], gz = s->g[2];
     const double half_skin2 = 0.25 * s->nb.skin * s->nb.skin, half_near2 = 0.25 * s->near_skin * s->near_skin;
@@ -394,44 +395,37 @@ static int correct_drift_rows_of(struct sim *s, int i0, int i1, double *const f[
     double *restrict vx = s->vx, *restrict vy = s->vy, *restrict vz = s->vz;
     double *restrict wx = s->wx, *restrict wy = s->wy, *restrict wz = s->wz;
     const double *restrict nx0 = s->nx0, *restrict ny0 = s->ny0, *restrict nz0 = s->nz0;
-    const double *restrict fx = f[0], *restrict fy = f[1], *restrict fz = f[2];
-    const double *restrict tx = f[3], *restrict ty = f[4], *restrict tz = f[5];
-    double *restrict ofx = of[0], *restrict ofy = of[1], *restrict ofz = of[2];
-    double *restrict otx = of[3], *restrict oty = of[4], *restrict otz = of[5];
+    double *restrict f8 = s->f8;
+    double *restrict ofx = s->ofx, *restrict ofy = s->ofy, *restrict ofz = s->ofz;
+    double *restrict otx = s->otx, *restrict oty = s->oty, *restrict otz = s->otz;
     const double *restrict invm = s->invm, *restrict invI = s->invI;
     const double *restrict x0 = s->nb.x0, *restrict y0 = s->nb.y0, *restrict z0 = s->nb.z0;
     double *restrict xr = s->xr;
-    const int pack = s->xr && s->xr_cap >= s->cap; /* always after sim_prepare's first forces */
     int moved = 0, near = 0;
 #pragma GCC ivdep
     for (int i = i0; i < i1; i++) {
+        double *restrict row = f8 + 8 * (size_t)i;
+        const double fx = row[0], fy = row[1], fz = row[2], tx = row[3], ty = row[4], tz = row[5];
         const double im = invm[i], iI = invI[i], imh = im * hdt, iIh = iI * hdt;
-        double ux = vx[i] + (fx[i] - ofx[i]) * imh, uy = vy[i] + (fy[i] - ofy[i]) * imh;
-        double uz = vz[i] + (fz[i] - ofz[i]) * imh;
-        double px = wx[i] + (tx[i] - otx[i]) * iIh, py = wy[i] + (ty[i] - oty[i]) * iIh;
-        double pz = wz[i] + (tz[i] - otz[i]) * iIh;
-        const double ax = fx[i] * im + gx, ay = fy[i] * im + gy, az = fz[i] * im + gz;
+        double ux = vx[i] + (fx - ofx[i]) * imh, uy = vy[i] + (fy - ofy[i]) * imh;
+        double uz = vz[i] + (fz - ofz[i]) * imh;
+        double px = wx[i] + (tx - otx[i]) * iIh, py = wy[i] + (ty - oty[i]) * iIh;
+        double pz = wz[i] + (tz - otz[i]) * iIh;
+        const double ax = fx * im + gx, ay = fy * im + gy, az = fz * im + gz;
         x[i] += dt * ux + hdt2 * ax;
         y[i] += dt * uy + hdt2 * ay;
         z[i] += dt * uz + hdt2 * az;
         vx[i] = ux + dt * ax, vy[i] = uy + dt * ay, vz[i] = uz + dt * az;
-        wx[i] = px + dt * tx[i] * iI, wy[i] = py + dt * ty[i] * iI, wz[i] = pz + dt * tz[i] * iI;
-        if (pack) xr[4 * i] = x[i], xr[4 * i + 1] = y[i], xr[4 * i + 2] = z[i];
-        ofx[i] = ofy[i] = ofz[i] = otx[i] = oty[i] = otz[i] = 0; /* the next step's force buffer */
+        wx[i] = px + dt * tx * iI, wy[i] = py + dt * ty * iI, wz[i] = pz + dt * tz * iI;
+        xr[4 * i] = x[i], xr[4 * i + 1] = y[i], xr[4 * i + 2] = z[i];
+        ofx[i] = fx, ofy[i] = fy, ofz[i] = fz, otx[i] = tx, oty[i] = ty, otz[i] = tz;
+        for (int c = 0; c < 8; c++) row[c] = 0;
         const double ddx = x[i] - x0[i], ddy = y[i] - y0[i], ddz = z[i] - z0[i];
         moved |= !(ddx * ddx + ddy * ddy + ddz * ddz <= half_skin2);
         const double dnx = x[i] - nx0[i], dny = y[i] - ny0[i], dnz = z[i] - nz0[i];
         near |= !(dnx * dnx + dny * dny + dnz * dnz <= half_near2);
     }
     return moved | near << 1;
-}
-
-/* correct_drift_rows_of with the sim's current and previous force arrays */
-static int correct_drift_rows(struct sim *s, int i0, int i1)
-{
-    double *const f[6] = {s->fx, s->fy, s->fz, s->tx, s->ty, s->tz};
-    double *const of[6] = {s->ofx, s->ofy, s->ofz, s->otx, s->oty, s->otz};
-    return correct_drift_rows_of(s, i0, i1, f, of);
 }
 
 /* correct_drift over all mobile grains; returns bit 0 when the list must be rebuilt, bit 1 when the near list
@@ -442,7 +436,7 @@ static int correct_drift_rows(struct sim *s, int i0, int i1)
 static int correct_drift(struct sim *s)
 {
     const int nm = s->nm, nt = sim_threads(s);
-    if (nt == 1) return correct_drift_rows(s, 0, nm);
+    if (nt == 1) return correct_drift_rows_f8(s, 0, nm);
     const int fitted = s->split_nt == nt && s->split_build == s->nb.builds;
     int moved = 0;
 #pragma omp parallel num_threads(nt) reduction(| : moved)
@@ -451,7 +445,7 @@ static int correct_drift(struct sim *s)
         const int even0 = t == 0 ? 0 : (int)((int64_t)nm * t / nth) & ~7;
         const int even1 = t == nth - 1 ? nm : (int)((int64_t)nm * (t + 1) / nth) & ~7;
         const int i0 = fitted ? s->integ_row[t] : even0, i1 = fitted ? s->integ_row[t + 1] : even1;
-        moved |= correct_drift_rows(s, i0, i1);
+        moved |= correct_drift_rows_f8(s, i0, i1);
     }
     return moved;
 }
@@ -489,8 +483,6 @@ static int64_t fused_steps(struct sim *s, int64_t k, int *moved, int *overlap)
     {
         const int t = thread_num();
         int phase = 0;
-        double *f[6] = {s->fx, s->fy, s->fz, s->tx, s->ty, s->tz};
-        double *of[6] = {s->ofx, s->ofy, s->ofz, s->otx, s->oty, s->otz};
         const int i0 = s->integ_row[t], i1 = s->integ_row[t + 1];
         int near_ok = near_entry, m = 0;
         int64_t q, near_builds = 0;
@@ -499,27 +491,23 @@ static int64_t fused_steps(struct sim *s, int64_t k, int *moved, int *overlap)
         const int short_team = thread_count() != nt;
         for (q = 0; q < k && !short_team; q++) {
             if (!near_ok && (q > 0 || writeback_ok)) force_thread_writeback(s, t);
-            force_thread_zero(s, t, nt, 1, f);
-            force_thread_pairs(s, t, nt, near_ok, f, &mo[t], &nc[t]);
+            force_thread_zero(s, t, nt, 1);
+            force_thread_pairs(s, t, nt, near_ok, &mo[t], &nc[t]);
             near_builds += !near_ok;
             team_barrier(&bar, &phase);
             double over = 0;
             for (int u = 0; u < nt; u++) over = mo[u] > over ? mo[u] : over;
             if (over > s->p.overlap_limit) { /* the caller does this step's serial correct and stops */
-                force_thread_spills(s, t, nt, f);
+                force_thread_spills(s, t, nt);
                 break;
             }
             /* the spills into the grains this thread integrates, then those grains: no barrier between */
-            force_thread_spills_frozen(s, t, nt, f);
-            force_thread_spills_into(s, nt, f, i0, i1);
-            mv[t] = correct_drift_rows_of(s, i0, i1, f, of);
+            force_thread_spills_frozen(s, t, nt);
+            force_thread_spills_into(s, nt, i0, i1);
+            mv[t] = correct_drift_rows_f8(s, i0, i1);
             team_barrier(&bar, &phase);
             m = 0;
             for (int u = 0; u < nt; u++) m |= mv[u];
-            for (int c = 0; c < 6; c++) {
-                double *tmp = f[c];
-                f[c] = of[c], of[c] = tmp;
-            }
             near_ok = !(m >> 1); /* same list, same thread count: only the displacement test can fail */
             if (m & 1) {
                 q++;
@@ -531,8 +519,6 @@ static int64_t fused_steps(struct sim *s, int64_t k, int *moved, int *overlap)
             begun = over_stop ? q + 1 : q;
             stop_overlap = over_stop;
             last_moved = m;
-            s->fx = f[0], s->fy = f[1], s->fz = f[2], s->tx = f[3], s->ty = f[4], s->tz = f[5];
-            s->ofx = of[0], s->ofy = of[1], s->ofz = of[2], s->otx = of[3], s->oty = of[4], s->otz = of[5];
             nb_total = near_builds;
         }
     }
@@ -560,12 +546,13 @@ int sim_run(struct sim *s, int64_t nsteps)
     if (nsteps <= 0) return 0;
     swap_forces(s); /* o* = forces of the previous step */
     int moved = drift(s);
-    int packed = 0; /* correct_drift ran last: s->xr is current and the next force arrays are zero */
+    int packed = 0; /* correct_drift ran last: s->xr is current and the mobile rows of s->f8 are zero */
     for (int64_t st = 0; st < nsteps; st++) {
         if (moved) {
             packed = 0;
             for (int i = 0; i < s->nm; i++)
                 if (!isfinite(s->x[i] + s->y[i] + s->z[i])) {
+                    force_publish(s); /* zero rows: fx..tz zero, as before the rows */
                     s->step++;
                     return trouble(s, "a grain position is not finite (NaN or inf)", s->x[i] + s->y[i] + s->z[i]);
                 }
@@ -587,14 +574,14 @@ int sim_run(struct sim *s, int64_t nsteps)
         }
         s->time += s->dt;
         s->step++;
-        if (packed) force_compute_prepacked(s);
-        else force_compute(s);
+        force_evaluate(s, packed); /* the forces are in the rows s->f8 */
     forces_done:
         packed = 0;
         /* the velocities are completed (correct) at the end of the call and every 128 steps, for the
          * checks; in between, correct and the next drift are fused */
         const int last = st == nsteps - 1, check = (s->step & 127) == 0;
         if (last || check || s->max_overlap > s->p.overlap_limit) {
+            force_publish(s); /* fx..tz: the forces of this step, for correct, the checks and the caller */
             correct(s);
             if (s->max_overlap > s->p.overlap_limit)
                 return trouble(s, "overlap beyond --overlap-limit (fraction of a diameter)", s->max_overlap);
@@ -617,11 +604,10 @@ int sim_run(struct sim *s, int64_t nsteps)
                 moved = drift(s);
             }
         } else {
-            moved = correct_drift(s);
+            moved = correct_drift(s); /* the rows are now ofx..otz, and zero */
             s->near_moved = moved >> 1;
             moved &= 1;
-            swap_forces(s);
-            packed = 1; /* and fx..tz of the mobile grains are 0 (correct_drift_rows) */
+            packed = 1;
         }
     }
     s->ke_last = sim_kinetic_energy(s);

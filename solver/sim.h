@@ -70,6 +70,12 @@ struct sim {
 
     double *xr; /* packed x, y, z, R per grain (force.c, refreshed every force evaluation) */
     int xr_cap;
+    /* the forces being accumulated, one 64-byte row per grain (fx, fy, fz, tx, ty, tz, 0, 0; force.c): on one
+     * thread the pair loop adds into these rows, and sim_run's integrator reads them, keeps them as the old
+     * forces (ofx..otz) and zeroes them; force_publish copies them into fx..tz when those are wanted (the
+     * checks, the end of sim_run, force_compute). Zero between evaluations. */
+    double *f8;
+    int f8_cap;
     /* per-thread spill buffers (threads > 1, force.c): tbuf[t] holds 6 arrays of cap doubles */
     int tbuf_n, tbuf_cap;
     double **tbuf;
