@@ -25,6 +25,7 @@
 #include <dirent.h>
 
 #include "campaign.h"
+#include "demdesc.h"
 #include "eta.h"
 #include "ingest.h"
 #include "jobclock.h"
@@ -93,6 +94,9 @@ struct runner {
     int naxes;
     int interrupted;
     size_t n_done_run, n_failed_run;
+    char *dem_version; /* of the dem binary as it is on disk now (o->dem_version at start) */
+    struct stat dem_st; /* that binary's identity when dem_version was read; dem_st_ok: stat worked */
+    int dem_st_ok;
     double next_wake;  /* earliest not_before of a pending job (wall time, as stored) */
     double idle_until; /* nothing was pending at the last claim: do not look again before this (monotonic) */
     int progress_shown;
@@ -330,6 +334,33 @@ static int running_count(struct runner *r, int *threads)
 static void signal_group(struct live *l, int sig)
 {
     if (l->pgid > 1) killpg(l->pgid, sig);
+}
+
+/* The version of the dem an attempt launched now runs: the binary may have been replaced on disk since this
+ * sweep started (a rebuild or a copy over it while a campaign runs): its identity (device, inode, size,
+ * modification time) is compared at every launch, and --version asked again when it changed, so that each
+ * attempt records the build it ran. */
+static const char *current_dem_version(struct runner *r)
+{
+    struct stat st;
+    if (stat(r->o->dem, &st) != 0) return r->dem_version;
+    if (r->dem_st_ok && st.st_dev == r->dem_st.st_dev && st.st_ino == r->dem_st.st_ino &&
+        st.st_size == r->dem_st.st_size && st.st_mtim.tv_sec == r->dem_st.st_mtim.tv_sec &&
+        st.st_mtim.tv_nsec == r->dem_st.st_mtim.tv_nsec)
+        return r->dem_version;
+    r->dem_st = st;
+    r->dem_st_ok = 1;
+    char *cause = NULL, *v = dem_version_line(r->o->dem, &cause);
+    if (!v) {
+        say(r, "%s changed on disk and `--version` failed (%s): attempts keep recording %s", r->o->dem,
+            cause ? cause : "?", r->dem_version);
+        free(cause);
+        return r->dem_version;
+    }
+    if (strcmp(v, r->dem_version) != 0) say(r, "%s changed on disk: now %s", r->o->dem, v);
+    free(r->dem_version);
+    r->dem_version = v;
+    return r->dem_version;
 }
 
 /* ---- reconcile ---- */
@@ -844,7 +875,7 @@ static int claim_jobs(struct runner *r, int want, int threads_free, int idle, st
         sqlite3_bind_int(u, 5, resumed);
         sqlite3_bind_text(u, 6, host, -1, SQLITE_TRANSIENT);
         sqlite3_bind_text(u, 7, cmd, -1, SQLITE_TRANSIENT);
-        sqlite3_bind_text(u, 8, r->o->dem_version, -1, SQLITE_TRANSIENT);
+        sqlite3_bind_text(u, 8, current_dem_version(r), -1, SQLITE_TRANSIENT);
         sqlite3_bind_double(u, 9, now);
         free(cmd);
         if (db_step_done(db, u) != 0) {
@@ -1252,6 +1283,8 @@ int runner_run(struct db *db, const struct runner_opts *o)
     r.db = db;
     r.o = o;
     r.clk = o->clock ? o->clock : &jobclock_system;
+    r.dem_version = xstrdup(o->dem_version ? o->dem_version : "unknown");
+    r.dem_st_ok = stat(o->dem, &r.dem_st) == 0;
     sig_stops = 0;
     install_signals();
     load_axes(&r);
@@ -1320,5 +1353,6 @@ out:
         free(r.axes[i]);
     free(r.axes);
     free(r.blocked_why);
+    free(r.dem_version);
     return status;
 }

@@ -98,4 +98,24 @@ env -u COHESIM_DEM bin/sweep plan c.yaml 2>nodem.err; rc=$?
 check "a missing dem is a clear error" bash -c "[ $rc -eq 2 ] && grep -q 'no executable dem at' nodem.err"
 env -u COHESIM_DEM bin/sweep resume -q 2>recorded.err; rc=$?
 check "resume without --dem uses the dem the campaign ran with (exit $rc)" [ $rc -eq 0 ]
+
+# the dem binary replaced on disk while a sweep runs (a rebuild, a copy over it): the attempts launched after
+# the replacement record the new build's --version, those before it the old one
+cp "$FAKE" mydem.sh
+cat >swap.yaml <<'Y'
+campaign: swap
+scene: incline
+params: {fake-sleep: 1, fake-steps: 2}
+axes:
+  theta: [21, 22, 23]
+Y
+"$SWEEP" run swap.yaml --db swap.db -j 1 --dem "$SCRATCH/mydem.sh" -q >swap.out 2>&1 &
+spid=$!
+wait_for bash -c 'ls -d swap.runs/*/ >/dev/null 2>&1' # the first job's run directory: it has started
+sed 's/^VERSION="0.0.0-fake"/VERSION="9.9.9-rebuilt"/' "$FAKE" >mydem.new && chmod +x mydem.new && mv mydem.new mydem.sh
+wait $spid; rc=$?
+check "binary replaced mid-sweep: the sweep finishes (exit $rc)" [ $rc -eq 0 ]
+check "binary replaced mid-sweep: the first attempt records the old build, the later ones the new" \
+    [ "$(DB=swap.db q "SELECT group_concat(CASE WHEN dem_version LIKE '%9.9.9-rebuilt%' THEN 'new' ELSE 'old' END, ' ') FROM (SELECT dem_version FROM attempts ORDER BY id)")" = "old new new" ]
+check "binary replaced mid-sweep: sweep says so" grep -q "changed on disk: now dem 9.9.9-rebuilt" swap.out
 finish
