@@ -486,8 +486,6 @@ static void row_splits(struct sim *s, int nt)
     s->split_build = nb->builds;
 }
 
-/* Pack positions and radii (x, y, z, R) per grain for the pair search: one cache line per neighbour.
- * pack_alloc sizes xr; pack_positions fills grains g0 <= i < g1. */
 /* n zeroed rows of 8 doubles, 64-byte aligned (one cache line each) */
 static double *rows_alloc(int n)
 {
@@ -498,6 +496,8 @@ static double *rows_alloc(int n)
     return p;
 }
 
+/* Pack positions and radii (x, y, z, R) per grain for the pair search: one cache line per neighbour.
+ * pack_alloc sizes xr (and the force rows f8); pack_positions fills grains g0 <= i < g1. */
 static void pack_alloc(struct sim *s)
 {
     if (s->xr_cap < s->cap) {
@@ -675,7 +675,5 @@ static void force_run(struct sim *s, int packed, int publish)
 }
 
 void force_compute(struct sim *s) { force_run(s, 0, 1); }
-
-void force_compute_prepacked(struct sim *s) { force_run(s, 1, 1); }
 
 void force_evaluate(struct sim *s, int packed) { force_run(s, packed, 0); }

@@ -7,13 +7,11 @@ struct sim;
  * base traction) for the current positions and velocities, updating the contact history. The model and
  * whether adhesion is on are chosen here once, outside the pair loop. */
 void force_compute(struct sim *s);
-/* The same, right after the fused integrator step (sim.c, correct_drift), with nothing moved or renumbered
- * since: it wrote the packed positions s->xr of the mobile grains and zeroed their force and torque
- * arrays, so the pack pass (and with threads its barrier) and their zeroing are skipped. */
-void force_compute_prepacked(struct sim *s);
-/* sim_run's evaluation (packed: as force_compute_prepacked): the forces stay in the rows s->f8 (sim.h);
- * force_publish copies them into fx..tz and zeroes the rows. force_compute and force_compute_prepacked
- * publish. */
+/* sim_run's evaluation: the same, but the forces stay in their rows s->f8 (sim.h) for the integrator;
+ * force_publish copies them into fx..tz and zeroes the rows (force_compute publishes). packed = 1 right
+ * after the fused integrator step (sim.c, correct_drift), with nothing moved or renumbered since: it wrote
+ * the packed positions s->xr of the mobile grains and zeroed their rows, so the pack pass (and with
+ * threads its barrier) and their zeroing are skipped. */
 void force_evaluate(struct sim *s, int packed);
 void force_publish(struct sim *s);
 

@@ -451,19 +451,17 @@ static int correct_drift(struct sim *s)
 }
 
 /* The fused loop on threads: up to k steps in one parallel region, each exactly the work of sim_run's
- * prepacked step followed by its fused integrator step (force_compute_prepacked, correct_drift,
- * swap_forces), with two barriers per step (after the pair loops, after the integrator; util.h's spinning
+ * prepacked step followed by its fused integrator step (force_evaluate with packed = 1, correct_drift),
+ * with two barriers per step (after the pair loops, after the integrator; util.h's spinning
  * team_barrier) instead of two parallel regions and an OpenMP barrier (docs/performance.md, session 6: a
  * region costs about 2.8 us, an OpenMP barrier 1.35 us). Each thread adds the spills of the grains it
  * integrates right before integrating them (force_thread_spills_into), so the spill sums need no phase and
  * no barrier of their own: the thread holding the band no longer sums it alone while the others wait
- * (docs/performance.md, session 7). The caller
- * passes k steps that are neither the last of its call nor a check step, so none needs the serial correct.
- * Every thread decides from the same shared values (the threads' overlap and moved flags), so all leave the
- * loop together. Each thread keeps its own copy of the force-array pointers and swaps them as swap_forces
- * would; thread 0 writes the sim's fields back at the end. Returns the steps begun; *overlap = 1 when the
- * last of them stopped after its forces (an overlap beyond the limit: the caller does the serial rest of
- * that step), else every step begun was integrated and *moved holds the last one's bit 0 (a list build is
+ * (docs/performance.md, session 7). The caller passes k steps that are neither the last of its call nor a
+ * check step, so none needs the serial correct. Every thread decides from the same shared values (the
+ * threads' overlap and moved flags), so all leave the loop together. Returns the steps begun; *overlap = 1
+ * when the last of them stopped after its forces (an overlap beyond the limit: they are in the rows s->f8,
+ * spills added, and the caller does the serial rest of that step), else every step begun was integrated and *moved holds the last one's bit 0 (a list build is
  * due); 0 when the runtime gave a smaller team than asked for (nothing done). The results are those of the
  * unfused loop, bit for bit. */
 static int64_t fused_steps(struct sim *s, int64_t k, int *moved, int *overlap)
