@@ -550,7 +550,7 @@ int sim_run(struct sim *s, int64_t nsteps)
             packed = 0;
             for (int i = 0; i < s->nm; i++)
                 if (!isfinite(s->x[i] + s->y[i] + s->z[i])) {
-                    force_publish(s); /* zero rows: fx..tz zero, as before the rows */
+                    if (s->f8) force_publish(s); /* zero rows: fx..tz zero, as before the rows */
                     s->step++;
                     return trouble(s, "a grain position is not finite (NaN or inf)", s->x[i] + s->y[i] + s->z[i]);
                 }
