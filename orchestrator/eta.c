@@ -24,32 +24,44 @@ double eta_schedule(const double *running, int nr, const double *pending, int np
     return end;
 }
 
-/* one finished job: its scene, k_n (NaN when not set) and total wall time */
+/* one finished job: its scene, contact model ("" when not set), k_n (NaN when not set), total wall time */
 struct done_job {
-    char *scene;
+    char *scene, *model;
     double kn, wall;
 };
+
+static const char *text_or_empty(sqlite3_stmt *st, int col)
+{
+    const unsigned char *t = sqlite3_column_text(st, col);
+    return t ? (const char *)t : "";
+}
 
 static int same_kn(double a, double b)
 {
     return (isnan(a) && isnan(b)) || (!isnan(a) && !isnan(b) && fabs(a - b) <= 1e-9 * fabs(b));
 }
 
-/* The predicted wall time of a job of scene and kn from the done jobs d[0..nd) (eta.h); *own = 1 when it
- * comes from its own scene and k_n. nd > 0. */
-static double predict(const struct done_job *d, int nd, const char *scene, double kn, int *own)
+/* The predicted wall time of a job of scene, model and kn from the done jobs d[0..nd) (eta.h): those of its
+ * scene, model and k_n; else of its scene and model, scaled by (k_n/k_n')^1/2 (k_n of another model is
+ * another quantity: Hertz-DMT's has other units); else of its scene; else all. *own = 1 when it comes
+ * from the first. nd > 0. */
+static double predict(const struct done_job *d, int nd, const char *scene, const char *model, double kn,
+                      int *own)
 {
-    double sum = 0, scaled = 0, all = 0;
-    int n = 0, ns = 0;
+    double sum = 0, scaled = 0, same_scene = 0, all = 0;
+    int n = 0, ns = 0, nsc = 0;
     for (int k = 0; k < nd; k++) {
         all += d[k].wall;
         if (strcmp(d[k].scene, scene) != 0) continue;
+        same_scene += d[k].wall, nsc++;
+        if (strcmp(d[k].model, model) != 0) continue;
         if (same_kn(d[k].kn, kn)) sum += d[k].wall, n++;
         if (!isnan(kn) && !isnan(d[k].kn) && d[k].kn > 0) scaled += d[k].wall * sqrt(kn / d[k].kn), ns++;
     }
     *own = n > 0;
     if (n > 0) return sum / n;
     if (ns > 0) return scaled / ns;
+    if (nsc > 0) return same_scene / nsc;
     return all / nd;
 }
 
@@ -57,7 +69,7 @@ int eta_estimate(struct db *db, long long campaign_id, int slots, double now, st
 {
     memset(out, 0, sizeof *out);
     out->seconds = -1;
-    sqlite3_stmt *st = db_stmt(db, "SELECT j.scene, j.kn, t.total FROM jobs j JOIN (SELECT job_id, sum(wall_s) "
+    sqlite3_stmt *st = db_stmt(db, "SELECT j.scene, j.kn, t.total, j.model FROM jobs j JOIN (SELECT job_id, sum(wall_s) "
                                    "AS total FROM attempts WHERE state <> 'lost' AND wall_s IS NOT NULL GROUP "
                                    "BY job_id) t ON t.job_id = j.id WHERE j.state = 'done'");
     if (!st) return -1;
@@ -69,10 +81,11 @@ int eta_estimate(struct db *db, long long campaign_id, int slots, double now, st
         d[nd].scene = xstrdup((const char *)sqlite3_column_text(st, 0));
         d[nd].kn = sqlite3_column_type(st, 1) == SQLITE_NULL ? NAN : sqlite3_column_double(st, 1);
         d[nd].wall = sqlite3_column_double(st, 2);
+        d[nd].model = xstrdup(text_or_empty(st, 3));
         nd++;
     }
     sqlite3_reset(st);
-    st = db_stmt(db, "SELECT j.scene, j.kn, j.state, (SELECT coalesce(sum(a.wall_s), 0) FROM attempts a WHERE "
+    st = db_stmt(db, "SELECT j.scene, j.kn, j.state, j.model, (SELECT coalesce(sum(a.wall_s), 0) FROM attempts a WHERE "
                      "a.job_id = j.id AND a.state NOT IN ('lost', 'running', 'launching') AND a.wall_s IS NOT "
                      "NULL), (SELECT max(a.started_at) FROM attempts a WHERE a.job_id = j.id AND a.state IN "
                      "('running', 'launching')) FROM jobs j WHERE j.state IN ('pending', 'running') AND (?1 = 0 "
@@ -85,12 +98,12 @@ int eta_estimate(struct db *db, long long campaign_id, int slots, double now, st
         const char *scene = (const char *)sqlite3_column_text(st, 0);
         const double kn = sqlite3_column_type(st, 1) == SQLITE_NULL ? NAN : sqlite3_column_double(st, 1);
         int own = 0;
-        const double p = predict(d, nd, scene, kn, &own);
+        const double p = predict(d, nd, scene, text_or_empty(st, 3), kn, &own);
         out->same_class += own;
         if (strcmp((const char *)sqlite3_column_text(st, 2), "running") == 0) {
-            double ran = sqlite3_column_double(st, 3);
-            if (sqlite3_column_type(st, 4) != SQLITE_NULL) {
-                const double since = now - sqlite3_column_double(st, 4);
+            double ran = sqlite3_column_double(st, 4);
+            if (sqlite3_column_type(st, 5) != SQLITE_NULL) {
+                const double since = now - sqlite3_column_double(st, 5);
                 ran += since > 0 ? since : 0;
             }
             if (nr == cr) running = xrealloc(running, (size_t)(cr = cr ? 2 * cr : 16) * sizeof *running);
@@ -107,7 +120,7 @@ int eta_estimate(struct db *db, long long campaign_id, int slots, double now, st
 done:
     free(running);
     free(pending);
-    for (int k = 0; k < nd; k++) free(d[k].scene);
+    for (int k = 0; k < nd; k++) free(d[k].scene), free(d[k].model);
     free(d);
     return rc;
 }

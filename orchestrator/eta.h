@@ -1,9 +1,10 @@
 /* eta.h: when the unfinished jobs of a database (or of one campaign) will be done.
  *
  * Method. Each unfinished job is given a predicted wall time from the finished ones: the mean total wall time
- * (all its attempts but lost ones: a resumed job's attempts add up) of the done jobs of the same scene and
- * k_n; else the done jobs of the same scene scaled by (k_n / k_n')^1/2 (the steps of a run grow as the
- * inverse time step, t_c ~ (m/k_n)^1/2); else the mean of all done jobs. A running job has its prediction
+ * (all its attempts but lost ones: a resumed job's attempts add up) of the done jobs of the same scene,
+ * contact model and k_n; else the done jobs of the same scene and model scaled by (k_n / k_n')^1/2 (the
+ * steps of a run grow as the inverse time step, t_c ~ (m/k_n)^1/2); else the done jobs of the same scene;
+ * else the mean of all done jobs. A running job has its prediction
  * less the time it has run left (at least a tenth of the prediction: it has already outlived it). Then the
  * slots are filled as the runner fills them: the running jobs first, the pending ones in id order, each on
  * the slot that frees first; the ETA is when the last slot frees. The mean over all jobs that this replaces
@@ -18,7 +19,7 @@ struct eta {
     double seconds;        /* < 0: unknown (no job done yet) */
     long long left;        /* unfinished jobs in scope */
     long long basis;       /* done jobs the predictions come from */
-    long long same_class;  /* unfinished jobs predicted from done jobs of their own scene and k_n */
+    long long same_class;  /* unfinished jobs predicted from done jobs of their own scene, model and k_n */
 };
 
 /* eta_schedule: the time at which `slots` slots finish the running jobs (remaining seconds running[0..nr))

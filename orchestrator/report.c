@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cores.h"
 #include "eta.h"
 #include "jobs.h"
 #include "proc.h"
@@ -44,6 +45,19 @@ int report_status(struct db *db, int verbose, FILE *out)
     db_exec(db, "BEGIN"); /* one snapshot, short */
     fprintf(out, "database %s (schema %d)\n", db_path(db), db_version(db));
     owner_line(db, out);
+    /* the slots of the ETAs: the live runner's, else what `sweep resume` here would take (its cores) */
+    int slots = 0;
+    sqlite3_stmt *ss = NULL;
+    sqlite3_prepare_v2(h, "SELECT r.slots FROM lease l JOIN runners r ON r.id = l.runner_id", -1, &ss, NULL);
+    if (ss && sqlite3_step(ss) == SQLITE_ROW && sqlite3_column_type(ss, 0) != SQLITE_NULL)
+        slots = sqlite3_column_int(ss, 0);
+    sqlite3_finalize(ss);
+    if (slots < 1) {
+        struct cores_info ci;
+        cores_detect("/sys/fs/cgroup", "/proc/self/cgroup", &ci);
+        slots = ci.cores;
+    }
+    const double now = now_wall();
     sqlite3_stmt *cs = NULL;
     sqlite3_prepare_v2(
         h,
@@ -70,6 +84,13 @@ int report_status(struct db *db, int verbose, FILE *out)
             out,
             "campaign %s: %lld jobs: %lld done, %lld running, %lld pending, %lld failed, %lld cancelled\n",
             name, total, n[JS_DONE], n[JS_RUNNING], n[JS_PENDING], n[JS_FAILED], n[JS_CANCELLED]);
+        struct eta ce; /* as if run alone (`sweep resume --campaign NAME`) */
+        if (n[JS_PENDING] + n[JS_RUNNING] > 0 && eta_estimate(db, cid, slots, now, &ce) == 0 && ce.seconds >= 0) {
+            char eta[32];
+            fmt_dur(ce.seconds, eta, sizeof eta);
+            fprintf(out, "  ETA on its own %s (%lld of %lld left predicted from done jobs of their scene, model and k_n)\n",
+                    eta, ce.same_class, ce.left);
+        }
         /* progress per axis: done / total for each value */
         st = NULL;
         sqlite3_prepare_v2(h, "SELECT value FROM json_each(?)", -1, &st, NULL);
@@ -111,7 +132,6 @@ int report_status(struct db *db, int verbose, FILE *out)
         "ORDER BY a.started_at",
         -1, &st, NULL);
     int nr = 0;
-    double now = now_wall();
     while (st && sqlite3_step(st) == SQLITE_ROW) {
         if (!nr) fprintf(out, "running:\n");
         char el[32];
@@ -123,22 +143,16 @@ int report_status(struct db *db, int verbose, FILE *out)
         nr++;
     }
     sqlite3_finalize(st);
-    /* ETA (eta.h): the unfinished jobs' predicted wall times on the slots of the live runner */
-    st = NULL;
-    int slots = 1;
-    sqlite3_prepare_v2(h, "SELECT r.slots FROM lease l JOIN runners r ON r.id = l.runner_id", -1, &st, NULL);
-    if (st && sqlite3_step(st) == SQLITE_ROW && sqlite3_column_type(st, 0) != SQLITE_NULL)
-        slots = sqlite3_column_int(st, 0);
-    sqlite3_finalize(st);
+    /* ETA (eta.h): the unfinished jobs' predicted wall times on the slots */
     struct eta e;
-    if (eta_estimate(db, 0, slots > 0 ? slots : 1, now_wall(), &e) != 0)
+    if (eta_estimate(db, 0, slots, now, &e) != 0)
         fprintf(out, "ETA unknown (%s)\n", db_errmsg(db));
     else if (e.left == 0)
         fprintf(out, "nothing left to run\n");
     else if (e.seconds >= 0) {
         char eta[32];
         fmt_dur(e.seconds, eta, sizeof eta);
-        fprintf(out, "ETA %s (%lld jobs left, %lld of them predicted from done jobs of their own scene and k_n; "
+        fprintf(out, "ETA %s (%lld jobs left, %lld of them predicted from done jobs of their own scene, model and k_n; "
                      "%lld done jobs; %d slot(s))\n",
                 eta, e.left, e.same_class, e.basis, slots);
     } else {

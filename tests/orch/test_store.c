@@ -558,7 +558,8 @@ static void test_eta(void)
                              {"a", "incline", "2e5", "done"},    {"b", "incline", "2e5", "done"},
                              {"c", "incline", "2e6", "done"},    {"p1", "incline", "2e5", "pending"},
                              {"p2", "incline", "2e6", "pending"}, {"p3", "incline", "2e7", "pending"},
-                             {"p4", "ramp", "2e5", "pending"},   {"r1", "incline", "2e5", "running"}};
+                             {"p4", "ramp", "2e5", "pending"},   {"r1", "incline", "2e5", "running"},
+                             {"p5", "incline", "1e7", "pending"}};
     for (size_t k = 0; k < sizeof rows / sizeof rows[0]; k++) {
         char *sql = xasprintf("INSERT INTO jobs(hash, scene, params, run_dir, created_at, state_changed_at, kn) "
                               "VALUES ('%s', '%s', '{}', 'r%zu', 0, 0, %s)",
@@ -589,16 +590,19 @@ static void test_eta(void)
                 "FROM jobs WHERE hash = 'c'");
     db_exec(db, "INSERT INTO attempts(job_id, attempt_no, state, started_at) SELECT id, 1, 'running', 950 "
                 "FROM jobs WHERE hash = 'r1'");
-    /* predictions: p1 200 (own class), p2 600 (own), p3 (1000 + 3000 + 600 sqrt(10)) / 3 (the scene scaled
-     * to 2e7), p4 (100 + 300 + 600) / 3 (all: no ramp done); r1 200 - 50 left */
-    const double p3 = (1000 + 3000 + 600 * sqrt(10.0)) / 3, p4 = 1000.0 / 3;
-    const double want1 = 150 + 200 + 600 + p3 + p4;
-    CHECK(eta_estimate(db, 0, 1, 1000, &e) == 0 && fabs(e.seconds - want1) < 1e-6 && e.left == 5 &&
+    db_exec(db, "UPDATE jobs SET model = 'hertz_dmt' WHERE hash = 'p5'"); /* another model: its k_n is
+                                                                            * another quantity */
+    /* predictions: p1 200 (own class), p2 600 (own), p3 (1000 + 3000 + 600 sqrt(10)) / 3 (the scene and
+     * model scaled to 2e7), p4 (100 + 300 + 600) / 3 (all: no ramp done), p5 the same (its scene, unscaled:
+     * no hertz_dmt done); r1 200 - 50 left */
+    const double p3 = (1000 + 3000 + 600 * sqrt(10.0)) / 3, p4 = 1000.0 / 3, p5 = p4;
+    const double want1 = 150 + 200 + 600 + p3 + p4 + p5;
+    CHECK(eta_estimate(db, 0, 1, 1000, &e) == 0 && fabs(e.seconds - want1) < 1e-6 && e.left == 6 &&
               e.basis == 3 && e.same_class == 3,
           "eta on 1 slot: %.6g s (want %.6g), %lld left, %lld done, %lld own class", e.seconds, want1, e.left,
           e.basis, e.same_class);
     /* 2 slots: r1 (150) on one, p1 (200) on the other; p2 (600) after r1 at 750; p3 (1965.8) after p1 at
-     * 2165.8; p4 (333.3) after p2 at 1083.3: the end is 2165.8 */
+     * 2165.8; p4 (333.3) after p2 at 1083.3; p5 (333.3) after p4 at 1416.7: the end is 2165.8 */
     const double want2 = 200 + p3;
     CHECK(eta_estimate(db, 0, 2, 1000, &e) == 0 && fabs(e.seconds - want2) < 1e-6,
           "eta on 2 slots: %.6g s (want %.6g)", e.seconds, want2);
