@@ -36,7 +36,9 @@ struct sim {
     /* grains (structure of arrays, capacity cap) */
     int n, nm, cap;
     double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz;
-    double *fx, *fy, *fz, *tx, *ty, *tz;       /* contact forces and torques of this step */
+    double *fx, *fy, *fz, *tx, *ty, *tz;       /* contact forces and torques of this step, as published
+                                                  * (force_publish: between sim_run calls and at its checks;
+                                                  * inside sim_run they accumulate in f8) */
     double *ofx, *ofy, *ofz, *otx, *oty, *otz; /* those of the previous step (a_old) */
     double *r, *m, *invm, *invI;
     int64_t *id;
