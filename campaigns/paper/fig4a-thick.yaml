@@ -6,7 +6,7 @@
 # falls towards atan(mu); a pile stops when sigma_y exceeds what its weight provides at the base, about phi
 # (6/pi) H cos(theta), roughly H cos(theta) in m g/d^2. A pile twice as thick should keep flowing to lower
 # angles, where sigma_y is larger: the lever arm a locus needs. So: the same four materials, H = 32 d in the
-# same 10 x 10 d box, at the three angles where H = 16 d came to rest (26, 27, 28 deg). Their points join
+# same 10 x 10 d box, at 26, 27 and 28 deg (H = 16 d came to rest at 26 and 28). Their points join
 # fig4a's (29-32 deg, H = 16 d) on one locus per material: at a given angle the yield point does not depend on
 # H while the plug is thinner than the pile. Materials: (N_c, k_n, Q) = (100, 2e5, 8.7), (200, 2e6, 8.7),
 # (200, 2e6, 2.5), (138, 2e6, 0.94), N_c^eff = 1.302, 1.165, 1.591, 1.164 (as fig4a.yaml). t-max 800: a
