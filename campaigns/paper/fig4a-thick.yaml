@@ -1,16 +1,16 @@
 # fig4a-thick.yaml: paper Fig. 4A (ACCEPTANCE E6) at reduced scale, with a thicker pile. fig4a.yaml (H = 16 d)
-# found the steady plug-flow window of each material only about 2 deg wide: at 26 and 28 deg the piles came to
-# rest, at 32 deg they accelerated (docs/results.md, Fig. 4A). The yield points of one material then lie close
-# together in sigma_zz and the locus has no slope. A Mohr-Coulomb plug gives why: the yield point lies at the
-# depth where tau = tau_c + mu sigma, sigma_y = tau_c / (tan(theta) - mu), which grows without bound as theta
-# falls towards atan(mu); a pile stops when sigma_y exceeds what its weight provides at the base, about phi
-# (6/pi) H cos(theta), roughly H cos(theta) in m g/d^2. A pile twice as thick should keep flowing to lower
-# angles, where sigma_y is larger: the lever arm a locus needs. So: the same four materials, H = 32 d in the
-# same 10 x 10 d box, at 26, 27 and 28 deg (H = 16 d came to rest at 26 and 28). Their points join
-# fig4a's (29-32 deg, H = 16 d) on one locus per material: at a given angle the yield point does not depend on
-# H while the plug is thinner than the pile. Materials: (N_c, k_n, Q) = (100, 2e5, 8.7), (200, 2e6, 8.7),
-# (200, 2e6, 2.5), (138, 2e6, 0.94), N_c^eff = 1.302, 1.165, 1.591, 1.164 (as fig4a.yaml). t-max 800: a
-# thicker pile takes longer to reach steady flow.
+# found narrow windows of steady plug flow: no material flowed at 26 deg, two came to rest at 28 deg, one
+# still accelerated at 32 deg (docs/results.md, Fig. 4A). The yield points of one material then lie within
+# about 2 m g/d^2 of each other in sigma_zz, and most loci have no usable slope. A Mohr-Coulomb plug gives
+# why: the yield point lies at the depth where tau = tau_c + mu sigma, sigma_y = tau_c / (tan(theta) - mu),
+# which grows without bound as theta falls towards atan(mu); a pile stops when sigma_y exceeds what its weight
+# provides at the base, about phi (6/pi) H cos(theta), roughly H cos(theta) in m g/d^2. A pile twice as thick
+# should keep flowing to lower angles, where sigma_y is larger: the lever arm a locus needs. So: the same four
+# materials, H = 32 d in the same 10 x 10 d box, at 26, 27 and 28 deg (H = 16 d came to rest at 26 and 28).
+# Their points join fig4a's (29-32 deg, H = 16 d) on one locus per material: at a given angle the yield point
+# does not depend on H while the plug is thinner than the pile. Materials: (N_c, k_n, Q) = (100, 2e5, 8.7),
+# (200, 2e6, 8.7), (200, 2e6, 2.5), (138, 2e6, 0.94), N_c^eff = 1.302, 1.165, 1.591, 1.164 (as fig4a.yaml).
+# t-max 800: a thicker pile takes longer to reach steady flow.
 # Paper: mu_s^dyn ~ 0.44 for every material, tau_c^dyn ~ 1.31 N_c^eff/d^2 (Eq. 3). ACCEPTANCE E6: mu +- 0.03,
 # slope 1.31 +- 0.2. Written 2026-12-22 after fig4a's runs; not run yet.
 #   build/sweep run campaigns/paper/fig4a-thick.yaml --db paper.db
