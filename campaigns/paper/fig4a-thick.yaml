@@ -1,5 +1,5 @@
 # fig4a-thick.yaml: paper Fig. 4A (ACCEPTANCE E6) at reduced scale, with a thicker pile. fig4a.yaml (H = 16 d)
-# found narrow windows of steady plug flow: no material flowed at 26 deg, two came to rest at 28 deg, one
+# found narrow windows of steady plug flow: no material flowed at 26 deg, two came to rest at 28 deg, two
 # still accelerated at 32 deg (docs/results.md, Fig. 4A). The yield points of one material then lie within
 # about 2 m g/d^2 of each other in sigma_zz, and most loci have no usable slope. A Mohr-Coulomb plug gives
 # why: the yield point lies at the depth where tau = tau_c + mu sigma, sigma_y = tau_c / (tan(theta) - mu),

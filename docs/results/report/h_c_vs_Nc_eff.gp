@@ -15,6 +15,9 @@ $d0 << EOD
 0.460320372 0
 EOD
 $d1 << EOD
+1.164528663 4.589595975
+EOD
+$d2 << EOD
 0.04117230573 0
 0.1627478283 0
 0.460320372 0
@@ -31,17 +34,29 @@ $d1 << EOD
 0.1455660829 0
 0.5623413252 0
 0.4117230573 0
-EOD
-$d3 << EOD
-0.460320372 0
-1.301982626 6.034951706
+1.000571504 3.656555403
+0.9993570208 3.213433358
 EOD
 $d4 << EOD
+0.460320372 0
+1.301982626 6.034951706
+1.164184113 3.857034945
+1.590541458 5.596835471
+1.164528663 2.523438452
+EOD
+$d6 << EOD
+1.164184113 2.628947014
+1.590541458 4.453324495
+EOD
+$d7 << EOD
 0.6 0
 0.6 6.296655786
 EOD
 plot $d0 using 1:2 with points pt 1 ps 1.2 title "theta = 27 deg" noenhanced, \
-     $d1 using 1:2 with points pt 2 ps 1.2 title "theta = 29 deg" noenhanced, \
-     [x=1.164184113:1.301982626] 2.75616*x**(2.63917) with lines dt 2 lw 2 title "29 deg plug flow: 2.76 Nc_eff^2.639 (R2 0.712)" noenhanced, \
-     $d3 using 1:2 with points pt 3 ps 1.2 title "theta = 30 deg" noenhanced, \
-     $d4 using 1:2 with lines lw 2 title "paper: plug onset Nc_eff = 0.6 (29 deg)" noenhanced
+     $d1 using 1:2 with points pt 2 ps 1.2 title "theta = 28 deg" noenhanced, \
+     $d2 using 1:2 with points pt 3 ps 1.2 title "theta = 29 deg" noenhanced, \
+     [x=0.9993570208:1.301982626] 3.27294*x**(1.86846) with lines dt 2 lw 2 title "29 deg plug flow: 3.27 Nc_eff^1.868 (R2 0.769)" noenhanced, \
+     $d4 using 1:2 with points pt 4 ps 1.2 title "theta = 30 deg" noenhanced, \
+     [x=1.164184113:1.590541458] 2.59889*x**(1.91315) with lines dt 2 lw 2 title "30 deg plug flow: 2.6 Nc_eff^1.913 (R2 0.495)" noenhanced, \
+     $d6 using 1:2 with points pt 5 ps 1.2 title "theta = 32 deg" noenhanced, \
+     $d7 using 1:2 with lines lw 2 title "paper: plug onset Nc_eff = 0.6 (29 deg)" noenhanced

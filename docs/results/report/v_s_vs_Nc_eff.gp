@@ -16,6 +16,9 @@ $d0 << EOD
 0.460320372 4.655721419
 EOD
 $d1 << EOD
+1.164528663 2.792849196
+EOD
+$d2 << EOD
 0.04117230573 11.01646021
 0.1627478283 10.5018797
 0.460320372 9.308134775
@@ -32,12 +35,24 @@ $d1 << EOD
 0.1455660829 9.852335811
 0.5623413252 7.607869327
 0.4117230573 9.25070874
+1.000571504 5.527836849
+0.9993570208 4.878805073
 EOD
-$d3 << EOD
+$d4 << EOD
 0.460320372 12.2945569
 1.301982626 5.761744763
+1.164184113 4.559409623
+1.590541458 4.218906357
+1.164528663 7.76419264
+EOD
+$d6 << EOD
+1.164184113 8.628535195
+1.590541458 9.153452976
 EOD
 plot $d0 using 1:2 with points pt 1 ps 1.2 title "theta = 27 deg" noenhanced, \
-     $d1 using 1:2 with points pt 2 ps 1.2 title "theta = 29 deg" noenhanced, \
-     [x=1.164184113:1.301982626] 3.97026*x**(-0.179211) with lines dt 2 lw 2 title "29 deg plug flow: 3.97 Nc_eff^-0.179 (R2 0.002)" noenhanced, \
-     $d3 using 1:2 with points pt 3 ps 1.2 title "theta = 30 deg" noenhanced
+     $d1 using 1:2 with points pt 2 ps 1.2 title "theta = 28 deg" noenhanced, \
+     $d2 using 1:2 with points pt 3 ps 1.2 title "theta = 29 deg" noenhanced, \
+     [x=0.9993570208:1.301982626] 4.90546*x**(-1.12787) with lines dt 2 lw 2 title "29 deg plug flow: 4.91 Nc_eff^-1.128 (R2 0.192)" noenhanced, \
+     $d4 using 1:2 with points pt 4 ps 1.2 title "theta = 30 deg" noenhanced, \
+     [x=1.164184113:1.590541458] 7.18083*x**(-1.09283) with lines dt 2 lw 2 title "30 deg plug flow: 7.18 Nc_eff^-1.093 (R2 0.344)" noenhanced, \
+     $d6 using 1:2 with points pt 5 ps 1.2 title "theta = 32 deg" noenhanced
