@@ -13,6 +13,8 @@
  * did. */
 #ifndef SWEEP_ETA_H
 #define SWEEP_ETA_H
+#include <stddef.h>
+
 #include "db.h"
 
 struct eta {
@@ -21,6 +23,10 @@ struct eta {
     long long basis;       /* done jobs the predictions come from */
     long long same_class;  /* unfinished jobs predicted from done jobs of their own scene, model and k_n */
 };
+
+/* format_duration: seconds as sweep prints durations and ETAs ("42s", "7m05s", "3h12m"; "?" when negative
+ * or not finite) into buf of size n. */
+void format_duration(double s, char *buf, size_t n);
 
 /* eta_schedule: the time at which `slots` slots finish the running jobs (remaining seconds running[0..nr))
  * and then the pending ones (pending[0..np), in this order, each on the earliest free slot). Pure. */

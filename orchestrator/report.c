@@ -13,18 +13,6 @@
 #include "shim.h"
 #include "xalloc.h"
 
-static void fmt_dur(double s, char *buf, size_t n)
-{
-    if (s < 0 || !isfinite(s))
-        snprintf(buf, n, "?");
-    else if (s < 60)
-        snprintf(buf, n, "%.0fs", s);
-    else if (s < 3600)
-        snprintf(buf, n, "%dm%02ds", (int)(s / 60), (int)fmod(s, 60));
-    else
-        snprintf(buf, n, "%dh%02dm", (int)(s / 3600), (int)fmod(s / 60, 60));
-}
-
 static void owner_line(struct db *db, FILE *out)
 {
     struct db_owner o;
@@ -87,7 +75,7 @@ int report_status(struct db *db, int verbose, FILE *out)
         struct eta ce; /* as if run alone (`sweep resume --campaign NAME`) */
         if (n[JS_PENDING] + n[JS_RUNNING] > 0 && eta_estimate(db, cid, slots, now, &ce) == 0 && ce.seconds >= 0) {
             char eta[32];
-            fmt_dur(ce.seconds, eta, sizeof eta);
+            format_duration(ce.seconds, eta, sizeof eta);
             fprintf(out, "  ETA on its own %s (%lld of %lld left predicted from done jobs of their scene, model and k_n)\n",
                     eta, ce.same_class, ce.left);
         }
@@ -135,7 +123,7 @@ int report_status(struct db *db, int verbose, FILE *out)
     while (st && sqlite3_step(st) == SQLITE_ROW) {
         if (!nr) fprintf(out, "running:\n");
         char el[32];
-        fmt_dur(now - sqlite3_column_double(st, 3), el, sizeof el);
+        format_duration(now - sqlite3_column_double(st, 3), el, sizeof el);
         fprintf(out, "  %.12s  %-10s attempt %d%s  pid %d on %s  elapsed %s\n", sqlite3_column_text(st, 0),
                 sqlite3_column_text(st, 1), sqlite3_column_int(st, 2),
                 sqlite3_column_int(st, 6) ? " (resumed)" : "", sqlite3_column_int(st, 4),
@@ -151,7 +139,7 @@ int report_status(struct db *db, int verbose, FILE *out)
         fprintf(out, "nothing left to run\n");
     else if (e.seconds >= 0) {
         char eta[32];
-        fmt_dur(e.seconds, eta, sizeof eta);
+        format_duration(e.seconds, eta, sizeof eta);
         fprintf(out, "ETA %s (%lld jobs left, %lld of them predicted from done jobs of their own scene, model and k_n; "
                      "%lld done jobs; %d slot(s))\n",
                 eta, e.left, e.same_class, e.basis, slots);

@@ -167,18 +167,6 @@ __attribute__((format(printf, 2, 3))) static void say(struct runner *r, const ch
     va_end(ap);
 }
 
-static void fmt_duration(double s, char *buf, size_t n)
-{
-    if (s < 0 || !isfinite(s))
-        snprintf(buf, n, "?");
-    else if (s < 60)
-        snprintf(buf, n, "%.0fs", s);
-    else if (s < 3600)
-        snprintf(buf, n, "%dm%02ds", (int)(s / 60), (int)fmod(s, 60));
-    else
-        snprintf(buf, n, "%dh%02dm", (int)(s / 3600), (int)fmod(s / 60, 60));
-}
-
 /* counts of the jobs in scope, by state */
 static int scope_counts(struct runner *r, long long n[JS_NSTATES])
 {
@@ -210,7 +198,7 @@ static void show_progress(struct runner *r, int force)
     struct eta e;
     if (eta_estimate(r->db, r->o->campaign_id, r->o->slots, now_wall(), &e) != 0) e.seconds = -1;
     char es[32];
-    fmt_duration(e.seconds, es, sizeof es);
+    format_duration(e.seconds, es, sizeof es);
     if (r->o->progress) {
         int width = 30;
         int fill = total ? (int)(width * finished / total) : 0;
@@ -457,8 +445,12 @@ static int ingest_all(struct runner *r, long long job_id, long long attempt_id, 
     return rc;
 }
 
-static int update_attempt(struct runner *r, struct live *l, const char *state, int have_code, int code,
-                          int sig, const char *reason, const struct shim_exit *ex, const char *tail)
+/* The attempt's end. ended_at and wall_s: the shim's exit record's when ex is given; else ended_at > 0 and
+ * wall_s >= 0 when the caller knows them (a lost attempt: its last sign of life), else now and the time
+ * this process has seen it run. */
+static int update_attempt_at(struct runner *r, struct live *l, const char *state, int have_code, int code,
+                             int sig, const char *reason, const struct shim_exit *ex, const char *tail,
+                             double ended_at, double wall_s)
 {
     sqlite3_stmt *st =
         db_stmt(r->db, "UPDATE attempts SET state = ?, ended_at = ?, exit_code = ?, term_signal = ?, "
@@ -467,7 +459,10 @@ static int update_attempt(struct runner *r, struct live *l, const char *state, i
                        "WHERE id = ?");
     if (!st) return -1;
     sqlite3_bind_text(st, 1, state, -1, SQLITE_STATIC);
-    sqlite3_bind_double(st, 2, ex && ex->ended_at > 0 ? ex->ended_at : now_wall());
+    double end = now_wall();
+    if (ex && ex->ended_at > 0) end = ex->ended_at;
+    else if (!ex && ended_at > 0) end = ended_at;
+    sqlite3_bind_double(st, 2, end);
     if (have_code) sqlite3_bind_int(st, 3, code);
     if (sig) sqlite3_bind_int(st, 4, sig);
     sqlite3_bind_text(st, 5, reason, -1, SQLITE_TRANSIENT);
@@ -476,6 +471,8 @@ static int update_attempt(struct runner *r, struct live *l, const char *state, i
         sqlite3_bind_double(st, 7, ex->user_s);
         sqlite3_bind_double(st, 8, ex->sys_s);
         sqlite3_bind_int64(st, 9, ex->maxrss_kb);
+    } else if (wall_s >= 0) {
+        sqlite3_bind_double(st, 6, wall_s);
     } else if (l->pid > 0) {
         sqlite3_bind_double(st, 6, jobclock_elapsed(&l->clock, r->clk));
     }
@@ -484,6 +481,12 @@ static int update_attempt(struct runner *r, struct live *l, const char *state, i
     if (l->pgid > 0) sqlite3_bind_int(st, 12, l->pgid);
     sqlite3_bind_int64(st, 13, l->attempt_id);
     return db_step_done(r->db, st);
+}
+
+static int update_attempt(struct runner *r, struct live *l, const char *state, int have_code, int code,
+                          int sig, const char *reason, const struct shim_exit *ex, const char *tail)
+{
+    return update_attempt_at(r, l, state, have_code, code, sig, reason, ex, tail, -1, -1);
 }
 
 /* Newest modification time (wall seconds) of the regular files of dir whose names start with prefix
@@ -516,31 +519,19 @@ static double newest_mtime(const char *dir, const char *prefix, double lo)
 static int record_lost(struct runner *r, struct live *l, const char *tail)
 {
     const double now = now_wall(), start = l->started_wall > 0 && l->started_wall < now ? l->started_wall : now;
-    char *sweep_dir = path_join(l->run_dir, ".sweep"), *prefix = xasprintf("attempt-%lld.", l->attempt_id);
+    char *files = shim_file(l->run_dir, l->attempt_id, ""); /* the shim's files of it: this, then a suffix */
+    char *slash = strrchr(files, '/');
+    *slash = '\0';
     double seen = newest_mtime(l->run_dir, NULL, start);
-    seen = newest_mtime(sweep_dir, prefix, seen);
-    free(sweep_dir);
-    free(prefix);
+    seen = newest_mtime(files, slash + 1, seen);
+    free(files);
     if (seen > now) seen = now;
     char *reason = xasprintf("its processes vanished without an exit record; last sign of life (newest file "
                              "of the attempt) %.0f s after its start, noticed %.0f s after that",
                              seen - start, now - seen);
-    sqlite3_stmt *st = db_stmt(r->db, "UPDATE attempts SET state = 'lost', ended_at = ?, reason = ?, wall_s = ?, "
-                                      "stderr_tail = ?, pid = coalesce(pid, ?), pgid = coalesce(pgid, ?) "
-                                      "WHERE id = ?");
-    if (!st) {
-        free(reason);
-        return -1;
-    }
-    sqlite3_bind_double(st, 1, seen);
-    sqlite3_bind_text(st, 2, reason, -1, SQLITE_TRANSIENT);
-    sqlite3_bind_double(st, 3, seen - start);
-    if (tail && *tail) sqlite3_bind_text(st, 4, tail, -1, SQLITE_TRANSIENT);
-    if (l->pid > 0) sqlite3_bind_int(st, 5, l->pid);
-    if (l->pgid > 0) sqlite3_bind_int(st, 6, l->pgid);
-    sqlite3_bind_int64(st, 7, l->attempt_id);
+    const int rc = update_attempt_at(r, l, "lost", 0, 0, 0, reason, NULL, tail, seen, seen - start);
     free(reason);
-    return db_step_done(r->db, st);
+    return rc;
 }
 
 static int job_failures(struct runner *r, long long job_id, int *failures, int *max_attempts)

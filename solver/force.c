@@ -439,8 +439,9 @@ static void row_splits(struct sim *s, int nt)
     double *cum = xmalloc(((size_t)nm + 1) * sizeof *cum);
     int *jmax = xmalloc(((size_t)nm + 1) * sizeof *jmax); /* largest mobile j of rows 0 .. i - 1 */
     int *contacts = xmalloc(((size_t)nm + 1) * sizeof *contacts);
+    uint8_t *has_frozen = xmalloc((size_t)nm + 1);
     /* per row, on the nt threads (each row by itself: the same values whatever the count): its contacts at
-     * the build positions, its largest mobile j (in jmax[i + 1] for now), whether it has a frozen j (sign) */
+     * the build positions, its largest mobile j (in jmax[i + 1] for now), whether it has a frozen j */
 #pragma omp parallel for num_threads(nt) schedule(static)
     for (int i = 0; i < nm; i++) {
         int c = 0, jm = -1, frozen = 0;
@@ -453,7 +454,7 @@ static void row_splits(struct sim *s, int nt)
             const double rs = r[i] + r[j];
             c += dx * dx + dy * dy + dz * dz < rs * rs;
         }
-        contacts[i] = frozen ? -1 - c : c;
+        contacts[i] = c, has_frozen[i] = (uint8_t)frozen;
         jmax[i + 1] = jm;
     }
     int ffirst = -1, flast = -1; /* the first and the last row with a frozen j */
@@ -461,13 +462,13 @@ static void row_splits(struct sim *s, int nt)
     cum[0] = 0;
     jmax[0] = -1;
     for (int i = 0; i < nm; i++) { /* in row order: the cumulative cost and the running largest j */
-        const int frozen = contacts[i] < 0, c = frozen ? -1 - contacts[i] : contacts[i];
-        total += (double)(nb->start[i + 1] - nb->start[i]) + SPLIT_W * c;
+        total += (double)(nb->start[i + 1] - nb->start[i]) + SPLIT_W * contacts[i];
         cum[i + 1] = total;
         if (jmax[i] > jmax[i + 1]) jmax[i + 1] = jmax[i];
-        if (frozen) flast = i, ffirst = ffirst < 0 ? i : ffirst;
+        if (has_frozen[i]) flast = i, ffirst = ffirst < 0 ? i : ffirst;
     }
     free(contacts);
+    free(has_frozen);
     equal_shares(cum, nm, nt, s->split_row);
     /* thread t spills the mobile grains split_row[t + 1] <= j < split_band[t] (its rows' j beyond them) */
     for (int t = 0; t < nt; t++) {
@@ -533,17 +534,17 @@ static void pack_positions(struct sim *s, int g0, int g1)
 }
 
 /* Threads (OpenMP, --threads T): the rows are split between the threads (row_splits). Thread t adds the
- * forces of its pairs (i, j), split_row[t] <= i < j (half list), directly into the sim's arrays for i and
- * for the j among its own rows, which no other thread writes; a j beyond its rows (the first rows of the
- * next thread, and the frozen grains) goes to its spill buffer tbuf[t]. After a barrier each thread adds
+ * forces of its pairs (i, j), split_row[t] <= i < j (half list), directly into the sim's rows (f8) for i
+ * and for the j among its own rows, which no other thread writes; a j beyond its rows (the first rows of the
+ * next thread, and the frozen grains) goes to its spill rows tbuf[t]. After a barrier each thread adds
  * the spills, in the fixed order 0, 1, ..., T-1, into the grains of its own rows and into its share of the
  * frozen grains. So the result is deterministic for a given T, and equal to the serial one up to rounding
  * (the spilled contributions of a grain are grouped per thread). The spill is zeroed over its band and the
  * frozen grains only: a few hundred grains instead of every grain. The pair-force record (tests) is serial
  * only. In the one parallel region each thread first packs its share of the grains (then a barrier),
- * unless the integrator already wrote xr (force_compute_prepacked: no barrier). The per-thread parts
+ * unless the integrator already wrote xr (force_evaluate with packed = 1: no barrier). The per-thread parts
  * (force_thread_pairs, force_thread_spills) also serve sim.c's fused loop, which runs many steps in one
- * parallel region; F is the six force arrays (fx, fy, fz, tx, ty, tz) the evaluation accumulates into. */
+ * parallel region. */
 void force_threads_begin(struct sim *s, int nt)
 {
     pack_alloc(s);
@@ -636,7 +637,6 @@ void force_thread_spills(struct sim *s, int t, int nt)
 
 static void force_run(struct sim *s, int packed, int publish)
 {
-    const size_t n = (size_t)s->n;
     if (s->xr_cap < s->cap) packed = 0;
     pack_alloc(s);
     const int nt = s->record ? 1 : sim_threads(s); /* the pair-force record is serial */
@@ -646,7 +646,7 @@ static void force_run(struct sim *s, int packed, int publish)
     if (!near_ok && s->near_of_build == s->nb.builds) near_writeback(s);
     if (nt == 1) {
         if (!packed) pack_positions(s, 0, s->n);
-        zero_rows(s->f8, z0, (int)n); /* the mobile rows are zero when packed */
+        zero_rows(s->f8, z0, s->n); /* the mobile rows are zero when packed */
         struct force_out o = {.f8 = s->f8, .jend = s->n, .jfrozen = s->n}; /* every j direct */
         pair_rows(s, 0, 0, s->nm, 0, s->nm, near_ok, &o);
         s->max_overlap = o.max_overlap;

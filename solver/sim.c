@@ -461,9 +461,9 @@ static int correct_drift(struct sim *s)
  * check step, so none needs the serial correct. Every thread decides from the same shared values (the
  * threads' overlap and moved flags), so all leave the loop together. Returns the steps begun; *overlap = 1
  * when the last of them stopped after its forces (an overlap beyond the limit: they are in the rows s->f8,
- * spills added, and the caller does the serial rest of that step), else every step begun was integrated and *moved holds the last one's bit 0 (a list build is
- * due); 0 when the runtime gave a smaller team than asked for (nothing done). The results are those of the
- * unfused loop, bit for bit. */
+ * spills added, and the caller does the serial rest of that step), else every step begun was integrated
+ * and *moved holds the last one's bit 0 (a list build is due); 0 when the runtime gave a smaller team than
+ * asked for (nothing done). The results are those of the unfused loop, bit for bit. */
 static int64_t fused_steps(struct sim *s, int64_t k, int *moved, int *overlap)
 {
     const int nt = sim_threads(s);
@@ -564,7 +564,7 @@ int sim_run(struct sim *s, int64_t nsteps)
                 const int64_t begun = fused_steps(s, k, &moved, &overlap);
                 if (begun > 0) {
                     st += begun - 1;
-                    if (!overlap) continue; /* packed stays 1: xr current, the next force arrays zero */
+                    if (!overlap) continue; /* packed stays 1: xr current, the mobile rows zero */
                     packed = 0;
                     goto forces_done;
                 }
