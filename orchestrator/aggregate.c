@@ -936,7 +936,7 @@ static const char *paper_note(const char *model)
 }
 
 static void add_scaling(struct analysis *a, const char *relation, const char *model, const char *form,
-                        const double *x, const double *y, size_t n, double ps, double pi)
+                        const double *x, const double *y, const double *w, size_t n, double ps, double pi)
 {
     struct scaling *s = PUSH(a->s, a->ns);
     s->relation = relation;
@@ -945,9 +945,9 @@ static void add_scaling(struct analysis *a, const char *relation, const char *mo
     s->paper_slope = ps;
     s->paper_intercept = pi;
     if (!strcmp(form, "proportional"))
-        fit_proportional(x, y, NULL, n, &s->f);
+        fit_proportional(x, y, w, n, &s->f);
     else
-        fit_line(x, y, NULL, n, &s->f);
+        fit_line(x, y, w, n, &s->f);
     struct sbuf b = {0};
     if (s->f.status == FIT_TOO_FEW)
         sbuf_addf(&b, "not enough data: %zu point(s)", s->f.n);
@@ -964,31 +964,37 @@ static void compute_scaling(struct analysis *a)
     for (size_t k = 0; k < a->nmodels; k++) {
         const char *model = a->models[k];
         size_t cap = a->nm + a->np + a->ncb + 1, n = 0;
-        double *x = xcalloc(cap, sizeof *x), *y = xcalloc(cap, sizeof *y);
+        double *x = xcalloc(cap, sizeof *x), *y = xcalloc(cap, sizeof *y), *w = xcalloc(cap, sizeof *w);
+        /* only loci with errors (three points or more), each weighted by 1/se(tau_c_dyn)^2: a line through
+           two points has no error estimate, and its intercept is an extrapolation over a narrow sigma span */
         for (size_t i = 0; i < a->nm; i++)
-            if (!strcmp(a->m[i].model, model) && isfinite(a->m[i].dyn.intercept) &&
-                isfinite(a->m[i].nc_eff)) {
+            if (!strcmp(a->m[i].model, model) && a->m[i].dyn.status == FIT_OK &&
+                a->m[i].dyn.se_intercept > 0 && isfinite(a->m[i].nc_eff)) {
                 x[n] = a->m[i].nc_eff;
+                w[n] = 1.0 / (a->m[i].dyn.se_intercept * a->m[i].dyn.se_intercept);
                 y[n++] = a->m[i].dyn.intercept;
             }
-        add_scaling(a, "tau_c_dyn~Nc_eff", model, "proportional", x, y, n, 1.31, 0);
-        add_scaling(a, "tau_c_dyn~Nc_eff", model, "affine", x, y, n, 1.31, 0);
+        add_scaling(a, "tau_c_dyn~Nc_eff", model, "proportional", x, y, w, n, 1.31, 0);
+        add_scaling(a, "tau_c_dyn~Nc_eff", model, "affine", x, y, w, n, 1.31, 0);
         n = 0;
         for (size_t i = 0; i < a->np; i++)
             if (!strcmp(a->p[i].model, model) && isfinite(a->p[i].f.intercept)) {
                 x[n] = a->p[i].Nc;
                 y[n++] = a->p[i].f.intercept;
             }
-        add_scaling(a, "tau_c_stat~Nc", model, "proportional", x, y, n, 0.07, 0);
-        add_scaling(a, "tau_c_stat~Nc", model, "affine", x, y, n, 0.07, 0);
+        add_scaling(a, "tau_c_stat~Nc", model, "proportional", x, y, NULL, n, 0.07, 0);
+        add_scaling(a, "tau_c_stat~Nc", model, "affine", x, y, NULL, n, 0.07, 0);
         n = 0;
+        /* the same rule for the mu(I) lines of the C_eff bins: only those with errors, weighted */
         for (size_t i = 0; i < a->ncb; i++)
-            if (!strcmp(a->cb[i].model, model) && isfinite(a->cb[i].f.intercept) &&
+            if (!strcmp(a->cb[i].model, model) && a->cb[i].f.status == FIT_OK && a->cb[i].f.se_intercept > 0 &&
                 isfinite(a->cb[i].c_mean)) {
                 x[n] = a->cb[i].c_mean;
+                w[n] = 1.0 / (a->cb[i].f.se_intercept * a->cb[i].f.se_intercept);
                 y[n++] = a->cb[i].f.intercept;
             }
-        add_scaling(a, "mu0~C_eff", model, "affine", x, y, n, 1.31, 0.44);
+        add_scaling(a, "mu0~C_eff", model, "affine", x, y, w, n, 1.31, 0.44);
+        free(w);
         free(x);
         free(y);
     }
@@ -1368,21 +1374,54 @@ static void mean_of(const double *v, const double *se, size_t n, double *mean, d
     *err = n == 1 ? se[0] : fit_stats_se(&s);
 }
 
+/* inverse-variance weighted mean of v (weights 1/se^2, every se > 0) with the error
+ * max(1/sqrt(sum w), sqrt(chi2/(n - 1) / sum w)): the larger of the propagated error and the one implied by
+ * the scatter, as the Particle Data Group scales an average whose inputs disagree (PDG, "Introduction":
+ * unconstrained averaging, the scale factor S). One value: its own se. */
+static void weighted_mean(const double *v, const double *se, size_t n, double *mean, double *err, double *lo,
+                          double *hi)
+{
+    double W = 0, Wv = 0;
+    *lo = INFINITY;
+    *hi = -INFINITY;
+    for (size_t i = 0; i < n; i++) {
+        double w = 1.0 / (se[i] * se[i]);
+        W += w;
+        Wv += w * v[i];
+        *lo = fmin(*lo, v[i]);
+        *hi = fmax(*hi, v[i]);
+    }
+    *mean = n ? Wv / W : NAN;
+    *err = NAN;
+    if (n == 0) return;
+    double chi2 = 0;
+    for (size_t i = 0; i < n; i++)
+        chi2 += (v[i] - *mean) * (v[i] - *mean) / (se[i] * se[i]);
+    double scale = n > 1 ? fmax(1.0, chi2 / (double)(n - 1)) : 1.0;
+    *err = sqrt(scale / W);
+}
+
 static void compute_comparison(struct analysis *a)
 {
     for (size_t k = 0; k < a->nmodels; k++) {
         const char *model = a->models[k];
         size_t cap = a->nm + a->np + 1, n = 0;
         double *v = xcalloc(cap, sizeof *v), *e = xcalloc(cap, sizeof *e), mean, err, lo, hi;
-        for (size_t i = 0; i < a->nm; i++)
-            if (!strcmp(a->m[i].model, model) && isfinite(a->m[i].dyn.slope)) {
+        size_t n_exact = 0;
+        for (size_t i = 0; i < a->nm; i++) {
+            if (strcmp(a->m[i].model, model)) continue;
+            if (a->m[i].dyn.status == FIT_EXACT) n_exact++;
+            if (a->m[i].dyn.status == FIT_OK && a->m[i].dyn.se_slope > 0) {
                 v[n] = a->m[i].dyn.slope;
                 e[n++] = a->m[i].dyn.se_slope;
             }
-        mean_of(v, e, n, &mean, &err, &lo, &hi);
+        }
+        weighted_mean(v, e, n, &mean, &err, &lo, &hi);
         struct compare *c = add_cmp(a, "mu_s_dyn", model, mean, err, n, 0.44, 0.03);
-        c->note = n ? xasprintf("mean over %zu material(s), range %.4g..%.4g (ACCEPTANCE E6)", n, lo, hi)
-                    : xstrdup("no dynamic fit");
+        c->note = n ? xasprintf("1/se^2-weighted mean over %zu locus(es) of 3 points or more, range %.4g..%.4g; "
+                                "%zu two-point locus(es) left out (ACCEPTANCE E6)",
+                                n, lo, hi, n_exact)
+                    : xasprintf("no dynamic locus of 3 points or more (%zu two-point)", n_exact);
         const struct scaling *s = find_scaling(a, "tau_c_dyn~Nc_eff", model, "proportional");
         c = add_cmp(a, "tau_c_dyn/Nc_eff", model, s->f.slope, s->f.se_slope, s->f.n, 1.31, 0.2);
         c->note = xstrdup("slope of tau_c_dyn = k Nc_eff over the materials (paper Eq. 3, ACCEPTANCE E6)");

@@ -446,6 +446,18 @@ static void fill(struct db *db)
     v.replica = 1;
     v.yt = 11;
     add_job(db, &v);
+    /* a two-point locus far from the law (mu_s_dyn 0.1, tau_c_dyn 2 for Nc_eff 5.1): the comparison and
+       the tau_c_dyn scaling must leave it out (a line through two points has no error estimate) */
+    struct jspec t2 = {"incline", "hooke_jkr", 250, 2e5, 8.7, 29,  20,  0,   0.5, 5,
+                       5,         2.5,         1,   0,   1,   NAN, NAN, NAN, NAN, 0};
+    double xt = fit_nc_eff_ab(250, 2e5, 8.7, 0.5, 0.25);
+    t2.v_s = law_vs(xt);
+    t2.h_c = law_hc(xt);
+    add_job(db, &t2);
+    t2.replica = 1;
+    t2.ys = 6;
+    t2.yt = 2.6;
+    add_job(db, &t2);
     /* static loci */
     const double rmat[10][3] = {{0, 2e5, 8.7},   {0, 2e6, 8.7},    {50, 2e5, 8.7},  {50, 2e6, 8.7},
                                 {100, 2e5, 8.7}, {100, 2e6, 0.94}, {150, 2e5, 8.7}, {150, 2e7, 8.7},
@@ -701,6 +713,18 @@ static void test_full(void)
     CHECK(fabs(m0 - 0.44) < 0.02 && fabs(m1 - 1.31) < 0.1, "quasi-static limit recovered: %g + %g C", m0, m1);
 
     /* the paper comparison */
+    s = qs(db, "SELECT status_dyn || ' ' || n_dyn || ' ' || printf('%%.3f', mu_s_dyn) FROM material_fits "
+               "WHERE Nc = 250");
+    CHECK(!strcmp(s, "exact_no_errors 2 0.100"), "the two-point locus: %s", s);
+    free(s);
+    CHECK_REL(qd(db, "SELECT value FROM paper_comparison WHERE quantity = 'mu_s_dyn'"),
+              qd(db, "SELECT sum(mu_s_dyn / (mu_s_dyn_se * mu_s_dyn_se)) / sum(1 / (mu_s_dyn_se * mu_s_dyn_se)) "
+                     "FROM material_fits WHERE status_dyn = 'ok'"),
+              1e-12, "mu_s_dyn: the 1/se^2-weighted mean of the loci with errors");
+    CHECK(qd(db, "SELECT n FROM paper_comparison WHERE quantity = 'mu_s_dyn'") == NDYN, "n: the loci with errors");
+    s = qs(db, "SELECT note FROM paper_comparison WHERE quantity = 'mu_s_dyn'");
+    CHECK(strstr(s, "1 two-point locus(es) left out"), "note: %s", s);
+    free(s);
     CHECK(qd(db, "SELECT within FROM paper_comparison WHERE quantity = 'mu_s_dyn'") == 1, "mu_s_dyn within");
     CHECK(qd(db, "SELECT within FROM paper_comparison WHERE quantity = 'tau_c_dyn/Nc_eff'") == 1,
           "slope within");

@@ -20,5 +20,5 @@ $d0 << EOD
 1.301588604 1.386014502 0
 EOD
 plot $d0 using 1:2:3 with yerrorlines pt 1 title "hooke_jkr" noenhanced, \
-     0.53968376*x with lines dt 2 lw 2 title "hooke_jkr fit: 0.5397 x" noenhanced, \
+     0.31142918*x with lines dt 2 lw 2 title "hooke_jkr fit: 0.3114 x" noenhanced, \
      1.31*x with lines dt 2 lw 2 title "paper Eq. 3: 1.31 N_c^eff" noenhanced
