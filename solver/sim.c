@@ -7,16 +7,31 @@
 #include "force.h"
 #include "util.h"
 
+/* The per-grain double arrays, in one 64-byte aligned block: array k starts k (cap doubles + 7 cache lines)
+ * into it. Allocated one by one, arrays of a power-of-two capacity start at the same offset within a page
+ * (malloc maps large ones page by page), so element i of every array falls into the same L1 set: the
+ * integrator reads some 25 of them at i, the law's gather 8 at i and 8 at j, and a 12-way set thrashes.
+ * With the 7-line stagger array k starts at line 7k (mod 64) of a page when cap is a multiple of 512
+ * (7 is odd: 64 different sets), and the same holds for the L2's wider set index. Contents are kept. */
+#define GRAIN_STAGGER (7 * 64)
 static void grow(struct sim *s, int cap)
 {
     double **arrs[] = {&s->x,  &s->y,   &s->z,   &s->vx,  &s->vy,  &s->vz,  &s->wx,   &s->wy,
                        &s->wz, &s->fx,  &s->fy,  &s->fz,  &s->tx,  &s->ty,  &s->tz,   &s->ofx,
                        &s->ofy, &s->ofz, &s->otx, &s->oty, &s->otz, &s->r,   &s->m,    &s->invm, &s->invI,
                        &s->nx0, &s->ny0, &s->nz0};
-    for (size_t k = 0; k < sizeof arrs / sizeof arrs[0]; k++) {
-        *arrs[k] = xrealloc(*arrs[k], (size_t)cap * sizeof(double));
-        memset(*arrs[k] + s->cap, 0, (size_t)(cap - s->cap) * sizeof(double));
+    const size_t na = sizeof arrs / sizeof arrs[0];
+    const size_t stride = ((size_t)cap * sizeof(double) + 63) / 64 * 64 + GRAIN_STAGGER;
+    char *block = aligned_alloc(64, na * stride);
+    if (!block) die(EXIT_FAILURE, "out of memory (%zu bytes for %d grains)", na * stride, cap);
+    for (size_t k = 0; k < na; k++) {
+        double *a = (double *)(block + k * stride);
+        if (s->cap > 0) memcpy(a, *arrs[k], (size_t)s->cap * sizeof(double));
+        memset(a + s->cap, 0, (size_t)(cap - s->cap) * sizeof(double));
+        *arrs[k] = a;
     }
+    free(s->grain_block);
+    s->grain_block = block;
     s->id = xrealloc(s->id, (size_t)cap * sizeof *s->id);
     s->cap = cap;
 }
@@ -46,10 +61,7 @@ void sim_destroy(struct sim *s)
 {
     if (!s) return;
     neigh_free(&s->nb);
-    double *arrs[] = {s->x,   s->y,   s->z,   s->vx,  s->vy,  s->vz,  s->wx, s->wy,   s->wz,
-                      s->fx,  s->fy,  s->fz,  s->tx,  s->ty,  s->tz,  s->ofx, s->ofy, s->ofz,
-                      s->otx, s->oty, s->otz, s->r,   s->m,   s->invm, s->invI, s->nx0, s->ny0, s->nz0};
-    for (size_t k = 0; k < sizeof arrs / sizeof arrs[0]; k++) free(arrs[k]);
+    free(s->grain_block); /* every per-grain double array */
     free(s->id);
     free(s->ext);
     free(s->rec_i);

@@ -33,8 +33,10 @@ struct sim {
     struct params p;
     struct contact_params cp;
 
-    /* grains (structure of arrays, capacity cap) */
+    /* grains (structure of arrays, capacity cap; the double arrays share one block, grain_block: sim.c's
+     * grow) */
     int n, nm, cap;
+    void *grain_block;
     double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz;
     double *fx, *fy, *fz, *tx, *ty, *tz;       /* contact forces and torques of this step, as published
                                                   * (force_publish: between sim_run calls and at its checks;
