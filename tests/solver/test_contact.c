@@ -3,7 +3,7 @@
  * force.c against the same law, with dashpot and frozen partner), A2 (equilibrium overlap), A3 (pull-off),
  * A4 (small oscillation: period and logarithmic decrement), A7(b) (energy of a bound pair at Q = inf),
  * A10 (tangential spring period, Coulomb bound, cohesive sliding at 2 N_c), A11 (momentum, periodic
- * faces, history across image wrap), and the initial-force history rule.
+ * faces, history across image wrap), the initial-force history rule, and the layout of the per-grain arrays.
  *
  * Set-ups are built directly on struct sim: params_defaults(SCENE_COLLISION) (mass = d^3, no
  * polydispersity), sim_create, grains with their initial positions and velocities, then sim_prepare (which
@@ -1031,9 +1031,43 @@ static void test_near_list(int threads)
     sim_destroy(b);
 }
 
+/* The per-grain arrays after growth (sim.c, grow): contents kept, new slots zero, no two arrays
+ * overlapping, and at a power-of-two capacity the first element of every array in an L1 set of its own
+ * (address / 64 mod 64): the layout that keeps element i of all 28 arrays out of one 12-way set. */
+static void test_grain_layout(void)
+{
+    struct params p = pair_params(2e5, 0, 8.7, 0.5);
+    struct sim *s = sim_create(&p);
+    sim_add_grain(s, 0.25, 0.5, 0.75, 1, 0);
+    s->vx[0] = 3, s->wz[0] = -2;
+    sim_reserve(s, 16384);
+    const double *arrs[] = {s->x,  s->y,  s->z,   s->vx,  s->vy,  s->vz,  s->wx,  s->wy,  s->wz,  s->fx,
+                            s->fy, s->fz, s->tx,  s->ty,  s->tz,  s->ofx, s->ofy, s->ofz, s->otx, s->oty,
+                            s->otz, s->r, s->m,   s->invm, s->invI, s->nx0, s->ny0, s->nz0};
+    const int na = (int)(sizeof arrs / sizeof arrs[0]);
+    CHECK(s->cap == 16384, "capacity %d", s->cap);
+    CHECK(s->x[0] == 0.25 && s->y[0] == 0.5 && s->z[0] == 0.75 && s->vx[0] == 3 && s->wz[0] == -2 &&
+              s->r[0] == 0.5,
+          "grain 0 kept through the growth");
+    int zero = 1, apart = 1, sets_distinct = 1;
+    for (int k = 0; k < na; k++) {
+        for (int i = 1; i < s->cap; i++) zero &= arrs[k][i] == 0;
+        for (int l = 0; l < na; l++) {
+            if (l == k) continue;
+            apart &= arrs[l] >= arrs[k] + s->cap || arrs[k] >= arrs[l] + s->cap;
+            sets_distinct &= ((uintptr_t)arrs[k] / 64) % 64 != ((uintptr_t)arrs[l] / 64) % 64;
+        }
+    }
+    CHECK(zero, "new slots are zero");
+    CHECK(apart, "no two arrays overlap");
+    CHECK(sets_distinct, "the %d arrays start in %d different L1 sets", na, na);
+    sim_destroy(s);
+}
+
 int main(void)
 {
     double t0 = wall_seconds();
+    test_grain_layout();
     test_a1();
     test_a12();
     test_force_loop();
