@@ -380,6 +380,22 @@ static const double dynmat[NDYN][3] = {{100, 2e5, 8.7}, {200, 2e6, 8.7}, {200, 2
                                        {150, 2e5, 8.7}, {300, 2e6, 2.5}, {100, 2e5, 2.5}};
 static long long job_h5, job_bad_h5, job_no_h5, job_not_steady, job_arrested, job_no_plug, job_db_prof;
 
+/* Two steady plug-flow replicas of (Nc, 2e5, 8.7) at 29 deg, on the law's v^s and h_c, with the yield
+ * points (ys0, yt0) and (ys1, yt1): a locus of two points. */
+static void add_two_point_locus(struct db *db, double Nc, double ys0, double yt0, double ys1, double yt1)
+{
+    struct jspec v = {"incline", "hooke_jkr", Nc, 2e5, 8.7, 29,  20,  0,   0.5, 6,
+                      ys0,       yt0,         1,  0,   1,   NAN, NAN, NAN, NAN, 0};
+    double x = fit_nc_eff_ab(Nc, 2e5, 8.7, 0.5, 0.25);
+    v.v_s = law_vs(x);
+    v.h_c = law_hc(x);
+    add_job(db, &v);
+    v.replica = 1;
+    v.ys = ys1;
+    v.yt = yt1;
+    add_job(db, &v);
+}
+
 static void fill(struct db *db)
 {
     prepare(db);
@@ -437,27 +453,10 @@ static void fill(struct db *db)
     add_incline(db, 0, 2e5, 8.7, 24, 0);
     add_incline(db, 50, 2e5, 8.7, 29, 0);
     /* a vertical locus: two replicas with the same yield sigma */
-    struct jspec v = {"incline", "hooke_jkr", 120, 2e5, 8.7, 29,  20,  0,   0.5, 6,
-                      20,        10,          1,   0,   1,   NAN, NAN, NAN, NAN, 0};
-    double xv = fit_nc_eff_ab(120, 2e5, 8.7, 0.5, 0.25);
-    v.v_s = law_vs(xv);
-    v.h_c = law_hc(xv);
-    add_job(db, &v);
-    v.replica = 1;
-    v.yt = 11;
-    add_job(db, &v);
+    add_two_point_locus(db, 120, 20, 10, 20, 11);
     /* a two-point locus far from the law (mu_s_dyn 0.1, tau_c_dyn 2 for Nc_eff 5.1): the comparison and
        the tau_c_dyn scaling must leave it out (a line through two points has no error estimate) */
-    struct jspec t2 = {"incline", "hooke_jkr", 250, 2e5, 8.7, 29,  20,  0,   0.5, 5,
-                       5,         2.5,         1,   0,   1,   NAN, NAN, NAN, NAN, 0};
-    double xt = fit_nc_eff_ab(250, 2e5, 8.7, 0.5, 0.25);
-    t2.v_s = law_vs(xt);
-    t2.h_c = law_hc(xt);
-    add_job(db, &t2);
-    t2.replica = 1;
-    t2.ys = 6;
-    t2.yt = 2.6;
-    add_job(db, &t2);
+    add_two_point_locus(db, 250, 5, 2.5, 6, 2.6);
     /* static loci */
     const double rmat[10][3] = {{0, 2e5, 8.7},   {0, 2e6, 8.7},    {50, 2e5, 8.7},  {50, 2e6, 8.7},
                                 {100, 2e5, 8.7}, {100, 2e6, 0.94}, {150, 2e5, 8.7}, {150, 2e7, 8.7},
