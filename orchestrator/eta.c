@@ -56,26 +56,29 @@ static int same_kn(double a, double b)
 
 /* The predicted wall time of a job of scene, model and kn from the done jobs d[0..nd) (eta.h): those of its
  * scene, model and k_n; else of its scene and model, scaled by (k_n/k_n')^1/2 (k_n of another model is
- * another quantity: Hertz-DMT's has other units); else of its scene; else all. *own = 1 when it comes
- * from the first. nd > 0. */
+ * another quantity: Hertz-DMT's has other units); else of its scene; else all. The mean of that set, and in
+ * *longest its largest value (the same scaling). *own = 1 when it comes from the first. nd > 0. */
 static double predict(const struct done_job *d, int nd, const char *scene, const char *model, double kn,
-                      int *own)
+                      int *own, double *longest)
 {
-    double sum = 0, scaled = 0, same_scene = 0, all = 0;
+    double sum = 0, scaled = 0, same_scene = 0, all = 0, max_own = 0, max_scaled = 0, max_scene = 0, max_all = 0;
     int n = 0, ns = 0, nsc = 0;
     for (int k = 0; k < nd; k++) {
-        all += d[k].wall;
+        all += d[k].wall, max_all = fmax(max_all, d[k].wall);
         if (strcmp(d[k].scene, scene) != 0) continue;
-        same_scene += d[k].wall, nsc++;
+        same_scene += d[k].wall, nsc++, max_scene = fmax(max_scene, d[k].wall);
         if (strcmp(d[k].model, model) != 0) continue;
-        if (same_kn(d[k].kn, kn)) sum += d[k].wall, n++;
-        if (!isnan(kn) && !isnan(d[k].kn) && d[k].kn > 0) scaled += d[k].wall * sqrt(kn / d[k].kn), ns++;
+        if (same_kn(d[k].kn, kn)) sum += d[k].wall, n++, max_own = fmax(max_own, d[k].wall);
+        if (!isnan(kn) && !isnan(d[k].kn) && d[k].kn > 0) {
+            const double w = d[k].wall * sqrt(kn / d[k].kn);
+            scaled += w, ns++, max_scaled = fmax(max_scaled, w);
+        }
     }
     *own = n > 0;
-    if (n > 0) return sum / n;
-    if (ns > 0) return scaled / ns;
-    if (nsc > 0) return same_scene / nsc;
-    return all / nd;
+    if (n > 0) return *longest = max_own, sum / n;
+    if (ns > 0) return *longest = max_scaled, scaled / ns;
+    if (nsc > 0) return *longest = max_scene, same_scene / nsc;
+    return *longest = max_all, all / nd;
 }
 
 int eta_estimate(struct db *db, long long campaign_id, int slots, double now, struct eta *out)
@@ -111,7 +114,8 @@ int eta_estimate(struct db *db, long long campaign_id, int slots, double now, st
         const char *scene = (const char *)sqlite3_column_text(st, 0);
         const double kn = sqlite3_column_type(st, 1) == SQLITE_NULL ? NAN : sqlite3_column_double(st, 1);
         int own = 0;
-        const double p = predict(d, nd, scene, text_or_empty(st, 3), kn, &own);
+        double longest = 0;
+        const double p = predict(d, nd, scene, text_or_empty(st, 3), kn, &own, &longest);
         out->same_class += own;
         if (strcmp((const char *)sqlite3_column_text(st, 2), "running") == 0) {
             double ran = sqlite3_column_double(st, 4);
@@ -120,7 +124,10 @@ int eta_estimate(struct db *db, long long campaign_id, int slots, double now, st
                 ran += since > 0 ? since : 0;
             }
             if (nr == cr) running = xrealloc(running, (size_t)(cr = cr ? 2 * cr : 16) * sizeof *running);
-            running[nr++] = p - ran > 0.1 * p ? p - ran : 0.1 * p;
+            /* past the mean: the longest of its kind (a run to t-max) bounds it; past that, a tenth */
+            double left = p - ran;
+            if (left < 0.1 * p) left = longest - ran;
+            running[nr++] = left > 0.1 * p ? left : 0.1 * p;
         } else {
             if (np == cp) pending = xrealloc(pending, (size_t)(cp = cp ? 2 * cp : 64) * sizeof *pending);
             pending[np++] = p;

@@ -606,7 +606,10 @@ static void test_eta(void)
     const double want2 = 200 + p3;
     CHECK(eta_estimate(db, 0, 2, 1000, &e) == 0 && fabs(e.seconds - want2) < 1e-6,
           "eta on 2 slots: %.6g s (want %.6g)", e.seconds, want2);
-    /* a job that has outlived its prediction keeps a tenth of it */
+    /* a job past its mean (200) but not past the longest of its class (b, 300): that bounds it */
+    CHECK(eta_estimate(db, 0, 1, 1000 + 200, &e) == 0 && fabs(e.seconds - (want1 - 150 + 50)) < 1e-6,
+          "eta with a running job past the mean of its class: %.6g s (want %.6g)", e.seconds, want1 - 150 + 50);
+    /* a job that has outlived every job of its class keeps a tenth of its prediction */
     CHECK(eta_estimate(db, 0, 1, 1000 + 1000, &e) == 0 && fabs(e.seconds - (want1 - 150 + 20)) < 1e-6,
           "eta with a running job past its prediction: %.6g s (want %.6g)", e.seconds, want1 - 150 + 20);
     db_close(db);
