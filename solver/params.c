@@ -98,6 +98,8 @@ static const struct pdef table[] = {
     {"dtheta", T_DOUBLE, F(dtheta), "deg", 0.2, 0, 10, 1, SC_RAMP, "ramp step of theta"},
     {"ke-threshold", T_DOUBLE, F(ke_threshold), "m g d", 0.1, 0, 1e6, 1, SC_RAMP,
      "ramp: flow starts when the kinetic energy per grain exceeds this"},
+    {"ke-rest", T_DOUBLE, F(ke_rest), "m g d", 1e-8, 0, 1, 1, SC_PILE,
+     "pile: settled when the kinetic energy per grain stays below this for 4 samples (1e-8: ACCEPTANCE C3)"},
     {"t-step", T_DOUBLE, F(t_step), "(d/g)^1/2", 20, 0, 1e6, 1, SC_RAMP,
      "ramp: minimum hold per step (up, and down with --prepare flow)"},
     {"theta-fast", T_DOUBLE, F(theta_fast), "deg", 0, 0, 89.99, 0, SC_RAMP,

@@ -67,6 +67,7 @@ struct params {
     double cg_width;    /* coarse-graining kernel width c */
     double dtheta;      /* ramp step (deg) */
     double ke_threshold;/* ramp: flow-start threshold on KE per grain (m g d) */
+    double ke_rest;     /* pile: at rest below this KE per grain (m g d) for 4 samples */
     double t_step;      /* ramp: minimum hold time per step (up; and down with prepare = flow) */
     double theta_fast;  /* ramp: below this angle (deg) the holds upward last t_step/10 and are never
                            extended: a quick climb from the settling angle (0: none) */

@@ -20,7 +20,6 @@
 #define KE_ARREST 1e-3         /* arrest: window KE per grain (m g d) below this ... */
 #define U_ARREST 1e-3          /* ... and mass-averaged downslope velocity ((g d)^1/2) below this */
 #define RAMP_REST_FRAC 1e-3    /* ramp: at rest below this fraction of ke-threshold */
-#define PILE_KE_REST 1e-8      /* pile: settled (ACCEPTANCE C3) */
 #define REST_SAMPLES 4
 #define RAMP_MAX_EXT 10
 #define CHUNK_STEPS 2000       /* steps between checks of stop requests and checkpoint times */
@@ -375,7 +374,7 @@ static int sample_pile(struct flow *f, double ke, char **cause)
 {
     struct flow_scalars *st = &f->st;
     if (st->stage == ST_SETTLE) {
-        st->rest_run = ke < PILE_KE_REST ? st->rest_run + 1 : 0;
+        st->rest_run = ke < f->s->p.ke_rest ? st->rest_run + 1 : 0; /* --ke-rest, 1e-8 (C3) by default */
         if (st->rest_run >= REST_SAMPLES) {
             st->settled = 1;
             next_stage(f, ST_AVERAGE);

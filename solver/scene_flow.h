@@ -28,8 +28,8 @@
  *   M g cos(theta_start)/A and base_tau = M g sin(theta_start)/A (M the mass of the pile: exact for the
  *   static pile at the angle where it yields), with the measured base traction of the last static hold
  *   beside them. t-max may end any stage (timed_out = 1).
- * pile: SETTLE at theta = 0 until KE per grain < 1e-8 m g d (ACCEPTANCE C3) for 4 samples, then AVERAGE
- *   for t-avg and DONE. */
+ * pile: SETTLE at theta = 0 until KE per grain < --ke-rest (1e-8 m g d, ACCEPTANCE C3) for 4 samples,
+ *   then AVERAGE for t-avg and DONE. */
 #ifndef COHESIM_SCENE_FLOW_H
 #define COHESIM_SCENE_FLOW_H
 #include <signal.h>

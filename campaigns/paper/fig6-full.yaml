@@ -1,4 +1,6 @@
 # fig6-full.yaml: paper Fig. 6 (ACCEPTANCE E9, the compaction master curve) at the paper's scale, for a cluster.
+# Superseded by fig6-rest-full.yaml (2026-12-22): cohesive piles ring above this file's 1e-8 rest criterion
+# and never settle (fig6-rest.yaml says why).
 # Poured piles (scene pile, theta = 0 by construction) "in the same periodic box as used above": 20 x 20 d on
 # the 1.8 d rough base; the paper does not state the pile height, H = 20 d is our choice. A pile settles until
 # the kinetic energy per grain stays below 1e-8 m g d (or t-max = 2000), then the profiles are averaged for

@@ -1,4 +1,6 @@
 # fig6.yaml: paper Fig. 6 (ACCEPTANCE E9, the compaction master curve) at reduced scale, for a 2-core machine.
+# Superseded for the cohesive piles by fig6-rest.yaml (2026-12-22): they ring above the 1e-8 criterion and never
+# settle (fig6-rest.yaml says why); its four cohesive jobs are cancelled, its two cohesionless piles kept.
 # Poured piles (scene pile, theta = 0 by construction): a pile of H = 16 d in a 10 x 10 d periodic box on the
 # 1.8 d rough base settles until the kinetic energy per grain stays below 1e-8 m g d (or t-max), then the
 # profiles are averaged for t-avg = 50. Hookean-JKR, Q = 8.70, mu_p = 0.5, polydispersity 0.2; N_c = 0, 100,

@@ -8,6 +8,8 @@
 #     node (the mass per area above the whole grid), 1e-10 relative; C3 from the file: sigma_zz = m_above
 #     within 1% and |tau_xz|, |sigma_yz| < 1% of sigma_zz over [base_top + 2c, z_surface - 2c]; the six
 #     time series have one length; the KE per grain of the last sample is below 1e-7;
+#   - pile --ke-rest: a ringing cohesive pile does not settle by t-max under the default 1e-8 and settles,
+#     averages and ends early under --ke-rest 1e-3 (4 samples below it first);
 #   - ramp: flow_started = 1, theta_start in [15, 35], base_tau / base_sigma = tan(theta_start) (1e-12), the
 #     theta series climbs in steps of dtheta from theta to theta_start.
 # Run by tests/run.sh (BUILD and COHESIM_ROOT exported). Scratch in a private temporary directory.
@@ -103,6 +105,28 @@ done
 check "pile time series: $NTS samples, one length for all" test "$ts_ok" -eq 1 -a "${NTS:-0}" -gt 10
 KEL=$(tail -1 "$TMP/ts_ke_per_grain")
 check "pile: KE per grain of the last sample below 1e-7 ($KEL)" awk -v k="$KEL" 'BEGIN { exit !(k < 1e-7) }'
+
+# --- pile, --ke-rest ------------------------------------------------------------------------------------
+# A cohesive pile (N_c = 50, k_n = 2e4) rings: its KE per grain stays near 1e-4..1e-3 m g d for hundreds of
+# time units, so the C3 criterion (1e-8) is not reached by t-max 60 and nothing is averaged (phi_bulk NaN);
+# with --ke-rest 1e-3 it settles (4 samples below it), averages for t-avg 5 and ends before t-max.
+for kr in default 1e-3; do
+    d="$TMP/pile_kr_$kr"; extra=(); [ "$kr" != default ] && extra=(--ke-rest "$kr")
+    "$DEM" pile --out "$d" --Lx 5 --Ly 5 --H 7 --kn 2e4 --dt-factor 10 --t-avg 5 --t-max 60 --Nc 50 \
+        "${extra[@]}" >"$d.out" 2>&1
+    check "pile --ke-rest $kr exits 0" test $? -eq 0
+done
+D0="$TMP/pile_kr_default" D1="$TMP/pile_kr_1e-3"
+check "cohesive pile, default --ke-rest 1e-8: not settled by t-max 60 (settled $(ykey "$D0/summary.yaml" settled), timed_out $(ykey "$D0/summary.yaml" timed_out), phi_bulk $(ykey "$D0/summary.yaml" phi_bulk))" \
+    test "$(ykey "$D0/summary.yaml" settled)" = 0 -a "$(ykey "$D0/summary.yaml" timed_out)" = 1
+T1=$(ykey "$D1/summary.yaml" sim_time) P1=$(ykey "$D1/summary.yaml" phi_bulk)
+check "cohesive pile, --ke-rest 1e-3: settled, averaged, ended at t = $T1 < 60, phi_bulk $P1 in (0.4, 0.7)" \
+    eval '[ "$(ykey "$D1/summary.yaml" settled)" = 1 ] && [ "$(ykey "$D1/summary.yaml" timed_out)" = 0 ] &&
+        awk -v t="$T1" -v p="$P1" "BEGIN { exit !(t < 60 && p > 0.4 && p < 0.7) }"'
+h5col "$D1/result.h5" /timeseries/ke_per_grain >"$TMP/kr_ke" || : >"$TMP/kr_ke"
+check "cohesive pile, --ke-rest 1e-3: 4 consecutive samples below 1e-3 before the average" \
+    awk 'BEGIN { r = 0; ok = 0 } { r = ($1 < 1e-3) ? r + 1 : 0; if (r >= 4) ok = 1 } END { exit !ok }' "$TMP/kr_ke"
+check "cohesive pile: --ke-rest recorded in the run's params file" grep -qx "ke-rest: 0.001" "$D1/params"
 
 # --- ramp ------------------------------------------------------------------------------------------------
 R="$TMP/ramp"
