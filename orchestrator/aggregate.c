@@ -935,6 +935,14 @@ static const char *paper_note(const char *model)
     return strcmp(model, "hooke_jkr") ? "paper value is for hooke_jkr" : NULL;
 }
 
+/* The rule of the fits across materials (scaling_fits, paper_comparison): a line counts when it has errors,
+ * i.e. three points or more (FIT_OK) and a positive standard error of the estimate used; a line through two
+ * points has none, and for a yield locus its intercept is an extrapolation over a narrow sigma span. */
+static int has_errors(const struct fit_line *f, double se)
+{
+    return f->status == FIT_OK && se > 0;
+}
+
 static void add_scaling(struct analysis *a, const char *relation, const char *model, const char *form,
                         const double *x, const double *y, const double *w, size_t n, double ps, double pi)
 {
@@ -965,11 +973,10 @@ static void compute_scaling(struct analysis *a)
         const char *model = a->models[k];
         size_t cap = a->nm + a->np + a->ncb + 1, n = 0;
         double *x = xcalloc(cap, sizeof *x), *y = xcalloc(cap, sizeof *y), *w = xcalloc(cap, sizeof *w);
-        /* only loci with errors (three points or more), each weighted by 1/se(tau_c_dyn)^2: a line through
-           two points has no error estimate, and its intercept is an extrapolation over a narrow sigma span */
+        /* only loci with errors (has_errors), each weighted by 1/se(tau_c_dyn)^2 */
         for (size_t i = 0; i < a->nm; i++)
-            if (!strcmp(a->m[i].model, model) && a->m[i].dyn.status == FIT_OK &&
-                a->m[i].dyn.se_intercept > 0 && isfinite(a->m[i].nc_eff)) {
+            if (!strcmp(a->m[i].model, model) && has_errors(&a->m[i].dyn, a->m[i].dyn.se_intercept) &&
+                isfinite(a->m[i].nc_eff)) {
                 x[n] = a->m[i].nc_eff;
                 w[n] = 1.0 / (a->m[i].dyn.se_intercept * a->m[i].dyn.se_intercept);
                 y[n++] = a->m[i].dyn.intercept;
@@ -987,7 +994,7 @@ static void compute_scaling(struct analysis *a)
         n = 0;
         /* the same rule for the mu(I) lines of the C_eff bins: only those with errors, weighted */
         for (size_t i = 0; i < a->ncb; i++)
-            if (!strcmp(a->cb[i].model, model) && a->cb[i].f.status == FIT_OK && a->cb[i].f.se_intercept > 0 &&
+            if (!strcmp(a->cb[i].model, model) && has_errors(&a->cb[i].f, a->cb[i].f.se_intercept) &&
                 isfinite(a->cb[i].c_mean)) {
                 x[n] = a->cb[i].c_mean;
                 w[n] = 1.0 / (a->cb[i].f.se_intercept * a->cb[i].f.se_intercept);
@@ -1411,15 +1418,15 @@ static void compute_comparison(struct analysis *a)
         for (size_t i = 0; i < a->nm; i++) {
             if (strcmp(a->m[i].model, model)) continue;
             if (a->m[i].dyn.status == FIT_EXACT) n_exact++;
-            if (a->m[i].dyn.status == FIT_OK && a->m[i].dyn.se_slope > 0) {
+            if (has_errors(&a->m[i].dyn, a->m[i].dyn.se_slope)) {
                 v[n] = a->m[i].dyn.slope;
                 e[n++] = a->m[i].dyn.se_slope;
             }
         }
         weighted_mean(v, e, n, &mean, &err, &lo, &hi);
         struct compare *c = add_cmp(a, "mu_s_dyn", model, mean, err, n, 0.44, 0.03);
-        c->note = n ? xasprintf("1/se^2-weighted mean over %zu locus(es) of 3 points or more, range %.4g..%.4g; "
-                                "%zu two-point locus(es) left out (ACCEPTANCE E6)",
+        c->note = n ? xasprintf("1/se^2-weighted mean over %zu locus(es) of 3 points or more, range "
+                                "%.4g..%.4g; %zu two-point locus(es) left out (ACCEPTANCE E6)",
                                 n, lo, hi, n_exact)
                     : xasprintf("no dynamic locus of 3 points or more (%zu two-point)", n_exact);
         const struct scaling *s = find_scaling(a, "tau_c_dyn~Nc_eff", model, "proportional");

@@ -76,8 +76,8 @@ struct sim {
     int xr_cap;
     /* the forces being accumulated, one 64-byte row per grain (fx, fy, fz, tx, ty, tz, 0, 0; force.c): the
      * pair loops add into these rows (on threads, spills through tbuf), and sim_run's integrator reads them,
-     * keeps them as the old forces (ofx..otz) and zeroes them; force_publish copies them into fx..tz when those are wanted (the
-     * checks, the end of sim_run, force_compute). Zero between evaluations. */
+     * keeps them as the old forces (ofx..otz) and zeroes them; force_publish copies them into fx..tz when
+     * those are wanted (the checks, the end of sim_run, force_compute). Zero between evaluations. */
     double *f8;
     int f8_cap;
     /* per-thread spill buffers (threads > 1, force.c): tbuf[t] holds cap rows laid out as f8's */
