@@ -51,7 +51,8 @@ static const char usage_text[] =
     "options: --db FILE (default: $SWEEP_DB or ./campaign.db), -j N (default: the cores this process may "
     "use),\n"
     "  --dem PATH (default: $COHESIM_DEM, else the dem next to this sweep binary), -q/--quiet, "
-    "--no-progress\n";
+    "--no-progress,\n"
+    "  --no-widen (run/resume: never restart the last running job from its checkpoint on the idle cores)\n";
 
 struct opts {
     const char *cmd;
@@ -62,7 +63,7 @@ struct opts {
     const char *backend, *partition, *account, *time_limit; /* --backend slurm and its options */
     int throttle;
     int jobs;
-    int verbose, quiet, no_progress;
+    int verbose, quiet, no_progress, no_widen;
     int all, failed, cancelled, header;
     char **args;
     int nargs;
@@ -128,6 +129,8 @@ static int parse(int argc, char **argv, struct opts *o)
             o->quiet = 1;
         else if (!strcmp(a, "--no-progress"))
             o->no_progress = 1;
+        else if (!strcmp(a, "--no-widen"))
+            o->no_widen = 1;
         else if (!strcmp(a, "--header"))
             o->header = 1;
         else if (!strcmp(a, "--all"))
@@ -500,7 +503,8 @@ static int run_common(struct opts *o, int argc, char **argv, const char *campaig
         fprintf(stderr, "sweep: %d slot(s) (%s%s), dem %s\n", slots, o->jobs ? "-j; " : "", ci.why, version);
     struct runner_opts ro = {ds.dem,   self,        version,   slots,
                              ci.cores, campaign_id, runner_id, !o->no_progress && !o->quiet && isatty(2),
-                             o->quiet, sp,          NULL};
+                             o->quiet, 0,           sp,        NULL};
+    ro.no_widen = o->no_widen;
     /* SLURM: asked for, or the database's last run used it (resume); --backend local overrides */
     struct slurm_opts so = {0};
     int use_slurm = o->backend && !strcmp(o->backend, "slurm");

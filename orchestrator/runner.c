@@ -34,7 +34,12 @@
 #include "shim.h"
 #include "xalloc.h"
 
-enum stop_why { STOP_NONE, STOP_SHUTDOWN, STOP_TIMEOUT, STOP_CANCEL };
+/* STOP_WIDEN: the tail of a sweep (widen_tail): stopped with a checkpoint to resume on more threads */
+enum stop_why { STOP_NONE, STOP_SHUTDOWN, STOP_TIMEOUT, STOP_CANCEL, STOP_WIDEN };
+
+/* A lone job is widened only after it has run this long on its thread count (seconds of job clock): a job
+ * about to end is not worth the restart. $SWEEP_WIDEN_MIN_S overrides it (tests). */
+#define WIDEN_MIN_S 60.0
 
 /* jobs.not_before is wall time (stored, read by later runs); sweep never backs off for longer than this, so
  * a not_before further ahead is the trace of a backward jump of the wall clock, and is ignored */
@@ -48,6 +53,7 @@ struct live {
     int via_spawner; /* a child of the spawner: its end arrives as a spawner record */
     int reconciled;  /* found at startup: an exit 75 was not requested by us but is not counted */
     int threads;
+    int auto_threads;      /* its thread count is sweep's choice (jobs.threads NULL), so it may be widened */
     double started_wall;   /* wall time it started: records and messages only */
     struct jobclock clock; /* how long it has run, for the wall-clock limit (jobclock.h: immune to jumps) */
     double time_limit, grace;
@@ -71,7 +77,7 @@ struct claim {
     int attempt_no;
     char *run_dir, *label;
     char **argv; /* the dem command */
-    int threads;
+    int threads, auto_threads;
     double time_limit, grace;
 };
 
@@ -100,6 +106,10 @@ struct runner {
     double next_wake;  /* earliest not_before of a pending job (wall time, as stored) */
     double idle_until; /* nothing was pending at the last claim: do not look again before this (monotonic) */
     int progress_shown;
+    long long pending_in_scope; /* pending jobs of this runner's scope at the last claim (-1: not known) */
+    double widen_min_s;         /* WIDEN_MIN_S, or $SWEEP_WIDEN_MIN_S */
+    long long widen_job;        /* the job widen_tail stopped (0: none), to be resumed on widen_threads */
+    int widen_threads;
 };
 
 static int sig_pipe[2] = {-1, -1};
@@ -685,6 +695,9 @@ static int record_end(struct runner *r, struct live *l)
         if (l->stop == STOP_SHUTDOWN || l->reconciled) {
             reason = xstrdup("stopped with a checkpoint (exit 75) when sweep was interrupted");
             astate = "interrupted";
+        } else if (l->stop == STOP_WIDEN) {
+            reason = xstrdup("stopped with a checkpoint (exit 75) to resume on the idle cores (the last job)");
+            astate = "interrupted";
         } else if (l->stop == STOP_TIMEOUT) {
             reason =
                 xasprintf("passed its wall-clock limit of %.0f s; stopped with a checkpoint", l->time_limit);
@@ -709,6 +722,9 @@ static int record_end(struct runner *r, struct live *l)
             count = 1;
         } else if (l->stop == STOP_SHUTDOWN) {
             reason = xasprintf("killed while sweep was interrupted (%s)", what);
+            astate = "interrupted";
+        } else if (l->stop == STOP_WIDEN && l->killed) { /* did not checkpoint within its grace */
+            reason = xasprintf("killed after its grace period when stopped to widen (%s)", what);
             astate = "interrupted";
         } else {
             reason = xasprintf("crashed: %s%s%s", what, *last ? ": " : "", last);
@@ -781,7 +797,12 @@ static int claim_jobs(struct runner *r, int want, int threads_free, int idle, st
         long long seed = sqlite3_column_int64(st, 4);
         c->run_dir = jobs_run_dir_abs(r->db, (const char *)sqlite3_column_text(st, 5));
         c->attempt_no = sqlite3_column_int(st, 6) + 1;
-        c->threads = sqlite3_column_type(st, 7) == SQLITE_NULL ? auto_threads : sqlite3_column_int(st, 7);
+        c->auto_threads = sqlite3_column_type(st, 7) == SQLITE_NULL;
+        c->threads = c->auto_threads ? auto_threads : sqlite3_column_int(st, 7);
+        if (c->job_id == r->widen_job) { /* stopped by widen_tail to come back on more cores */
+            if (c->auto_threads && r->widen_threads > c->threads) c->threads = r->widen_threads;
+            r->widen_job = 0;
+        }
         c->time_limit = sqlite3_column_double(st, 8);
         c->grace = sqlite3_column_double(st, 9);
         c->label = make_label(r, hash, scene, params);
@@ -944,6 +965,7 @@ static void spawn(struct runner *r, struct claim *c)
     l->attempt_id = c->attempt_id;
     l->attempt_no = c->attempt_no;
     l->threads = c->threads;
+    l->auto_threads = c->auto_threads;
     l->time_limit = c->time_limit;
     l->grace = c->grace;
     l->run_dir = xstrdup(c->run_dir);
@@ -1081,6 +1103,38 @@ static void reap(struct runner *r)
     }
 }
 
+/* The tail of a sweep: one job still running, nothing left to claim in this runner's scope, and cores
+ * idle. The job, if sweep chose its thread count and it has written a checkpoint (so it is resumable) and
+ * run WIDEN_MIN_S on its count, is asked to checkpoint and stop (SIGTERM; dem exits 75), an interruption
+ * that is not counted as a failure, and claim_jobs resumes it at once on all the cores (widen_job). Its
+ * attempts record each thread count (command_line); a run is deterministic for a given sequence of thread
+ * counts, equal to one on a single thread up to rounding (DESIGN.md). Off with --no-widen; only in this
+ * local runner (a SLURM job keeps its allocation). */
+static void widen_tail(struct runner *r, double now)
+{
+    if (r->o->no_widen || r->stopping || r->launch_blocked || r->lease_lost || r->pending_in_scope != 0) return;
+    int threads_used, nrun = running_count(r, &threads_used);
+    if (nrun != 1 || r->o->slots < 2 || threads_used >= r->o->cores) return;
+    for (int i = 0; i < r->nlive; i++) {
+        struct live *l = &r->live[i];
+        if (l->finished) continue;
+        if (!l->auto_threads || l->adopted || l->stop != STOP_NONE || l->term_sent || l->pgid <= 0 ||
+            !l->pid_recorded || jobclock_elapsed(&l->clock, r->clk) < r->widen_min_s ||
+            !file_exists(l->run_dir, "checkpoint.h5"))
+            return;
+        l->stop = STOP_WIDEN;
+        r->widen_job = l->job_id;
+        r->widen_threads = r->o->cores;
+        if (!r->o->quiet)
+            say(r, "%s: the last job, on %d of %d cores: stopping it at a checkpoint to resume on all", l->label,
+                l->threads, r->o->cores);
+        signal_group(l, SIGTERM);
+        l->term_sent = 1;
+        l->term_sent_at = now;
+        return;
+    }
+}
+
 static void supervise(struct runner *r)
 {
     double now = r->clk->mono(); /* SIGTERM times and the grace period: monotonic */
@@ -1125,6 +1179,7 @@ static void supervise(struct runner *r)
             l->killed = 1;
         }
     }
+    widen_tail(r, now);
 }
 
 /* one write transaction: record ends and starts, heartbeat, cancellations, claims; then spawn */
@@ -1209,7 +1264,9 @@ static int tick(struct runner *r)
         if (!st) goto fail_claims;
         sqlite3_bind_int64(st, 1, r->o->campaign_id);
         r->next_wake = 0;
-        if (sqlite3_step(st) == SQLITE_ROW && ncl == 0) {
+        int have_count = sqlite3_step(st) == SQLITE_ROW;
+        r->pending_in_scope = have_count ? sqlite3_column_int64(st, 0) : -1;
+        if (have_count && ncl == 0) {
             if (sqlite3_column_int64(st, 0) == 0)
                 r->idle_until = mono + 1; /* sweep cancel/retry from outside may add work: look again soon */
             else if (sqlite3_column_type(st, 1) != SQLITE_NULL)
@@ -1271,6 +1328,7 @@ static void load_axes(struct runner *r)
 int runner_run(struct db *db, const struct runner_opts *o)
 {
     struct runner r = {0};
+    r.pending_in_scope = -1;
     r.db = db;
     r.o = o;
     r.clk = o->clock ? o->clock : &jobclock_system;
@@ -1283,6 +1341,8 @@ int runner_run(struct db *db, const struct runner_opts *o)
     double giveup = 60;
     const char *g = getenv("SWEEP_DB_GIVEUP_S");
     if (g && *g) giveup = atof(g);
+    const char *w = getenv("SWEEP_WIDEN_MIN_S"); /* tests: widen sooner */
+    r.widen_min_s = w && *w ? atof(w) : WIDEN_MIN_S;
     if (reconcile(&r) != 0) {
         say(&r, "cannot reconcile: %s", db_errmsg(db));
         status = RUN_DB_ERROR;
