@@ -8,7 +8,7 @@
 #   build/sweep aggregate --db paper-full.db && build/sweep query --db paper-full.db --header "SELECT model, theta, n, a, b, r2_vs, r2_hc, paper_in_region, status FROM exponent_search WHERE model = 'hertz_dmt'"
 # Units: length d, time (d/g)^1/2, force m g, stress m g/d^2 (k_n in m g/d^3/2).
 campaign: hertz-dmt-plug-full
-description: Hertz-DMT exponent test inside the plug regime, N_c^eff 0.7-2.0 at both stiffnesses, theta = 29 deg, 20 x 20 x 20 box
+description: Hertz-DMT exponent test inside the plug regime, N_c^eff 0.6-2.0 at both stiffnesses, theta = 29 deg, 20 x 20 x 20 box
 scene: incline
 model: hertz_dmt
 params:
@@ -23,9 +23,9 @@ params:
   t-avg: 500
   t-max: 3000
 axes:
-  Nc: [130.0, 156.9, 77.8, 319.5, 158.4, 468.7, 581.6]
-  kn: [6.4e6, 6.4e6, 6.4e6, 1.1e8, 1.1e8, 1.1e8, 1.1e8]
-  Q: [8.7, 8.7, 2.5, 8.7, 2.5, 8.7, 8.7]
+  Nc: [130.0, 156.9, 77.8, 319.5, 158.4, 468.7, 581.6, 115.8, 90.5, 264.6, 177.9]
+  kn: [6.4e6, 6.4e6, 6.4e6, 1.1e8, 1.1e8, 1.1e8, 1.1e8, 6.4e6, 6.4e6, 1.1e8, 1.1e8]
+  Q: [8.7, 8.7, 2.5, 8.7, 2.5, 8.7, 8.7, 8.7, 2.5, 8.7, 2.5]
 zip:
   - [Nc, kn, Q]
 run:
