@@ -123,7 +123,7 @@ test-unit: all
 ASAN_BUILD ?= build-asan
 ASAN_SHELL_TESTS := tests/solver/test_dem_cli.sh tests/solver/test_regress.sh tests/solver/test_dem_diskfull.sh \
                     tests/solver/test_ckpt_corrupt.sh tests/solver/test_h5xdmf_paraview.sh \
-                    tests/orch/test_sweep_basic.sh tests/orch/test_readme_queries.sh
+                    tests/orch/test_sweep_basic.sh tests/orch/test_sweep_widen.sh tests/orch/test_readme_queries.sh
 test-asan:
 	ASAN_OPTIONS=detect_leaks=1:halt_on_error=1 LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp:print_suppressions=0 \
 	    UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
