@@ -1484,16 +1484,29 @@ static void compute_comparison(struct analysis *a)
         int ok = bs && bs->c.status == FIT_OK;
         c = add_cmp(a, "exponent_a", model, ok ? bs->c.a : NAN, NAN, bs ? bs->c.n : 0,
                     hertz ? 1.0 / 3.0 : 0.5, NAN);
-        c->note = ok ? xasprintf("theta %g, 95%% region a in [%.4g, %.4g]%s", bs->theta, bs->c.a_lo,
-                                 bs->c.a_hi, bs->c.a_identified ? "" : "; a not identified by these jobs")
-                     : xstrdup("no exponent search (fewer than 3 plug-flow jobs)");
+        const int region = ok && bs->c.n_region > 0;
+        if (!ok)
+            c->note = xstrdup("no exponent search (fewer than 3 plug-flow jobs)");
+        else if (!region)
+            c->note = xasprintf("theta %g, no 95%% region from %zu plug-flow jobs (it needs %d)%s", bs->theta,
+                                bs->c.n, FIT_REGION_MIN_N,
+                                bs->c.a_identified ? "" : "; a not identified by these jobs");
+        else
+            c->note = xasprintf("theta %g, 95%% region a in [%.4g, %.4g]%s", bs->theta, bs->c.a_lo, bs->c.a_hi,
+                                bs->c.a_identified ? "" : "; a not identified by these jobs");
         c = add_cmp(a, "exponent_b", model, ok ? bs->c.b : NAN, NAN, bs ? bs->c.n : 0, hertz ? 0.75 : 0.25,
                     NAN);
-        c->note = ok ? xasprintf("theta %g, 95%% region b in [%.4g, %.4g]%s; paper (a, b) %s the region",
-                                 bs->theta, bs->c.b_lo, bs->c.b_hi,
-                                 bs->c.b_identified ? "" : "; b not identified by these jobs",
-                                 bs->paper.in_region ? "inside" : "outside")
-                     : xstrdup("no exponent search (fewer than 3 plug-flow jobs)");
+        if (!ok)
+            c->note = xstrdup("no exponent search (fewer than 3 plug-flow jobs)");
+        else if (!region)
+            c->note = xasprintf("theta %g, no 95%% region from %zu plug-flow jobs (it needs %d)%s", bs->theta,
+                                bs->c.n, FIT_REGION_MIN_N,
+                                bs->c.b_identified ? "" : "; b not identified by these jobs");
+        else
+            c->note = xasprintf("theta %g, 95%% region b in [%.4g, %.4g]%s; paper (a, b) %s the region",
+                                bs->theta, bs->c.b_lo, bs->c.b_hi,
+                                bs->c.b_identified ? "" : "; b not identified by these jobs",
+                                bs->paper.in_region ? "inside" : "outside");
         s = find_scaling(a, "mu0~C_eff", model, "affine");
         c = add_cmp(a, "mu0(C_eff=0)", model, s->f.intercept, s->f.se_intercept, s->f.n, 0.44, 0.03);
         c->note = xstrdup("intercept of mu(I->0) against C_eff over the C_eff bins (ACCEPTANCE E8)");
@@ -1812,7 +1825,7 @@ static void write_search(struct writer *w, const struct analysis *a)
         }
         k += 3;
         bd(st, k++, ok ? s->paper.r2_sum : NAN);
-        if (ok) sqlite3_bind_int(st, k, s->paper.in_region);
+        if (ok && c->n_region > 0) sqlite3_bind_int(st, k, s->paper.in_region); /* NULL: no region */
         k++;
         bt(st, k++, s->grid);
         wstep(w, st);
@@ -2763,8 +2776,9 @@ int aggregate_report(struct db *db, const char *outdir, FILE *log, char **cause)
     if (md_table(&r, &md,
                  "model | θ | n | a | b | R²_vs | R²_hc | region a | region b | R² sum at paper (a, b) | "
                  "paper in region | status",
-                 "SELECT model, theta, n, a, b, r2_vs, r2_hc, printf('%.3g..%.3g', a_lo, a_hi), "
-                 "printf('%.3g..%.3g', b_lo, b_hi), r2_sum_paper, "
+                 "SELECT model, theta, n, a, b, r2_vs, r2_hc, CASE WHEN a_lo IS NULL THEN 'none (n < 5)' ELSE "
+                 "printf('%.3g..%.3g', a_lo, a_hi) END, CASE WHEN b_lo IS NULL THEN 'none (n < 5)' ELSE "
+                 "printf('%.3g..%.3g', b_lo, b_hi) END, r2_sum_paper, "
                  "CASE paper_in_region WHEN 1 THEN 'yes' WHEN 0 THEN 'no' END, status FROM exponent_search "
                  "ORDER BY model, theta") != 0)
         goto done;

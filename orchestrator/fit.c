@@ -375,7 +375,7 @@ void fit_collapse_at(const double *Nc, const double *kn, const double *Q, const 
     if (ref && ref->status == FIT_OK && p.n >= 3) {
         double L = loglik(&fv, &fh, p.n);
         cell->lr = isfinite(L) ? fmax(L - ref->L_min, 0.0) : NAN;
-        cell->in_region = isfinite(cell->lr) && cell->lr <= ref->lr_crit;
+        cell->in_region = isfinite(cell->lr) && cell->lr <= ref->lr_crit; /* ref's threshold: NaN, none */
     }
     logpts_free(&p);
 }
@@ -433,12 +433,14 @@ int fit_collapse(const double *Nc, const double *kn, const double *Q, const doub
         c->status = FIT_DEGENERATE;
         goto done;
     }
+    /* the threshold with the small-sample factor (fit.h); no region below FIT_REGION_MIN_N points */
+    const double crit = p.n >= FIT_REGION_MIN_N ? lr_crit * (double)p.n / ((double)p.n - 4.0) : NAN;
     c->a_lo = c->b_lo = INFINITY;
     c->a_hi = c->b_hi = -INFINITY;
     for (size_t k = 0; k < (size_t)g->na * (size_t)g->nb; k++) {
         struct fit_cell *cell = &c->cells[k];
         cell->lr = isfinite(L[k]) ? L[k] - Lmin : NAN;
-        cell->in_region = isfinite(cell->lr) && cell->lr <= lr_crit;
+        cell->in_region = isfinite(cell->lr) && cell->lr <= crit; /* never with crit NaN */
         if (!cell->in_region) continue;
         c->n_region++;
         c->a_lo = fmin(c->a_lo, cell->a);
@@ -447,8 +449,9 @@ int fit_collapse(const double *Nc, const double *kn, const double *Q, const doub
         c->b_hi = fmax(c->b_hi, cell->b);
     }
     free(L);
+    if (c->n_region == 0) c->a_lo = c->a_hi = c->b_lo = c->b_hi = NAN;
     c->L_min = Lmin;
-    c->lr_crit = lr_crit;
+    c->lr_crit = crit;
     c->best = ibest;
     c->a = c->cells[ibest].a;
     c->b = c->cells[ibest].b;

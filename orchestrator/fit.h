@@ -86,10 +86,15 @@ double fit_nc_eff_ab(double Nc, double kn, double Q, double a, double b);
  * laws v^s(N_c^eff) and h_c(N_c^eff) are fitted over the plug-flow points and the grid point with the largest
  * R²_vs + R²_hc (log-space R²) is kept. Confidence region: with L(a, b) = n ln RSS_vs + n ln RSS_hc (the
  * Gaussian log-likelihood of both log-space fits, up to constants and sign) and L* its minimum over the grid,
- * a cell is in the region when lr = L − L* ≤ lr_crit (Wilks: χ²₂ at 95 % is 5.991, FIT_CHI2_2_95), an
- * approximate joint 95 % region for (a, b) at the grid's resolution. RSS is floored at 1e-12 TSS so that
- * exact synthetic data give a finite lr. */
+ * a cell is in the region when lr = L − L* ≤ lr_crit n/(n − 4) (lr_crit: Wilks' χ²₂ at 95 %, 5.991,
+ * FIT_CHI2_2_95; n/(n − 4): the small-sample correction for the n − 4 residual degrees of freedom of a curve
+ * once its line and the two exponents are fitted), an approximate joint 95 % region for (a, b) at the grid's
+ * resolution; none below FIT_REGION_MIN_N points. Measured coverage (5 % log-normal noise, random designs,
+ * 400 each): n = 5, 6, 8, 10, 15 points: 98.8, 97.0, 95.5, 95.5, 95.0 %; without the correction 36.5, 62.2,
+ * 79.5, 82.2, 91.2 % (docs/analysis.md). RSS is floored at 1e-12 TSS so that exact synthetic data give a
+ * finite lr. */
 #define FIT_CHI2_2_95 5.991464547107979
+#define FIT_REGION_MIN_N 5
 struct fit_grid {
     double a_min, a_max;
     int na; /* ≥ 1; a_i = a_min + (a_max − a_min) i/(na − 1) */
@@ -111,14 +116,14 @@ struct fit_collapse {
     double a, b;         /* the best cell's exponents */
     struct fit_power vs; /* the fits at the best cell */
     struct fit_power hc;
-    double a_lo, a_hi, b_lo, b_hi; /* bounding box of the region's cells */
-    size_t n_region;
+    double a_lo, a_hi, b_lo, b_hi; /* bounding box of the region's cells (NaN: no region) */
+    size_t n_region;                /* 0 when n < FIT_REGION_MIN_N: no region */
     struct fit_cell *cells; /* na × nb, cells[i * nb + j] is (a_i, b_j); owned, NULL unless FIT_OK */
     int na, nb;
-    double L_min, lr_crit; /* L* and the threshold used */
+    double L_min, lr_crit; /* L* and the threshold applied to lr (lr_crit n/(n − 4); NaN: no region) */
 };
 /* fit_collapse: the search above over the n points (N_c, k_n, Q, v^s, h_c). lr_crit ≤ 0 means
- * FIT_CHI2_2_95. Returns c->status; release with fit_collapse_free. */
+ * FIT_CHI2_2_95 (before the small-sample factor). Returns c->status; release with fit_collapse_free. */
 int fit_collapse(const double *Nc, const double *kn, const double *Q, const double *vs, const double *hc,
                  size_t n, const struct fit_grid *g, double lr_crit, struct fit_collapse *c);
 void fit_collapse_free(struct fit_collapse *c);

@@ -331,6 +331,35 @@ static void test_collapse(void)
     printf("collapse region coverage: %d of %d\n", inside, R);
     CHECK(inside >= 0.85 * R && inside < R, "95%% region covers the truth in %d of %d replicates", inside, R);
 
+    /* small designs: n random materials (N_c 60..300, k_n 2e5..2e7, Q 0.94..8.7, 5 % noise), 200 each. With
+     * n/(n - 4) on the threshold the region covers the truth at the stated 95 % (measured 97 % at n = 6);
+     * the plain chi-square threshold covered it in 62 % (fit.h). Below FIT_REGION_MIN_N points: no region. */
+    for (int n = 4; n <= 6; n += 2) {
+        int cover = 0, searches = 0, none = 1;
+        rng_state = 600 + (uint64_t)n;
+        for (int r = 0; r < R; r++) {
+            for (int i = 0; i < n; i++) {
+                jNc[i] = 60 * pow(5, urand()), jkn[i] = 2e5 * pow(100, urand()), jQ[i] = 0.94 * pow(9.3, urand());
+                double x = fit_nc_eff_ab(jNc[i], jkn[i], jQ[i], 0.5, 0.25);
+                jvs[i] = 1.2 * pow(x, -0.8) * exp(0.05 * nrand());
+                jhc[i] = 4.0 * pow(x, 0.9) * exp(0.05 * nrand());
+            }
+            if (fit_collapse(jNc, jkn, jQ, jvs, jhc, (size_t)n, &g, 0, &c) == FIT_OK) {
+                searches++;
+                cover += c.cells[truth].in_region;
+                none &= c.n_region == 0 && isnan(c.a_lo) && isnan(c.b_hi) && isnan(c.lr_crit);
+            }
+            fit_collapse_free(&c);
+        }
+        printf("collapse region, %d random materials: %d searches, truth inside %d\n", n, searches, cover);
+        if (n < FIT_REGION_MIN_N)
+            CHECK(searches == R && none && cover == 0, "%d points: a search, but no region (%d of %d)", n,
+                  searches, R);
+        else
+            CHECK(searches == R && cover >= 0.9 * R && cover < R, "%d points: the region covers the truth in %d of %d",
+                  n, cover, R);
+    }
+
     /* one k_n: a cannot be identified, the flag says so and the surface is flat along a at b = 0 */
     make_jobs(0.03, 1);
     fit_collapse(jNc, jkn, jQ, jvs, jhc, NJ, &g, 0, &c);

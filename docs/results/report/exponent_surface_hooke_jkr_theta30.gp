@@ -1737,10 +1737,6 @@ $d0 << EOD
 1 0.975 1.364110949
 1 1 1.341580603
 EOD
-$d1 << EOD
-0.625 0.525
-0.8 0.425
-EOD
 $d2 << EOD
 0.725 0.475
 EOD
@@ -1748,6 +1744,5 @@ $d3 << EOD
 0.5 0.25
 EOD
 plot $d0 using 1:2:3 with image title "" noenhanced, \
-     $d1 using 1:2 with points pt 1 ps 1.2 title "95% region" noenhanced, \
-     $d2 using 1:2 with points pt 2 ps 1.2 title "best" noenhanced, \
-     $d3 using 1:2 with points pt 3 ps 1.2 title "paper (1/2, 1/4)" noenhanced
+     $d2 using 1:2 with points pt 1 ps 1.2 title "best" noenhanced, \
+     $d3 using 1:2 with points pt 2 ps 1.2 title "paper (1/2, 1/4)" noenhanced
