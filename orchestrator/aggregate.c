@@ -1408,6 +1408,24 @@ static void weighted_mean(const double *v, const double *se, size_t n, double *m
     *err = sqrt(scale / W);
 }
 
+
+/* The paper_comparison note of exponent `which` ('a' or 'b') from the search bs (NULL or not FIT_OK: none):
+ * its 95 % region, or why there is none, and whether the jobs can move that exponent at all. */
+static char *exponent_note(const struct search *bs, char which)
+{
+    if (!bs || bs->c.status != FIT_OK) return xstrdup("no exponent search (fewer than 3 plug-flow jobs)");
+    const int is_a = which == 'a', identified = is_a ? bs->c.a_identified : bs->c.b_identified;
+    const char *unid = identified ? "" : is_a ? "; a not identified by these jobs"
+                                              : "; b not identified by these jobs";
+    if (bs->c.n_region == 0)
+        return xasprintf("theta %g, no 95%% region from %zu plug-flow jobs (it needs %d)%s", bs->theta,
+                         bs->c.n, FIT_REGION_MIN_N, unid);
+    if (is_a)
+        return xasprintf("theta %g, 95%% region a in [%.4g, %.4g]%s", bs->theta, bs->c.a_lo, bs->c.a_hi,
+                         unid);
+    return xasprintf("theta %g, 95%% region b in [%.4g, %.4g]%s; paper (a, b) %s the region", bs->theta,
+                     bs->c.b_lo, bs->c.b_hi, unid, bs->paper.in_region ? "inside" : "outside");
+}
 static void compute_comparison(struct analysis *a)
 {
     for (size_t k = 0; k < a->nmodels; k++) {
@@ -1484,29 +1502,10 @@ static void compute_comparison(struct analysis *a)
         int ok = bs && bs->c.status == FIT_OK;
         c = add_cmp(a, "exponent_a", model, ok ? bs->c.a : NAN, NAN, bs ? bs->c.n : 0,
                     hertz ? 1.0 / 3.0 : 0.5, NAN);
-        const int region = ok && bs->c.n_region > 0;
-        if (!ok)
-            c->note = xstrdup("no exponent search (fewer than 3 plug-flow jobs)");
-        else if (!region)
-            c->note = xasprintf("theta %g, no 95%% region from %zu plug-flow jobs (it needs %d)%s", bs->theta,
-                                bs->c.n, FIT_REGION_MIN_N,
-                                bs->c.a_identified ? "" : "; a not identified by these jobs");
-        else
-            c->note = xasprintf("theta %g, 95%% region a in [%.4g, %.4g]%s", bs->theta, bs->c.a_lo, bs->c.a_hi,
-                                bs->c.a_identified ? "" : "; a not identified by these jobs");
+        c->note = exponent_note(bs, 'a');
         c = add_cmp(a, "exponent_b", model, ok ? bs->c.b : NAN, NAN, bs ? bs->c.n : 0, hertz ? 0.75 : 0.25,
                     NAN);
-        if (!ok)
-            c->note = xstrdup("no exponent search (fewer than 3 plug-flow jobs)");
-        else if (!region)
-            c->note = xasprintf("theta %g, no 95%% region from %zu plug-flow jobs (it needs %d)%s", bs->theta,
-                                bs->c.n, FIT_REGION_MIN_N,
-                                bs->c.b_identified ? "" : "; b not identified by these jobs");
-        else
-            c->note = xasprintf("theta %g, 95%% region b in [%.4g, %.4g]%s; paper (a, b) %s the region",
-                                bs->theta, bs->c.b_lo, bs->c.b_hi,
-                                bs->c.b_identified ? "" : "; b not identified by these jobs",
-                                bs->paper.in_region ? "inside" : "outside");
+        c->note = exponent_note(bs, 'b');
         s = find_scaling(a, "mu0~C_eff", model, "affine");
         c = add_cmp(a, "mu0(C_eff=0)", model, s->f.intercept, s->f.se_intercept, s->f.n, 0.44, 0.03);
         c->note = xstrdup("intercept of mu(I->0) against C_eff over the C_eff bins (ACCEPTANCE E8)");
