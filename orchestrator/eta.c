@@ -6,7 +6,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
+#include "jobs.h"
 #include "xalloc.h"
 
 void format_duration(double s, char *buf, size_t n)
@@ -81,6 +83,55 @@ static double predict(const struct done_job *d, int nd, const char *scene, const
     return *longest = max_all, all / nd;
 }
 
+/* The value of "KEY: value" in the run directory's params file (dem's record of its parameters), or NaN. */
+static double param_value(const char *run_dir, const char *key)
+{
+    char *path = xasprintf("%s/params", run_dir);
+    FILE *f = fopen(path, "r");
+    free(path);
+    double v = NAN;
+    if (!f) return v;
+    char line[512];
+    const size_t kl = strlen(key);
+    while (fgets(line, sizeof line, f))
+        if (!strncmp(line, key, kl) && line[kl] == ':') v = strtod(line + kl + 1, NULL);
+    fclose(f);
+    return v;
+}
+
+/* The wall time a running attempt still needs to reach its t-max, from its own progress in its run
+ * directory's log: the simulated time t0 at which the attempt began (its "resumed at t = " line, or 0 after a
+ * fresh start's "dem ..." header), that of its last checkpoint t1 (written at the log's mtime), and the
+ * attempt's start (wall time started_at): (t-max - t1) / rate - (now - mtime), rate = (t1 - t0) / (mtime -
+ * started_at). An upper bound: a run may end before t-max (steady, arrested, at rest). -1 when the log does
+ * not tell (no checkpoint yet in this attempt, no t-max). */
+static double progress_left(const char *run_dir, double started_at, double now)
+{
+    const double tmax = param_value(run_dir, "t-max");
+    char *path = xasprintf("%s/log", run_dir);
+    struct stat sb;
+    FILE *f = stat(path, &sb) == 0 ? fopen(path, "r") : NULL;
+    free(path);
+    if (!f || !isfinite(tmax)) {
+        if (f) fclose(f);
+        return -1;
+    }
+    double t0 = NAN, t1 = NAN;
+    char line[512];
+    while (fgets(line, sizeof line, f)) {
+        const char *r = strstr(line, "resumed at t = "), *c = strstr(line, "checkpoint at t = ");
+        if (!strncmp(line, "dem ", 4)) t0 = 0, t1 = NAN; /* a fresh start */
+        else if (r) t0 = strtod(r + 15, NULL), t1 = NAN;
+        else if (c) t1 = strtod(c + 18, NULL);
+    }
+    fclose(f);
+    const double mtime = (double)sb.st_mtim.tv_sec + 1e-9 * (double)sb.st_mtim.tv_nsec;
+    const double wall = mtime - started_at;
+    if (!(t1 > t0) || !(wall > 0)) return -1;
+    const double left = (tmax - t1) / ((t1 - t0) / wall) - (now - mtime);
+    return left > 0 ? left : 0;
+}
+
 int eta_estimate(struct db *db, long long campaign_id, int slots, double now, struct eta *out)
 {
     memset(out, 0, sizeof *out);
@@ -104,7 +155,8 @@ int eta_estimate(struct db *db, long long campaign_id, int slots, double now, st
     st = db_stmt(db, "SELECT j.scene, j.kn, j.state, j.model, (SELECT coalesce(sum(a.wall_s), 0) FROM attempts a WHERE "
                      "a.job_id = j.id AND a.state NOT IN ('lost', 'running', 'launching') AND a.wall_s IS NOT "
                      "NULL), (SELECT max(a.started_at) FROM attempts a WHERE a.job_id = j.id AND a.state IN "
-                     "('running', 'launching')) FROM jobs j WHERE j.state IN ('pending', 'running') AND (?1 = 0 "
+                     "('running', 'launching')), j.run_dir FROM jobs j WHERE j.state IN ('pending', 'running') "
+                     "AND (?1 = 0 "
                      "OR j.id IN (SELECT job_id FROM campaign_jobs WHERE campaign_id = ?1)) ORDER BY j.id");
     if (!st) goto done;
     sqlite3_bind_int64(st, 1, campaign_id);
@@ -118,16 +170,24 @@ int eta_estimate(struct db *db, long long campaign_id, int slots, double now, st
         const double p = predict(d, nd, scene, text_or_empty(st, 3), kn, &own, &longest);
         out->same_class += own;
         if (strcmp((const char *)sqlite3_column_text(st, 2), "running") == 0) {
-            double ran = sqlite3_column_double(st, 4);
+            double ran = sqlite3_column_double(st, 4), prog = -1;
             if (sqlite3_column_type(st, 5) != SQLITE_NULL) {
-                const double since = now - sqlite3_column_double(st, 5);
+                const double started = sqlite3_column_double(st, 5), since = now - started;
                 ran += since > 0 ? since : 0;
+                if (sqlite3_column_type(st, 6) != SQLITE_NULL) {
+                    char *dir = jobs_run_dir_abs(db, (const char *)sqlite3_column_text(st, 6));
+                    prog = progress_left(dir, started, now);
+                    free(dir);
+                }
             }
             if (nr == cr) running = xrealloc(running, (size_t)(cr = cr ? 2 * cr : 16) * sizeof *running);
             /* past the mean: the longest of its kind (a run to t-max) bounds it; past that, a tenth */
             double left = p - ran;
             if (left < 0.1 * p) left = longest - ran;
-            running[nr++] = left > 0.1 * p ? left : 0.1 * p;
+            left = left > 0.1 * p ? left : 0.1 * p;
+            /* its own progress to t-max bounds it; past the mean of its class, it is the better guess */
+            if (prog >= 0) left = ran > p ? prog : fmin(left, prog);
+            running[nr++] = left;
         } else {
             if (np == cp) pending = xrealloc(pending, (size_t)(cp = cp ? 2 * cp : 64) * sizeof *pending);
             pending[np++] = p;

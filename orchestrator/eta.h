@@ -6,7 +6,10 @@
  * steps of a run grow as the inverse time step, t_c ~ (m/k_n)^1/2); else the done jobs of the same scene;
  * else the mean of all done jobs. A running job has its prediction
  * less the time it has run left; once past that mean, the longest of those done jobs less its time (those
- * that ran to t-max bound it); past that too, a tenth of the prediction (it has outlived them all). Then the
+ * that ran to t-max bound it); past that too, a tenth of the prediction (it has outlived them all). A
+ * running job whose log tells its progress (checkpoints since its attempt began, and its t-max) is also
+ * bounded by the time it needs at its own pace to reach t-max, and past the mean of its class that bound
+ * replaces the guesses (eta.c, progress_left). Then the
  * slots are filled as the runner fills them: the running jobs first, the pending ones in id order, each on
  * the slot that frees first; the ETA is when the last slot frees. The mean over all jobs that this replaces
  * was off by 2x for the paper campaigns, whose jobs at k_n = 2e6 run 3x longer than those at 2e5.

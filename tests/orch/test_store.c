@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sys/time.h>
 #include <unistd.h>
 
 #include "cores.h"
@@ -612,6 +613,35 @@ static void test_eta(void)
     /* a job that has outlived every job of its class keeps a tenth of its prediction */
     CHECK(eta_estimate(db, 0, 1, 1000 + 1000, &e) == 0 && fabs(e.seconds - (want1 - 150 + 20)) < 1e-6,
           "eta with a running job past its prediction: %.6g s (want %.6g)", e.seconds, want1 - 150 + 20);
+    /* r1's own progress (its run directory: t-max 100; started at wall 950, checkpoint at t = 40 logged at
+     * 990, so 1 time unit a second): at 1000 it needs 60 - 10 = 50 s, fewer than its class's 150 */
+    char *rd = xasprintf("%s/r7", tmp), *f = xasprintf("%s/params", rd);
+    mkdir_p(rd);
+    put(f, "# dem parameters\nscene: incline\nt-max: 100\n");
+    free(f);
+    f = xasprintf("%s/log", rd);
+    put(f, "dem 0.0.0 (git x): incline run\n10 mobile grains\ncheckpoint at t = 40 (step 9), 0.01 s\n");
+    struct timeval tv[2] = {{990, 0}, {990, 0}};
+    utimes(f, tv);
+    CHECK(eta_estimate(db, 0, 1, 1000, &e) == 0 && fabs(e.seconds - (want1 - 150 + 50)) < 1e-6,
+          "eta with a running job's progress: %.6g s (want %.6g)", e.seconds, want1 - 150 + 50);
+    /* past its class's mean (200 s), its progress replaces the guesses: at 1200 it needs 60 - 210 < 0: 0 s */
+    CHECK(eta_estimate(db, 0, 1, 1000 + 200, &e) == 0 && fabs(e.seconds - (want1 - 150)) < 1e-6,
+          "eta with a running job's progress, past the mean: %.6g s (want %.6g)", e.seconds, want1 - 150);
+    /* resumed: the pace is that of this attempt only (t = 30 at its start, 50 at 990: 0.5 per second) */
+    put(f, "dem 0.0.0 (git x): incline run\ncheckpoint at t = 30 (step 7), 0.01 s\nstopped by signal 15 "
+                  "at step 7; resumable\nresumed at t = 30 (step 7), t-max 100, threads 1\ncheckpoint at t = "
+                  "50 (step 9), 0.01 s\n");
+    utimes(f, tv);
+    CHECK(eta_estimate(db, 0, 1, 1000, &e) == 0 && fabs(e.seconds - (want1 - 150 + 90)) < 1e-6,
+          "eta with a resumed job's progress: %.6g s (want %.6g)", e.seconds, want1 - 150 + 90);
+    /* no checkpoint since the attempt began: nothing known, the class's guess stays */
+    put(f, "dem 0.0.0 (git x): incline run\ncheckpoint at t = 30 (step 7), 0.01 s\nresumed at t = 30\n");
+    utimes(f, tv);
+    CHECK(eta_estimate(db, 0, 1, 1000, &e) == 0 && fabs(e.seconds - want1) < 1e-6,
+          "eta without progress since the attempt began: %.6g s (want %.6g)", e.seconds, want1);
+    free(f);
+    free(rd);
     db_close(db);
     free(path);
 }
