@@ -696,7 +696,8 @@ static int record_end(struct runner *r, struct live *l)
             reason = xstrdup("stopped with a checkpoint (exit 75) when sweep was interrupted");
             astate = "interrupted";
         } else if (l->stop == STOP_WIDEN) {
-            reason = xstrdup("stopped with a checkpoint (exit 75) to resume on the idle cores (the last job)");
+            reason = xstrdup("stopped with a checkpoint (exit 75) to resume on the idle cores (the last "
+                             "job)");
             astate = "interrupted";
         } else if (l->stop == STOP_TIMEOUT) {
             reason =
@@ -1112,7 +1113,8 @@ static void reap(struct runner *r)
  * local runner (a SLURM job keeps its allocation). */
 static void widen_tail(struct runner *r, double now)
 {
-    if (r->o->no_widen || r->stopping || r->launch_blocked || r->lease_lost || r->pending_in_scope != 0) return;
+    if (r->o->no_widen || r->stopping || r->launch_blocked || r->lease_lost || r->pending_in_scope != 0)
+        return;
     int threads_used, nrun = running_count(r, &threads_used);
     if (nrun != 1 || r->o->slots < 2 || threads_used >= r->o->cores) return;
     for (int i = 0; i < r->nlive; i++) {
@@ -1126,8 +1128,8 @@ static void widen_tail(struct runner *r, double now)
         r->widen_job = l->job_id;
         r->widen_threads = r->o->cores;
         if (!r->o->quiet)
-            say(r, "%s: the last job, on %d of %d cores: stopping it at a checkpoint to resume on all", l->label,
-                l->threads, r->o->cores);
+            say(r, "%s: the last job, on %d of %d cores: stopping it at a checkpoint to resume on all",
+                l->label, l->threads, r->o->cores);
         signal_group(l, SIGTERM);
         l->term_sent = 1;
         l->term_sent_at = now;

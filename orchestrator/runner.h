@@ -34,7 +34,7 @@ struct runner_opts {
     long long runner_id;              /* the lease holder's row (db_lease_acquire) */
     int progress;                     /* 1: a live progress line on stderr; 0: plain log lines */
     int quiet;                        /* 1: no per-job lines */
-    int no_widen;                     /* 1: never restart the last running job on the idle cores (--no-widen) */
+    int no_widen;                     /* 1: never restart the last job on the idle cores (--no-widen) */
     struct spawner *spawner;          /* forks the shims cheaply; NULL: fork + exec of self_exe */
     const struct jobclock_src *clock; /* clocks for the wall-clock limit, grace and intervals (jobclock.h);
                                        * NULL: jobclock_system. Elapsed time of an attempt is monotonic from

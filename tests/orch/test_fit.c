@@ -339,7 +339,8 @@ static void test_collapse(void)
         rng_state = 600 + (uint64_t)n;
         for (int r = 0; r < R; r++) {
             for (int i = 0; i < n; i++) {
-                jNc[i] = 60 * pow(5, urand()), jkn[i] = 2e5 * pow(100, urand()), jQ[i] = 0.94 * pow(9.3, urand());
+                jNc[i] = 60 * pow(5, urand()), jkn[i] = 2e5 * pow(100, urand());
+                jQ[i] = 0.94 * pow(9.3, urand());
                 double x = fit_nc_eff_ab(jNc[i], jkn[i], jQ[i], 0.5, 0.25);
                 jvs[i] = 1.2 * pow(x, -0.8) * exp(0.05 * nrand());
                 jhc[i] = 4.0 * pow(x, 0.9) * exp(0.05 * nrand());
@@ -356,8 +357,8 @@ static void test_collapse(void)
             CHECK(searches == R && none && cover == 0, "%d points: a search, but no region (%d of %d)", n,
                   searches, R);
         else
-            CHECK(searches == R && cover >= 0.9 * R && cover < R, "%d points: the region covers the truth in %d of %d",
-                  n, cover, R);
+            CHECK(searches == R && cover >= 0.9 * R && cover < R,
+                  "%d points: the region covers the truth in %d of %d", n, cover, R);
     }
 
     /* one k_n: a cannot be identified, the flag says so and the surface is flat along a at b = 0 */

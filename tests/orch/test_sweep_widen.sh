@@ -39,7 +39,7 @@ check "widen: the second resumed from the checkpoint on $cores threads" \
 rd=$(q "SELECT run_dir FROM jobs WHERE id = $long")
 first=$(sed -n 's/^resume step //p' "w.runs/${rd##*/}/fake-runs")
 check "widen: it continued where it stopped (step $first of 40, after the short job ended)" \
-    [ -n "$first" ] && [ "$first" -gt 0 ] && [ "$first" -lt 40 ]
+    [ "${first:-0}" -gt 0 -a "${first:-0}" -lt 40 ]
 check "widen: the log line names it" has "the last job, on 1 of $cores cores" cat w.out
 reference_run "w.runs/${rd##*/}" ref
 check "widen: its results are those of an uninterrupted run" \
@@ -48,7 +48,7 @@ check "widen: its results are those of an uninterrupted run" \
 # --no-widen: the long job keeps its one thread to the end
 "$SWEEP" run c.yaml --db n.db -j 2 --no-widen >n.out 2>&1; rc=$?
 DB=n.db
-check "--no-widen: exits 0, both done" [ $rc -eq 0 ] && [ "$(q "SELECT count(*) FROM jobs WHERE state = 'done'")" = 2 ]
+check "--no-widen: exits 0, both done" [ "$rc $(q "SELECT count(*) FROM jobs WHERE state = 'done'")" = "0 2" ]
 check "--no-widen: the long job ran once, on one thread" \
     [ "$(q "SELECT count(*) || ' ' || max(command_line LIKE '% --threads 1') FROM attempts WHERE job_id = $long")" = "1 1" ]
 
@@ -56,6 +56,6 @@ check "--no-widen: the long job ran once, on one thread" \
 sed 's/^params:/run: {threads: 1}\nparams:/' c.yaml >t.yaml
 "$SWEEP" run t.yaml --db t.db -j 2 >t.out 2>&1; rc=$?
 DB=t.db
-check "run.threads: exits 0, the long job ran once on its 1 thread" [ $rc -eq 0 ] && \
-    [ "$(q "SELECT count(*) || ' ' || max(command_line LIKE '% --threads 1') FROM attempts WHERE job_id = $long")" = "1 1" ]
+check "run.threads: exits 0, the long job ran once on its 1 thread" \
+    [ "$rc $(q "SELECT count(*) || ' ' || max(command_line LIKE '% --threads 1') FROM attempts WHERE job_id = $long")" = "0 1 1" ]
 finish
