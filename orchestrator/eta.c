@@ -99,32 +99,35 @@ static double param_value(const char *run_dir, const char *key)
     return v;
 }
 
-/* The wall time a running attempt still needs to reach its t-max, from its own progress in its run
- * directory's log: the simulated time t0 at which the attempt began (its "resumed at t = " line, or 0 after a
- * fresh start's "dem ..." header), that of its last checkpoint t1 (written at the log's mtime), and the
+/* The wall time a running attempt still needs to reach its t-max (params', or the one its "resumed at" line
+ * names), from its own progress in its run directory's log: the simulated time t0 at which the attempt began
+ * (its "resumed at t = " line, or 0 after a fresh start's "dem ..." header), that of its last checkpoint t1
+ * (written at the log's mtime), and the
  * attempt's start (wall time started_at): (t-max - t1) / rate - (now - mtime), rate = (t1 - t0) / (mtime -
  * started_at). An upper bound: a run may end before t-max (steady, arrested, at rest). -1 when the log does
  * not tell (no checkpoint yet in this attempt, no t-max). */
 static double progress_left(const char *run_dir, double started_at, double now)
 {
-    const double tmax = param_value(run_dir, "t-max");
+    double tmax = param_value(run_dir, "t-max");
     char *path = xasprintf("%s/log", run_dir);
     struct stat sb;
     FILE *f = stat(path, &sb) == 0 ? fopen(path, "r") : NULL;
     free(path);
-    if (!f || !isfinite(tmax)) {
-        if (f) fclose(f);
-        return -1;
-    }
+    if (!f) return -1;
     double t0 = NAN, t1 = NAN;
     char line[512];
     while (fgets(line, sizeof line, f)) {
         const char *r = strstr(line, "resumed at t = "), *c = strstr(line, "checkpoint at t = ");
         if (!strncmp(line, "dem ", 4)) t0 = 0, t1 = NAN; /* a fresh start */
-        else if (r) t0 = strtod(r + 15, NULL), t1 = NAN;
-        else if (c) t1 = strtod(c + 18, NULL);
+        else if (r) {
+            t0 = strtod(r + 15, NULL), t1 = NAN;
+            const char *m = strstr(r, "t-max "); /* a resume may extend t-max (dem resume --t-max) */
+            if (m) tmax = strtod(m + 6, NULL);
+        } else if (c)
+            t1 = strtod(c + 18, NULL);
     }
     fclose(f);
+    if (!isfinite(tmax)) return -1;
     const double mtime = (double)sb.st_mtim.tv_sec + 1e-9 * (double)sb.st_mtim.tv_nsec;
     const double wall = mtime - started_at;
     if (!(t1 > t0) || !(wall > 0)) return -1;

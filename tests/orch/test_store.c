@@ -635,6 +635,12 @@ static void test_eta(void)
     utimes(f, tv);
     CHECK(eta_estimate(db, 0, 1, 1000, &e) == 0 && fabs(e.seconds - (want1 - 150 + 90)) < 1e-6,
           "eta with a resumed job's progress: %.6g s (want %.6g)", e.seconds, want1 - 150 + 90);
+    /* a resume that extended t-max to 120 (dem resume --t-max): 70 more at 0.5 per second, less 10 s */
+    put(f, "dem 0.0.0 (git x): incline run\ncheckpoint at t = 30 (step 7), 0.01 s\nresumed at t = 30 (step 7), "
+           "t-max 120, threads 1\ncheckpoint at t = 50 (step 9), 0.01 s\n");
+    utimes(f, tv);
+    CHECK(eta_estimate(db, 0, 1, 1000, &e) == 0 && fabs(e.seconds - (want1 - 150 + 130)) < 1e-6,
+          "eta with an extended t-max: %.6g s (want %.6g)", e.seconds, want1 - 150 + 130);
     /* no checkpoint since the attempt began: nothing known, the class's guess stays */
     put(f, "dem 0.0.0 (git x): incline run\ncheckpoint at t = 30 (step 7), 0.01 s\nresumed at t = 30\n");
     utimes(f, tv);
