@@ -1456,18 +1456,23 @@ static void compute_comparison(struct analysis *a)
             "slope of tau_c_stat = k Nc over the pooled (model, Nc) fits (paper Eq. 4, ACCEPTANCE E7)");
         n = 0;
         double v0 = NAN, e0 = NAN;
+        size_t pts0 = 0; /* the points of the N_c = 0 fit */
         for (size_t i = 0; i < a->np; i++) {
             if (strcmp(a->p[i].model, model) || !isfinite(a->p[i].f.slope)) continue;
             if (a->p[i].Nc == 0) {
                 v0 = a->p[i].f.slope;
                 e0 = a->p[i].f.se_slope;
+                pts0 = a->p[i].n_points;
             } else {
                 v[n] = a->p[i].f.slope;
                 e[n++] = a->p[i].f.se_slope;
             }
         }
         c = add_cmp(a, "mu_s_stat(Nc=0)", model, v0, e0, isfinite(v0), 0.38, 0.04);
-        c->note = xstrdup("pooled static fit at Nc = 0 (ACCEPTANCE E7)");
+        c->note = !isfinite(v0) ? xstrdup("pooled static fit at Nc = 0 (ACCEPTANCE E7)")
+                  : isfinite(e0) ? xasprintf("pooled static fit at Nc = 0 over %zu points (ACCEPTANCE E7)", pts0)
+                                 : xasprintf("pooled static fit at Nc = 0 over %zu points: a line through two has no "
+                                             "error estimate (ACCEPTANCE E7)", pts0);
         mean_of(v, e, n, &mean, &err, &lo, &hi);
         c = add_cmp(a, "mu_s_stat(Nc>0)", model, mean, err, n, 0.48, 0.04);
         c->note = n ? xasprintf("mean over %zu Nc > 0, range %.4g..%.4g (ACCEPTANCE E7)", n, lo, hi)

@@ -38,6 +38,7 @@ $d2 << EOD
 0.9993570208 3.213433358
 1.227780579 8.775648933
 0.8997554062 6.861860229
+1.100735841 9.072647013
 EOD
 $d4 << EOD
 0.460320372 0
@@ -52,12 +53,12 @@ $d6 << EOD
 EOD
 $d7 << EOD
 0.6 0
-0.6 8.775648933
+0.6 9.072647013
 EOD
 plot $d0 using 1:2 with points pt 1 ps 1.2 title "theta = 27 deg" noenhanced, \
      $d1 using 1:2 with points pt 2 ps 1.2 title "theta = 28 deg" noenhanced, \
      $d2 using 1:2 with points pt 3 ps 1.2 title "theta = 29 deg" noenhanced, \
-     [x=0.8997554062:1.301982626] 4.45301*x**(0.646663) with lines dt 2 lw 2 title "29 deg plug flow: 4.45 Nc_eff^0.647 (R2 0.071)" noenhanced, \
+     [x=0.8997554062:1.301982626] 4.80492*x**(0.46423) with lines dt 2 lw 2 title "29 deg plug flow: 4.8 Nc_eff^0.464 (R2 0.027)" noenhanced, \
      $d4 using 1:2 with points pt 4 ps 1.2 title "theta = 30 deg" noenhanced, \
      [x=1.164184113:1.590541458] 2.59889*x**(1.91315) with lines dt 2 lw 2 title "30 deg plug flow: 2.6 Nc_eff^1.913 (R2 0.495)" noenhanced, \
      $d6 using 1:2 with points pt 5 ps 1.2 title "theta = 32 deg" noenhanced, \

@@ -13,7 +13,7 @@ set key inside left top spacing 1.1 font ",9"
 set xrange [0:]
 set yrange [0:]
 $d1 << EOD
-0 -0.1944558913 0.5702211613
+0 1.01792282 0
 EOD
 plot $d1 using 1:2:3 with yerrorlines pt 1 title "hooke_jkr" noenhanced, \
      0.07*x with lines dt 2 lw 2 title "paper Eq. 4: 0.07 N_c" noenhanced

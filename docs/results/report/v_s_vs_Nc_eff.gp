@@ -39,6 +39,7 @@ $d2 << EOD
 0.9993570208 4.878805073
 1.227780579 4.988123833
 0.8997554062 5.277404553
+1.100735841 3.486047371
 EOD
 $d4 << EOD
 0.460320372 12.2945569
@@ -54,7 +55,7 @@ EOD
 plot $d0 using 1:2 with points pt 1 ps 1.2 title "theta = 27 deg" noenhanced, \
      $d1 using 1:2 with points pt 2 ps 1.2 title "theta = 28 deg" noenhanced, \
      $d2 using 1:2 with points pt 3 ps 1.2 title "theta = 29 deg" noenhanced, \
-     [x=0.8997554062:1.301982626] 4.87424*x**(-0.969792) with lines dt 2 lw 2 title "29 deg plug flow: 4.87 Nc_eff^-0.970 (R2 0.217)" noenhanced, \
+     [x=0.8997554062:1.301982626] 4.738*x**(-0.901798) with lines dt 2 lw 2 title "29 deg plug flow: 4.74 Nc_eff^-0.902 (R2 0.182)" noenhanced, \
      $d4 using 1:2 with points pt 4 ps 1.2 title "theta = 30 deg" noenhanced, \
      [x=1.164184113:1.590541458] 7.18083*x**(-1.09283) with lines dt 2 lw 2 title "30 deg plug flow: 7.18 Nc_eff^-1.093 (R2 0.344)" noenhanced, \
      $d6 using 1:2 with points pt 5 ps 1.2 title "theta = 32 deg" noenhanced

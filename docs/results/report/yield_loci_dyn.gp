@@ -43,6 +43,8 @@ $d10 << EOD
 1.005218999 0.7229687718
 7.781457835 4.322079
 3.883596392 2.076591444
+7.263976696 3.967831294
+5.75828857 2.905130694
 EOD
 plot $d0 using 1:2 with points pt 1 ps 1.2 title "hooke_jkr Nc=138 kn=2e+06 Q=0.94: 0.369 + 0.457 sigma" noenhanced, \
      [x=0:3.91386312] 0.36918042 + 0.45727577*x with lines dt 2 lw 2 title "" noenhanced, \

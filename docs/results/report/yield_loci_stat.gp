@@ -13,10 +13,15 @@ set key inside left top spacing 1.1 font ",9"
 set xrange [0:]
 set yrange [0:]
 $d0 << EOD
+10.00685013 4.56038434
+20.34927035 8.221638897
+EOD
+$d2 << EOD
 9.929095291 4.630013173
 9.784588836 4.878416036
 19.48353363 9.927356228
 19.79784209 9.443086275
 EOD
-plot $d0 using 1:2 with points pt 1 ps 1.2 title "hooke_jkr Nc=0: -0.194 + 0.503 sigma" noenhanced, \
-     [x=0:20.78773419] -0.19445589 + 0.50269794*x with lines dt 2 lw 2 title "" noenhanced
+plot $d0 using 1:2 with points pt 1 ps 1.2 title "hooke_jkr Nc=0: 1.02 + 0.354 sigma" noenhanced, \
+     [x=0:21.36673386] 1.0179228 + 0.35400365*x with lines dt 2 lw 2 title "" noenhanced, \
+     $d2 using 1:2 with points pt 2 ps 1.2 title "left out (thin-pile tail, no start)" noenhanced
