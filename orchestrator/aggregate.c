@@ -1408,7 +1408,6 @@ static void weighted_mean(const double *v, const double *se, size_t n, double *m
     *err = sqrt(scale / W);
 }
 
-
 /* The paper_comparison note of exponent `which` ('a' or 'b') from the search bs (NULL or not FIT_OK: none):
  * its 95 % region, or why there is none, and whether the jobs can move that exponent at all. */
 static char *exponent_note(const struct search *bs, char which)
@@ -1426,6 +1425,7 @@ static char *exponent_note(const struct search *bs, char which)
     return xasprintf("theta %g, 95%% region b in [%.4g, %.4g]%s; paper (a, b) %s the region", bs->theta,
                      bs->c.b_lo, bs->c.b_hi, unid, bs->paper.in_region ? "inside" : "outside");
 }
+
 static void compute_comparison(struct analysis *a)
 {
     for (size_t k = 0; k < a->nmodels; k++) {

@@ -99,6 +99,13 @@ static double param_value(const char *run_dir, const char *key)
     return v;
 }
 
+/* The text after prefix in line, or NULL when line does not hold it. */
+static const char *after(const char *line, const char *prefix)
+{
+    const char *p = strstr(line, prefix);
+    return p ? p + strlen(prefix) : NULL;
+}
+
 /* The wall time a running attempt still needs to reach its t-max (params', or the one its "resumed at" line
  * names), from its own progress in its run directory's log: the simulated time t0 at which the attempt began
  * (its "resumed at t = " line, or 0 after a fresh start's "dem ..." header), that of its last checkpoint t1
@@ -117,14 +124,14 @@ static double progress_left(const char *run_dir, double started_at, double now)
     double t0 = NAN, t1 = NAN;
     char line[512];
     while (fgets(line, sizeof line, f)) {
-        const char *r = strstr(line, "resumed at t = "), *c = strstr(line, "checkpoint at t = ");
+        const char *r = after(line, "resumed at t = "), *c = after(line, "checkpoint at t = ");
         if (!strncmp(line, "dem ", 4)) t0 = 0, t1 = NAN; /* a fresh start */
         else if (r) {
-            t0 = strtod(r + 15, NULL), t1 = NAN;
-            const char *m = strstr(r, "t-max "); /* a resume may extend t-max (dem resume --t-max) */
-            if (m) tmax = strtod(m + 6, NULL);
+            t0 = strtod(r, NULL), t1 = NAN;
+            const char *m = after(r, "t-max "); /* a resume may extend t-max (dem resume --t-max) */
+            if (m) tmax = strtod(m, NULL);
         } else if (c)
-            t1 = strtod(c + 18, NULL);
+            t1 = strtod(c, NULL);
     }
     fclose(f);
     if (!isfinite(tmax)) return -1;

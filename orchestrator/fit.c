@@ -434,7 +434,8 @@ int fit_collapse(const double *Nc, const double *kn, const double *Q, const doub
         goto done;
     }
     /* the threshold with the small-sample factor (fit.h); no region below FIT_REGION_MIN_N points */
-    const double crit = p.n >= FIT_REGION_MIN_N ? lr_crit * (double)p.n / ((double)p.n - 4.0) : NAN;
+    const double crit =
+        p.n >= FIT_REGION_MIN_N ? lr_crit * (double)p.n / ((double)p.n - FIT_REGION_PARAMS) : NAN;
     c->a_lo = c->b_lo = INFINITY;
     c->a_hi = c->b_hi = -INFINITY;
     for (size_t k = 0; k < (size_t)g->na * (size_t)g->nb; k++) {

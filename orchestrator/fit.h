@@ -94,7 +94,8 @@ double fit_nc_eff_ab(double Nc, double kn, double Q, double a, double b);
  * 79.5, 82.2, 91.2 % (docs/analysis.md). RSS is floored at 1e-12 TSS so that exact synthetic data give a
  * finite lr. */
 #define FIT_CHI2_2_95 5.991464547107979
-#define FIT_REGION_MIN_N 5
+#define FIT_REGION_PARAMS 4 /* fitted per curve: its line's prefactor and exponent, and a and b */
+#define FIT_REGION_MIN_N (FIT_REGION_PARAMS + 1)
 struct fit_grid {
     double a_min, a_max;
     int na; /* ≥ 1; a_i = a_min + (a_max − a_min) i/(na − 1) */

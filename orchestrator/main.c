@@ -503,8 +503,7 @@ static int run_common(struct opts *o, int argc, char **argv, const char *campaig
         fprintf(stderr, "sweep: %d slot(s) (%s%s), dem %s\n", slots, o->jobs ? "-j; " : "", ci.why, version);
     struct runner_opts ro = {ds.dem,   self,        version,   slots,
                              ci.cores, campaign_id, runner_id, !o->no_progress && !o->quiet && isatty(2),
-                             o->quiet, 0,           sp,        NULL};
-    ro.no_widen = o->no_widen;
+                             o->quiet, o->no_widen, sp,        NULL};
     /* SLURM: asked for, or the database's last run used it (resume); --backend local overrides */
     struct slurm_opts so = {0};
     int use_slurm = o->backend && !strcmp(o->backend, "slurm");

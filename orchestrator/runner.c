@@ -108,8 +108,7 @@ struct runner {
     int progress_shown;
     long long pending_in_scope; /* pending jobs of this runner's scope at the last claim (-1: not known) */
     double widen_min_s;         /* WIDEN_MIN_S, or $SWEEP_WIDEN_MIN_S */
-    long long widen_job;        /* the job widen_tail stopped (0: none), to be resumed on widen_threads */
-    int widen_threads;
+    long long widen_job;        /* the job widen_tail stopped (0: none), to be resumed on all the cores */
 };
 
 static int sig_pipe[2] = {-1, -1};
@@ -801,7 +800,7 @@ static int claim_jobs(struct runner *r, int want, int threads_free, int idle, st
         c->auto_threads = sqlite3_column_type(st, 7) == SQLITE_NULL;
         c->threads = c->auto_threads ? auto_threads : sqlite3_column_int(st, 7);
         if (c->job_id == r->widen_job) { /* stopped by widen_tail to come back on more cores */
-            if (c->auto_threads && r->widen_threads > c->threads) c->threads = r->widen_threads;
+            if (c->auto_threads && r->o->cores > c->threads) c->threads = r->o->cores;
             r->widen_job = 0;
         }
         c->time_limit = sqlite3_column_double(st, 8);
@@ -1126,7 +1125,6 @@ static void widen_tail(struct runner *r, double now)
             return;
         l->stop = STOP_WIDEN;
         r->widen_job = l->job_id;
-        r->widen_threads = r->o->cores;
         if (!r->o->quiet)
             say(r, "%s: the last job, on %d of %d cores: stopping it at a checkpoint to resume on all",
                 l->label, l->threads, r->o->cores);
