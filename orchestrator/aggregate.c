@@ -657,28 +657,36 @@ static int cmp_d(double x, double y)
     return x < y ? -1 : x > y;
 }
 
-/* sort keys: material (model, Nc, kn, Q), then theta, then H, then id */
-static int by_material(const void *pa, const void *pb)
+/* order of the material keys (model, Nc, kn, Q) */
+static int cmp_material(const struct job *a, const struct job *b)
 {
-    const struct job *a = *(struct job *const *)pa, *b = *(struct job *const *)pb;
     int c = strcmp(a->model, b->model);
     if (!c) c = cmp_d(a->Nc, b->Nc);
     if (!c) c = cmp_d(a->kn, b->kn);
     if (!c) c = cmp_d(a->Q, b->Q);
-    if (!c) c = cmp_d(a->theta, b->theta);
-    if (!c) c = a->id < b->id ? -1 : a->id > b->id;
     return c;
 }
 
+static int cmp_id(const struct job *a, const struct job *b)
+{
+    return a->id < b->id ? -1 : a->id > b->id;
+}
+
+/* sort keys: material, then theta, then id */
+static int by_material(const void *pa, const void *pb)
+{
+    const struct job *a = *(struct job *const *)pa, *b = *(struct job *const *)pb;
+    int c = cmp_material(a, b);
+    if (!c) c = cmp_d(a->theta, b->theta);
+    return c ? c : cmp_id(a, b);
+}
+
+/* sort keys: material, then id */
 static int by_model_nc(const void *pa, const void *pb)
 {
     const struct job *a = *(struct job *const *)pa, *b = *(struct job *const *)pb;
-    int c = strcmp(a->model, b->model);
-    if (!c) c = cmp_d(a->Nc, b->Nc);
-    if (!c) c = cmp_d(a->kn, b->kn);
-    if (!c) c = cmp_d(a->Q, b->Q);
-    if (!c) c = a->id < b->id ? -1 : a->id > b->id;
-    return c;
+    const int c = cmp_material(a, b);
+    return c ? c : cmp_id(a, b);
 }
 
 static int by_model_theta(const void *pa, const void *pb)
@@ -686,8 +694,7 @@ static int by_model_theta(const void *pa, const void *pb)
     const struct job *a = *(struct job *const *)pa, *b = *(struct job *const *)pb;
     int c = strcmp(a->model, b->model);
     if (!c) c = cmp_d(a->theta, b->theta);
-    if (!c) c = a->id < b->id ? -1 : a->id > b->id;
-    return c;
+    return c ? c : cmp_id(a, b);
 }
 
 static int same_material(const struct job *a, const struct job *b)

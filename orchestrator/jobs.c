@@ -3,6 +3,7 @@
 
 #include <limits.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -84,6 +85,68 @@ const char *jobs_resumable_end(int count, int failures, int max_attempts, const 
     }
     *message = xasprintf("will resume from its checkpoint: %s", reason);
     return "pending";
+}
+
+struct attempt_end jobs_classify_end(int have_code, int code, int sig, const char *last, enum end_cause cause,
+                                     double limit_s, int killed, const char *hint)
+{
+    struct attempt_end e = {.state = "crashed", .count = 1};
+    const char *sep = *last ? ": " : "";
+    if (have_code && (code == 2 || code == 3)) {
+        const char *what = code == 2 ? "bad input" : "numerical instability";
+        e.reason = xasprintf("%s (exit %d)%s%s", what, code, sep, last);
+        e.state = "failed", e.count = 0, e.fatal = 1;
+        return e;
+    }
+    if (have_code && code == 75) { /* stopped with a checkpoint */
+        switch (cause) {
+        case END_SHUTDOWN:
+            e.reason = xstrdup("stopped with a checkpoint (exit 75) when sweep was interrupted");
+            e.state = "interrupted", e.count = 0;
+            break;
+        case END_WIDEN:
+            e.reason = xstrdup("stopped with a checkpoint (exit 75) to resume on the idle cores "
+                               "(the last job)");
+            e.state = "interrupted", e.count = 0;
+            break;
+        case END_TIMEOUT:
+            e.reason = xasprintf("passed its wall-clock limit of %.0f s; stopped with a checkpoint", limit_s);
+            e.state = "timeout";
+            break;
+        case END_WALLTIME:
+            e.reason = xstrdup("stopped before its SLURM time limit, with a checkpoint (exit 75)");
+            e.state = "timeout";
+            break;
+        default:
+            e.reason =
+                xasprintf("stopped by a signal from outside sweep%s, with a checkpoint (exit 75)", hint);
+            e.state = "stopped";
+        }
+        return e;
+    }
+    char what[96];
+    if (have_code)
+        snprintf(what, sizeof what, "exit %d", code);
+    else if (sig)
+        snprintf(what, sizeof what, "signal %d (%s)", sig, strsignal(sig));
+    else
+        snprintf(what, sizeof what, "ended without an exit record");
+    if (cause == END_TIMEOUT) {
+        e.reason = xasprintf("passed its wall-clock limit of %.0f s; %s", limit_s, what);
+        e.state = "timeout";
+    } else if (cause == END_WALLTIME) {
+        e.reason = xasprintf("passed its SLURM time limit; %s", what);
+        e.state = "timeout";
+    } else if (cause == END_SHUTDOWN) {
+        e.reason = xasprintf("killed while sweep was interrupted (%s)", what);
+        e.state = "interrupted", e.count = 0;
+    } else if (cause == END_WIDEN && killed) { /* did not checkpoint within its grace */
+        e.reason = xasprintf("killed after its grace period when stopped to widen (%s)", what);
+        e.state = "interrupted", e.count = 0;
+    } else {
+        e.reason = xasprintf("crashed: %s%s%s", what, sep, last);
+    }
+    return e;
 }
 
 /* column of jobs for each parameter of a scene (NULL for `threads`), creating missing ones */

@@ -56,4 +56,27 @@ int jobs_end_running(struct db *db, long long job_id, const char *to, int count_
  * "failed" when the end counts (count) and failures + 1 reaches max_attempts, else "pending"; *message gets
  * the job message for it (fresh string, owned by the caller). */
 const char *jobs_resumable_end(int count, int failures, int max_attempts, const char *reason, char **message);
+
+/* What sweep had done to an attempt before it ended (both backends). */
+enum end_cause {
+    END_NONE,     /* nothing: any stop came from outside sweep */
+    END_SHUTDOWN, /* sweep was interrupted and stopped it */
+    END_WIDEN,    /* stopped to resume on the idle cores (the last job of a sitting) */
+    END_TIMEOUT,  /* past its wall-clock limit (run.time-limit), stopped by sweep */
+    END_WALLTIME  /* warned of its SLURM time limit */
+};
+/* An attempt's end that is neither success nor cancellation, classified: state (an attempts.state), reason
+ * (fresh string, owned by the caller), whether it counts towards max_attempts, and fatal when the job fails
+ * for good without a retry (exit 2, bad input; exit 3, numerical instability: the same input fails again). */
+struct attempt_end {
+    const char *state;
+    char *reason;
+    int count, fatal;
+};
+/* jobs_classify_end: the end of an attempt with exit status code (have_code) or signal sig, whose stderr's
+ * last line is last; cause and limit_s (END_TIMEOUT's limit, s) say what sweep did; killed: sweep sent
+ * SIGKILL after the grace period; hint follows "from outside sweep" in the reason of an outside stop
+ * (e.g. " (scancel?)", or ""). */
+struct attempt_end jobs_classify_end(int have_code, int code, int sig, const char *last, enum end_cause cause,
+                                     double limit_s, int killed, const char *hint);
 #endif

@@ -680,56 +680,23 @@ static int record_end(struct runner *r, struct live *l)
         free(cause);
         astate = "crashed";
         count = 1;
-    } else if (have_code && (code == 2 || code == 3)) {
-        reason = xasprintf("%s (exit %d)%s%s", code == 2 ? "bad input" : "numerical instability", code,
-                           *last ? ": " : "", last);
-        if (update_attempt(r, l, "failed", 1, code, 0, reason, have_ex ? &ex : NULL, tail) ||
-            jobs_end_running(r->db, l->job_id, "failed", 0, reason, 0))
-            goto done;
-        r->n_failed_run++;
-        l->log = xasprintf("%s: failed: %s", l->label, reason);
-        rc = 0;
-        goto done;
-    } else if (have_code && code == 75) {
-        if (l->stop == STOP_SHUTDOWN || l->reconciled) {
-            reason = xstrdup("stopped with a checkpoint (exit 75) when sweep was interrupted");
-            astate = "interrupted";
-        } else if (l->stop == STOP_WIDEN) {
-            reason = xstrdup("stopped with a checkpoint (exit 75) to resume on the idle cores (the last "
-                             "job)");
-            astate = "interrupted";
-        } else if (l->stop == STOP_TIMEOUT) {
-            reason =
-                xasprintf("passed its wall-clock limit of %.0f s; stopped with a checkpoint", l->time_limit);
-            astate = "timeout";
-            count = 1;
-        } else {
-            reason = xstrdup("stopped by a signal from outside sweep, with a checkpoint (exit 75)");
-            astate = "stopped";
-            count = 1;
-        }
     } else {
-        char what[96];
-        if (have_code)
-            snprintf(what, sizeof what, "exit %d", code);
-        else if (sig)
-            snprintf(what, sizeof what, "signal %d (%s)", sig, strsignal(sig));
-        else
-            snprintf(what, sizeof what, "ended without an exit record");
-        if (l->stop == STOP_TIMEOUT) {
-            reason = xasprintf("passed its wall-clock limit of %.0f s; %s", l->time_limit, what);
-            astate = "timeout";
-            count = 1;
-        } else if (l->stop == STOP_SHUTDOWN) {
-            reason = xasprintf("killed while sweep was interrupted (%s)", what);
-            astate = "interrupted";
-        } else if (l->stop == STOP_WIDEN && l->killed) { /* did not checkpoint within its grace */
-            reason = xasprintf("killed after its grace period when stopped to widen (%s)", what);
-            astate = "interrupted";
-        } else {
-            reason = xasprintf("crashed: %s%s%s", what, *last ? ": " : "", last);
-            astate = "crashed";
-            count = 1;
+        enum end_cause cause = l->stop == STOP_SHUTDOWN ? END_SHUTDOWN
+                               : l->stop == STOP_WIDEN  ? END_WIDEN
+                               : l->stop == STOP_TIMEOUT ? END_TIMEOUT
+                                                         : END_NONE;
+        if (have_code && code == 75 && l->reconciled) cause = END_SHUTDOWN; /* found stopped after our stop */
+        const struct attempt_end e =
+            jobs_classify_end(have_code, code, sig, last, cause, l->time_limit, l->killed, "");
+        reason = e.reason, astate = e.state, count = e.count;
+        if (e.fatal) {
+            if (update_attempt(r, l, "failed", 1, code, 0, reason, have_ex ? &ex : NULL, tail) ||
+                jobs_end_running(r->db, l->job_id, "failed", 0, reason, 0))
+                goto done;
+            r->n_failed_run++;
+            l->log = xasprintf("%s: failed: %s", l->label, reason);
+            rc = 0;
+            goto done;
         }
     }
 resumable: /* a resumable end: back to pending unless the failures are used up */

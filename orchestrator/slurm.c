@@ -500,39 +500,20 @@ static int record_end(struct srun *s, struct task *t, int have_ex, const struct 
         say(s, "%s: cancelled", label);
         rc = 0;
         goto done;
-    } else if (ex->exited && (ex->code == 2 || ex->code == 3)) {
-        reason = xasprintf("%s (exit %d)%s%s", ex->code == 2 ? "bad input" : "numerical instability",
-                           ex->code, *last ? ": " : "", last);
-        if (set_attempt(s, t, "failed", ex, reason, tail) ||
-            jobs_end_running(s->db, t->job_id, "failed", 0, reason, 0))
-            goto done;
-        s->n_failed++;
-        say(s, "%s: failed: %s", label, reason);
-        rc = 0;
-        goto done;
-    } else if (ex->exited && ex->code == 75) {
-        count = 1;
-        if (walltime) {
-            reason = xstrdup("stopped before its SLURM time limit, with a checkpoint (exit 75)");
-            astate = "timeout";
-        } else {
-            reason =
-                xstrdup("stopped by a signal from outside sweep (scancel?), with a checkpoint (exit 75)");
-            astate = "stopped";
-        }
     } else {
-        char what[96];
-        if (ex->exited)
-            snprintf(what, sizeof what, "exit %d", ex->code);
-        else
-            snprintf(what, sizeof what, "signal %d (%s)", ex->signal, strsignal(ex->signal));
-        count = 1;
-        if (walltime) {
-            reason = xasprintf("passed its SLURM time limit; %s", what);
-            astate = "timeout";
-        } else {
-            reason = xasprintf("crashed: %s%s%s", what, *last ? ": " : "", last);
-            astate = "crashed";
+        const enum end_cause why = walltime ? END_WALLTIME : END_NONE;
+        const int sig = ex->exited ? 0 : ex->signal;
+        const struct attempt_end e =
+            jobs_classify_end(ex->exited, ex->code, sig, last, why, 0, 0, " (scancel?)");
+        reason = e.reason, astate = e.state, count = e.count;
+        if (e.fatal) {
+            if (set_attempt(s, t, "failed", ex, reason, tail) ||
+                jobs_end_running(s->db, t->job_id, "failed", 0, reason, 0))
+                goto done;
+            s->n_failed++;
+            say(s, "%s: failed: %s", label, reason);
+            rc = 0;
+            goto done;
         }
     }
     const char *jstate = jobs_resumable_end(count, failures, max_att, reason, &message);

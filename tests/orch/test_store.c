@@ -1,8 +1,8 @@
 /* test_store.c: the database layer and its helpers: SHA-256 vectors, canonical floats, N_c^eff, core
  * detection from cgroup/SLURM fixtures, schema creation and migration from version 1, refusal of newer or
  * foreign files, the state-machine trigger, idempotent and shared job insertion, summary ingestion and its
- * contract checks (garbage stores nothing), the lease (alive, dead, other host), and the ETA. Scratch files
- * under /tmp/sweep-test-store-PID. */
+ * contract checks (garbage stores nothing), the lease (alive, dead, other host), the ETA, and the
+ * classification of an attempt's end. Scratch files under /tmp/sweep-test-store-PID. */
 #include <hdf5.h>
 #include <math.h>
 #include <stdint.h>
@@ -540,6 +540,44 @@ static void test_lease(void)
 /* The ETA (eta.h): the slot schedule, and the predictions from finished jobs: own scene and k_n (a resumed
  * job's attempts add up, a lost attempt's time is left out), the scene scaled by (k_n/k_n')^1/2, all jobs; a
  * running job counts what it has left. */
+/* jobs_classify_end over its matrix (both backends classify a dem end with it): the state, whether it counts
+ * towards max_attempts, whether it is fatal, and the reason's key words. */
+static void test_classify_end(void)
+{
+    const struct {
+        int have_code, code, sig;
+        enum end_cause cause;
+        int killed;
+        const char *state;
+        int count, fatal;
+        const char *words;
+    } cases[] = {
+        {1, 2, 0, END_NONE, 0, "failed", 0, 1, "bad input (exit 2): dem: x"},
+        {1, 3, 0, END_TIMEOUT, 0, "failed", 0, 1, "numerical instability (exit 3): dem: x"},
+        {1, 75, 0, END_SHUTDOWN, 0, "interrupted", 0, 0, "when sweep was interrupted"},
+        {1, 75, 0, END_WIDEN, 0, "interrupted", 0, 0, "to resume on the idle cores"},
+        {1, 75, 0, END_TIMEOUT, 0, "timeout", 1, 0, "wall-clock limit of 60 s; stopped with a checkpoint"},
+        {1, 75, 0, END_WALLTIME, 0, "timeout", 1, 0, "before its SLURM time limit"},
+        {1, 75, 0, END_NONE, 0, "stopped", 1, 0, "from outside sweep (hint), with a checkpoint"},
+        {0, 0, 9, END_TIMEOUT, 1, "timeout", 1, 0, "wall-clock limit of 60 s; signal 9"},
+        {0, 0, 9, END_WALLTIME, 0, "timeout", 1, 0, "passed its SLURM time limit; signal 9"},
+        {0, 0, 15, END_SHUTDOWN, 0, "interrupted", 0, 0, "killed while sweep was interrupted (signal 15"},
+        {0, 0, 9, END_WIDEN, 1, "interrupted", 0, 0, "killed after its grace period"},
+        {0, 0, 11, END_WIDEN, 0, "crashed", 1, 0, "crashed: signal 11"},
+        {1, 1, 0, END_NONE, 0, "crashed", 1, 0, "crashed: exit 1: dem: x"},
+        {0, 0, 0, END_NONE, 0, "crashed", 1, 0, "crashed: ended without an exit record: dem: x"},
+    };
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        const struct attempt_end e = jobs_classify_end(cases[c].have_code, cases[c].code, cases[c].sig,
+                                                       "dem: x", cases[c].cause, 60, cases[c].killed, " (hint)");
+        CHECK(!strcmp(e.state, cases[c].state) && e.count == cases[c].count && e.fatal == cases[c].fatal &&
+                  strstr(e.reason, cases[c].words),
+              "classify case %zu: %s count %d fatal %d \"%s\" (want %s %d %d, \"%s\")", c, e.state, e.count,
+              e.fatal, e.reason, cases[c].state, cases[c].count, cases[c].fatal, cases[c].words);
+        free(e.reason);
+    }
+}
+
 static void test_eta(void)
 {
     const double run10[] = {10}, five[] = {5, 5, 5};
@@ -665,6 +703,7 @@ int main(void)
     test_profiles();
     test_ingest_run();
     test_eta();
+    test_classify_end();
     tables_free(&T);
     char *cmd = xasprintf("rm -rf '%s'", tmp);
     if (system(cmd) != 0) printf("could not remove %s\n", tmp);
