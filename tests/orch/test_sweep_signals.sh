@@ -33,6 +33,15 @@ for sig in INT TERM; do
 done
 check "the interruption is explained" grep -q "interrupted: \`sweep resume --db campaign.db\` continues" run.out
 
+# a deadline without SLURM (an interactive allocation, a reclaimed instance): `timeout -s TERM` is the same
+# clean stop (docs/orchestrator.md, Interruptions); jobs of 20 s, so that the deadline finds them running
+sed 's/fake-sleep: 1.0/fake-sleep: 20/' c.yaml >slow.yaml
+timeout -s TERM 3 "$SWEEP" run slow.yaml --db slow.db -j 2 >slow.out 2>slow.err; rc=$?
+check "timeout -s TERM: timeout exits 124 (sweep stopped by it)" [ $rc -eq 124 ]
+check "timeout -s TERM: both running children stopped at a checkpoint, recorded 'interrupted'" \
+    [ "$(DB=slow.db q "SELECT count(*) FROM attempts WHERE state = 'interrupted' AND exit_code = 75")" = 2 ]
+check "timeout -s TERM: the lease is released" [ "$(DB=slow.db q "SELECT count(*) FROM lease")" = 0 ]
+
 # resume: the two interrupted jobs continue from their checkpoints; nothing runs twice
 "$SWEEP" resume -j 2 >resume.out 2>&1; rc=$?
 check "resume exits 0" [ $rc -eq 0 ]
