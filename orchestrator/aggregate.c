@@ -21,6 +21,7 @@
 #include <unistd.h>
 
 #include "jobs.h"
+#include "measure.h" /* solver/measure.h: dem's own yield point, measured again on stored profiles */
 #include "plot.h"
 #include "xalloc.h"
 
@@ -593,6 +594,25 @@ struct compare {
     char *note;
 };
 
+/* a job's yield point measured again with threshold plug_frac (yield_criterion_jobs) */
+struct ycjob {
+    long long job_id;
+    double plug_frac;
+    const char *status;
+    int has_plug;
+    double h_c, z_y, sigma, tau;
+};
+
+/* the dynamic-yield numbers of one model with one threshold (yield_criterion_fits) */
+struct ycfit {
+    const char *model;
+    double plug_frac;
+    size_t n_loci;
+    double mu, mu_se, k, k_se;
+    double theta, max_no, min_plug, onset;
+    const char *onset_status;
+};
+
 struct analysis {
     const struct aggregate_opts *o;
     struct input in;
@@ -614,6 +634,10 @@ struct analysis {
     size_t npc;
     struct compare *cmp;
     size_t ncmp;
+    struct ycjob *yj; /* the yield criterion (compute_criteria) */
+    size_t nyj;
+    struct ycfit *yf;
+    size_t nyf;
     const char **models;
     size_t nmodels;
 };
@@ -621,7 +645,8 @@ struct analysis {
 #define PUSH(arr, n)                                                                                         \
     (arr = xreallocarray(arr, (n) + 1, sizeof *(arr)), memset(&(arr)[n], 0, sizeof *(arr)), &(arr)[(n)++])
 
-static void analysis_free(struct analysis *a)
+/* everything computed from the input (not the input, nor the list of models) */
+static void analysis_free_derived(struct analysis *a)
 {
     for (size_t i = 0; i < a->nm; i++) {
         free(a->m[i].note_dyn);
@@ -648,6 +673,13 @@ static void analysis_free(struct analysis *a)
     free(a->rb);
     free(a->cb);
     free(a->cmp);
+    free(a->yj);
+    free(a->yf);
+}
+
+static void analysis_free(struct analysis *a)
+{
+    analysis_free_derived(a);
     free(a->models);
     input_free(&a->in);
 }
@@ -1553,6 +1585,107 @@ static void compute_comparison(struct analysis *a)
     }
 }
 
+/* ---- the yield criterion ---- */
+
+/* The thresholds of the yield point measured (yield_criterion_*): dem's 0.05 among them, and the angle of
+ * the plug onset reported with each (the paper's Fig. 3). */
+static const double plug_fracs[] = {0.02, 0.05, 0.10, 0.20};
+#define ONSET_THETA 29.0
+
+/* j's yield point with threshold plug_frac, as dem measures it at the end of an incline run
+ * (solver/scene_flow.c: z_base the base top, the bulk window's margins min(3, H/5) d) */
+static struct ycjob yield_again(const struct job *j, double plug_frac)
+{
+    struct ycjob y = {.job_id = j->id, .plug_frac = plug_frac};
+    y.h_c = y.z_y = y.sigma = y.tau = NAN;
+    struct measure_opts o;
+    measure_opts_default(&o);
+    o.z_base = j->base_top;
+    o.excl_base = o.excl_surf = fmin(o.excl_base, 0.2 * j->H);
+    o.plug_frac = plug_frac;
+    const struct profile *p = &j->prof;
+    struct measure_surface sf;
+    struct measure_plug pl;
+    int rc = measure_surface(p->nz, p->z, p->q[Q_PHI], p->q[Q_VX], &o, &sf, NULL);
+    if (rc == MEASURE_OK)
+        rc = measure_plug(p->nz, p->z, p->q[Q_GD], p->q[Q_TXZ], p->q[Q_SZZ], sf.z_s, &o, &pl, NULL);
+    y.status = measure_strerror(rc);
+    if (rc != MEASURE_OK) return y;
+    y.has_plug = pl.has_plug;
+    y.h_c = pl.h_c;
+    y.z_y = pl.has_plug ? pl.z_y : NAN; /* as dem's summary: the stresses of a yield point only in a plug */
+    y.sigma = pl.has_plug ? pl.sigma_y : NAN;
+    y.tau = pl.has_plug ? pl.tau_y : NAN;
+    return y;
+}
+
+/* For each threshold: every steady, not arrested incline job with a profile gets its yield point measured
+ * again, and the dynamic loci, their weighted mean slope (mu_s^dyn), the slope of tau_c^dyn against N_c^eff
+ * and the plug onset are recomputed by the same functions as with dem's own values (compute_materials,
+ * compute_onset_and_search, compute_scaling, the rule of compute_comparison), on a copy of the analysis
+ * that shares the input. A job without a profile cannot be measured again and is left out (status "no
+ * profile"), so with all profiles present the 0.05 rows equal paper_comparison's. The jobs are restored
+ * afterwards: the other tables keep dem's yield points. */
+static void compute_criteria(struct analysis *a)
+{
+    const size_t nj = a->in.nj;
+    struct job *saved = xcalloc(nj ? nj : 1, sizeof *saved);
+    memcpy(saved, a->in.j, nj * sizeof *saved);
+    for (size_t f = 0; f < sizeof plug_fracs / sizeof *plug_fracs; f++) {
+        for (size_t i = 0; i < nj; i++) {
+            struct job *j = &a->in.j[i];
+            if (!is_scene(j, "incline") || !flag_is(j->steady, 1) || flag_is(j->arrested, 1)) continue;
+            if (!j->have_prof) { /* cannot be measured again: left out of this criterion's loci and onset */
+                *PUSH(a->yj, a->nyj) = (struct ycjob){.job_id = j->id, .plug_frac = plug_fracs[f],
+                                                      .status = "no profile", .h_c = NAN, .z_y = NAN,
+                                                      .sigma = NAN, .tau = NAN};
+                j->steady = NAN;
+                job_flags(j);
+                continue;
+            }
+            const struct ycjob y = yield_again(j, plug_fracs[f]);
+            *PUSH(a->yj, a->nyj) = y;
+            j->has_plug = y.has_plug;
+            j->h_c = y.h_c;
+            j->yield_z = y.z_y, j->yield_sigma = y.sigma, j->yield_tau = y.tau;
+            job_flags(j);
+        }
+        struct analysis b = {.o = a->o, .in = a->in, .models = a->models, .nmodels = a->nmodels};
+        compute_materials(&b);
+        compute_onset_and_search(&b);
+        compute_scaling(&b);
+        for (size_t k = 0; k < a->nmodels; k++) {
+            struct ycfit *y = PUSH(a->yf, a->nyf);
+            y->model = a->models[k];
+            y->plug_frac = plug_fracs[f];
+            double *v = xcalloc(b.nm + 1, sizeof *v), *e = xcalloc(b.nm + 1, sizeof *e), lo, hi;
+            for (size_t i = 0; i < b.nm; i++)
+                if (!strcmp(b.m[i].model, y->model) && has_errors(&b.m[i].dyn, b.m[i].dyn.se_slope)) {
+                    v[y->n_loci] = b.m[i].dyn.slope;
+                    e[y->n_loci++] = b.m[i].dyn.se_slope;
+                }
+            weighted_mean(v, e, y->n_loci, &y->mu, &y->mu_se, &lo, &hi);
+            free(v);
+            free(e);
+            const struct scaling *sc = find_scaling(&b, "tau_c_dyn~Nc_eff", y->model, "proportional");
+            y->k = sc ? sc->f.slope : NAN;
+            y->k_se = sc ? sc->f.se_slope : NAN;
+            y->theta = ONSET_THETA;
+            y->max_no = y->min_plug = y->onset = NAN;
+            for (size_t i = 0; i < b.non; i++)
+                if (!strcmp(b.on[i].model, y->model) && b.on[i].theta == ONSET_THETA) {
+                    y->max_no = b.on[i].max_no;
+                    y->min_plug = b.on[i].min_plug;
+                    y->onset = b.on[i].onset;
+                    y->onset_status = b.on[i].status;
+                }
+        }
+        analysis_free_derived(&b);
+        memcpy(a->in.j, saved, nj * sizeof *saved);
+    }
+    free(saved);
+}
+
 /* ---- write ---- */
 
 struct writer {
@@ -1979,6 +2112,42 @@ static void write_pile(struct writer *w, const struct analysis *a)
     sqlite3_finalize(st);
 }
 
+static void write_criteria(struct writer *w, const struct analysis *a)
+{
+    sqlite3_stmt *st = wprep(w, "INSERT INTO yield_criterion_jobs VALUES (?,?,?,?,?,?,?,?)");
+    for (size_t i = 0; st && i < a->nyj; i++) {
+        const struct ycjob *y = &a->yj[i];
+        sqlite3_bind_int64(st, 1, y->job_id);
+        bd(st, 2, y->plug_frac);
+        bt(st, 3, y->status);
+        if (!strcmp(y->status, "ok")) sqlite3_bind_int(st, 4, y->has_plug);
+        bd(st, 5, y->h_c);
+        bd(st, 6, y->z_y);
+        bd(st, 7, y->sigma);
+        bd(st, 8, y->tau);
+        wstep(w, st);
+    }
+    sqlite3_finalize(st);
+    st = wprep(w, "INSERT INTO yield_criterion_fits VALUES (?,?,?,?,?,?,?,?,?,?,?,?)");
+    for (size_t i = 0; st && i < a->nyf; i++) {
+        const struct ycfit *y = &a->yf[i];
+        bt(st, 1, y->model);
+        bd(st, 2, y->plug_frac);
+        sqlite3_bind_int64(st, 3, (sqlite3_int64)y->n_loci);
+        bd(st, 4, y->mu);
+        bd(st, 5, y->mu_se);
+        bd(st, 6, y->k);
+        bd(st, 7, y->k_se);
+        bd(st, 8, y->theta);
+        bd(st, 9, y->max_no);
+        bd(st, 10, y->min_plug);
+        bd(st, 11, y->onset);
+        bt(st, 12, y->onset_status);
+        wstep(w, st);
+    }
+    sqlite3_finalize(st);
+}
+
 static char *options_json(const struct aggregate_opts *o)
 {
     struct sbuf b = {0};
@@ -2001,7 +2170,8 @@ static char *options_json(const struct aggregate_opts *o)
 static const char *const analysis_tables[] = {
     "job_analysis",   "locus_points",     "material_fits",    "static_fits",     "scaling_fits",
     "plug_onset",     "exponent_search",  "exponent_surface", "profile_samples", "rheology_bins",
-    "rheology_cbins", "paper_comparison", "pile_samples",     "pile_collapse",
+    "rheology_cbins", "paper_comparison", "pile_samples",     "pile_collapse",    "yield_criterion_jobs",
+    "yield_criterion_fits",
 };
 
 int aggregate_run(struct db *db, const struct aggregate_opts *opts, struct aggregate_counts *counts,
@@ -2029,6 +2199,7 @@ int aggregate_run(struct db *db, const struct aggregate_opts *opts, struct aggre
     compute_pile(&a);
     compute_scaling(&a);
     compute_comparison(&a);
+    compute_criteria(&a); /* last: it changes the jobs' yield points for a while, then restores them */
 
     int rc = -1;
     struct writer w = {db_sql(db), cause, 0};
@@ -2054,6 +2225,7 @@ int aggregate_run(struct db *db, const struct aggregate_opts *opts, struct aggre
     write_search(&w, &a);
     write_rheology(&w, &a);
     write_pile(&w, &a);
+    write_criteria(&w, &a);
     struct aggregate_counts cn;
     memset(&cn, 0, sizeof cn);
     cn.n_jobs = a.in.nj;

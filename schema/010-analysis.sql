@@ -183,6 +183,41 @@ CREATE TABLE IF NOT EXISTS plug_onset(
   PRIMARY KEY(model, theta)
 ) STRICT;
 
+-- The yield criterion (docs/analysis.md, "The yield criterion"): the paper defines the yield point only as
+-- where the plug meets the sheared layer (gamma_dot -> 0); dem takes the first height below the surface
+-- where gamma_dot exceeds plug_frac = 0.05 of its maximum (docs/coarse-graining.md). Here every steady,
+-- not arrested incline job with a gamma_dot profile is measured again from its stored profile with
+-- plug_frac 0.02, 0.05, 0.10 and 0.20 (the same functions, solver/measure.c; at 0.05 the values are dem's).
+CREATE TABLE IF NOT EXISTS yield_criterion_jobs(
+  job_id      INTEGER NOT NULL,
+  plug_frac   REAL NOT NULL,                -- threshold on gamma_dot relative to its maximum
+  status      TEXT NOT NULL,                -- ok | no profile (left out) | the measure's error (solver/measure.c)
+  has_plug    INTEGER,
+  h_c         REAL,                         -- plug thickness, d (0: no plug)
+  yield_z     REAL,                         -- height of the yield point, d
+  yield_sigma REAL,                         -- sigma_zz there, m g/d^2
+  yield_tau   REAL,                         -- tau_xz there, m g/d^2
+  PRIMARY KEY(job_id, plug_frac)
+) STRICT;
+
+-- Per (model, plug_frac): the headline numbers of the dynamic yield with that criterion, by the same rules as
+-- paper_comparison (loci of 3 points or more, weighted) and plug_onset (theta = onset_theta).
+CREATE TABLE IF NOT EXISTS yield_criterion_fits(
+  model          TEXT NOT NULL,
+  plug_frac      REAL NOT NULL,
+  n_loci         INTEGER NOT NULL,          -- dynamic loci with errors (3 points or more)
+  mu_s_dyn       REAL,                      -- their 1/se^2-weighted mean slope
+  mu_s_dyn_se    REAL,
+  tau_per_nc_eff REAL,                      -- slope of tau_c_dyn = k Nc_eff over those loci, weighted
+  tau_per_nc_eff_se REAL,
+  onset_theta    REAL,                      -- the angle of the onset columns (29 when there are jobs at 29)
+  nc_eff_max_no_plug REAL,
+  nc_eff_min_plug    REAL,
+  nc_eff_onset   REAL,
+  onset_status   TEXT,                      -- as plug_onset.status
+  PRIMARY KEY(model, plug_frac)
+) STRICT;
+
 -- The exponent search for Nc_eff = Nc (Nc/kn)^a / Q^b, per (model, theta), over plug-flow jobs.
 CREATE TABLE IF NOT EXISTS exponent_search(
   model           TEXT NOT NULL,

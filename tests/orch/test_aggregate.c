@@ -11,7 +11,8 @@
  * the degenerate databases (empty; no plug at all), and the report's files. Poured piles (Fig. 6, E9): six
  * pile jobs on one known master curve phi(C_eff), with edge layers that must be dropped, a pile that did
  * not settle, one without a profile; the samples, C and C_eff, the collapse against C_eff and the known
- * non-collapse against C. Scratch: /tmp/sweep-test-agg-PID.
+ * non-collapse against C. The yield criterion: the yield points measured again at four thresholds, against
+ * their closed form on the step profile of make_profile. Scratch: /tmp/sweep-test-agg-PID.
  */
 #include <hdf5.h>
 #include <math.h>
@@ -690,6 +691,33 @@ static void test_full(void)
                   qd(db, "SELECT max(z) FROM profile_samples WHERE job_id = %lld AND used = 1", id) == 12.55,
               "used samples span z 8.55..12.55");
     }
+    /* the yield criterion: gamma_dot is 0.5 below z = 14 and 0 above (nodes 13.95, 14.05), so with threshold
+     * f of the maximum the yield point interpolates to z_y = 14.05 - 0.1 f;
+     * sigma_zz = 0.55 (22.02 - z) + 0.05 */
+    for (int pass = 0; pass < 2; pass++) {
+        long long id = pass ? job_h5 : job_db_prof;
+        const double fr[] = {0.02, 0.05, 0.1, 0.2};
+        for (int c = 0; c < 4; c++) {
+            const char *w = "FROM yield_criterion_jobs WHERE job_id = %lld AND plug_frac = %g";
+            char *sql = xasprintf("SELECT yield_z %s", w), *sq2 = xasprintf("SELECT yield_sigma %s", w);
+            double zy = qd(db, sql, id, fr[c]), sy = qd(db, sq2, id, fr[c]);
+            CHECK(fabs(zy - (14.05 - 0.1 * fr[c])) < 1e-9 && fabs(sy - (0.55 * (22.02 - zy) + 0.05)) < 1e-9,
+                  "job %lld, plug_frac %g: yield point %.12g (want %.12g), sigma %.12g", id, fr[c], zy,
+                  14.05 - 0.1 * fr[c], sy);
+            free(sql);
+            free(sq2);
+        }
+    }
+    const double n_crit = qd(db, "SELECT count(DISTINCT job_id) FROM job_results WHERE scene = 'incline' AND "
+                                 "steady = 1 AND coalesce(arrested, 0) = 0");
+    const double n_yc = qd(db, "SELECT count(*) FROM yield_criterion_jobs");
+    CHECK(n_yc == 4 * n_crit && n_crit > 0,
+          "every steady, flowing incline job measured at the 4 thresholds (%g jobs, %g rows)", n_crit, n_yc);
+    CHECK(qd(db, "SELECT count(*) FROM yield_criterion_jobs WHERE status = 'no profile' AND yield_z IS NULL") >
+              0,
+          "jobs without a profile are left out, with the reason");
+    CHECK(qd(db, "SELECT count(*) FROM yield_criterion_fits WHERE model = 'hooke_jkr'") == 4,
+          "one criterion row per threshold");
     CHECK(qd(db, "SELECT sum(n) FROM rheology_bins") == (double)cn.n_samples && cn.n_samples > 50,
           "every used sample is in one bin (%zu)", cn.n_samples);
     CHECK(qd(db, "SELECT max(abs(mu_mean - (0.44 + 1.31 * C_eff_mean + 0.5 * I_mean))) FROM rheology_bins") <

@@ -91,6 +91,23 @@ done < <(grep -o 'sqlite3 build/results/paper\.db "[^"]*"' "$COHESIM_ROOT/README
          sed 's/^sqlite3 build\/results\/paper\.db "//; s/"$//' | sort -u)
 check "README holds example queries on the reproduction ($n_q)" test "$n_q" -ge 1
 
+# --- the yield criterion's table measures dem's own yield points again: at plug_frac 0.05, dem's threshold,
+# it must give dem's h_c and yield stresses for every job, and the comparison's numbers (docs/analysis.md)
+db="$BUILD/results/paper.db"
+n_yc=$(sqlite3 "$db" "SELECT count(*) FROM yield_criterion_jobs WHERE plug_frac = 0.05 AND status = 'ok'")
+n_same=$(sqlite3 "$db" "SELECT count(*) FROM yield_criterion_jobs y JOIN job_analysis j ON j.job_id = y.job_id
+  JOIN (SELECT DISTINCT job_id, h_c, yield_sigma FROM job_results) r ON r.job_id = y.job_id
+  WHERE y.plug_frac = 0.05 AND y.status = 'ok' AND abs(y.h_c - r.h_c) <= 1e-9 AND
+  (y.yield_sigma IS NULL AND r.yield_sigma IS NULL OR abs(y.yield_sigma - r.yield_sigma) <= 1e-9)")
+check "plug_frac 0.05 gives dem's h_c and yield stress for all $n_yc jobs measured again ($n_same)" \
+    test "$n_yc" -gt 0 -a "$n_same" = "$n_yc"
+for pair in "mu_s_dyn:mu_s_dyn" "tau_c_dyn/Nc_eff:tau_per_nc_eff" "plug_onset_Nc_eff:nc_eff_onset"; do
+    q=${pair%%:*} col=${pair##*:}
+    same=$(sqlite3 "$db" "SELECT abs(c.value - f.$col) <= 1e-12 FROM paper_comparison c JOIN yield_criterion_fits f
+      ON f.model = c.model AND f.plug_frac = 0.05 WHERE c.model = 'hooke_jkr' AND c.quantity = '$q'")
+    check "yield_criterion_fits at 0.05 gives paper_comparison's $q" test "$same" = 1
+done
+
 # --- 3. every figure results.md shows exists
 n_fig=0
 while IFS= read -r png; do

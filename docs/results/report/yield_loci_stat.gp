@@ -17,6 +17,10 @@ $d0 << EOD
 20.34927035 8.221638897
 EOD
 $d2 << EOD
+10.10789499 19.41708561
+23.04380804 23.86256177
+EOD
+$d4 << EOD
 9.929095291 4.630013173
 9.784588836 4.878416036
 19.48353363 9.927356228
@@ -24,4 +28,6 @@ $d2 << EOD
 EOD
 plot $d0 using 1:2 with points pt 1 ps 1.2 title "hooke_jkr Nc=0: 1.02 + 0.354 sigma" noenhanced, \
      [x=0:21.36673386] 1.0179228 + 0.35400365*x with lines dt 2 lw 2 title "" noenhanced, \
-     $d2 using 1:2 with points pt 2 ps 1.2 title "left out (thin-pile tail, no start)" noenhanced
+     $d2 using 1:2 with points pt 2 ps 1.2 title "hooke_jkr Nc=100: 15.9 + 0.344 sigma" noenhanced, \
+     [x=0:24.19599844] 15.943469 + 0.34365384*x with lines dt 2 lw 2 title "" noenhanced, \
+     $d4 using 1:2 with points pt 3 ps 1.2 title "left out (thin-pile tail, no start)" noenhanced
