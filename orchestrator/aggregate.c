@@ -603,6 +603,15 @@ struct ycjob {
     double h_c, z_y, sigma, tau;
 };
 
+/* mu0 against C_eff with one quasi-static I range (rheology_qs_sensitivity) */
+struct qsrow {
+    const char *model;
+    double i_qs_max;
+    size_t n_cbins;       /* C_eff bins whose quasi-static line has errors */
+    double c_min, c_max;  /* their mean C_eff range */
+    struct fit_line f;    /* mu0 = intercept + slope C_eff */
+};
+
 /* the dynamic-yield numbers of one model with one threshold (yield_criterion_fits) */
 struct ycfit {
     const char *model;
@@ -638,6 +647,8 @@ struct analysis {
     size_t nyj;
     struct ycfit *yf;
     size_t nyf;
+    struct qsrow *qs; /* the quasi-static I range (compute_rheology) */
+    size_t nqs;
     const char **models;
     size_t nmodels;
 };
@@ -675,6 +686,7 @@ static void analysis_free_derived(struct analysis *a)
     free(a->cmp);
     free(a->yj);
     free(a->yf);
+    free(a->qs);
 }
 
 static void analysis_free(struct analysis *a)
@@ -1218,6 +1230,70 @@ static int by_bin_key(const void *pa, const void *pb)
     return a->b.iy < b->b.iy ? -1 : a->b.iy > b->b.iy;
 }
 
+/* The quasi-static line mu = mu0 + k I of one C_eff bin (its nb I bins, consecutive in bins) over the I bins
+ * with mean I <= i_qs_max, weighted by their counts, into c (model left to the caller). */
+static void cbin_fit(const struct fit_bin *bins, size_t nb, double i_qs_max, struct cbin *c)
+{
+    c->ix = bins[0].ix;
+    double sc = 0, nc_ = 0, sp = 0, np_ = 0;
+    double *x = xcalloc(nb, sizeof *x), *y = xcalloc(nb, sizeof *y), *w = xcalloc(nb, sizeof *w);
+    for (size_t q = 0; q < nb; q++) {
+        c->n += bins[q].n;
+        sc += bins[q].v[1].mean * (double)bins[q].v[1].n;
+        nc_ += (double)bins[q].v[1].n;
+        sp += bins[q].v[3].mean * (double)bins[q].v[3].n;
+        np_ += (double)bins[q].v[3].n;
+        double im = fit_stats_mean(&bins[q].v[0]);
+        int in = im <= i_qs_max && isfinite(fit_stats_mean(&bins[q].v[2]));
+        x[q] = in ? im : NAN;
+        y[q] = in ? fit_stats_mean(&bins[q].v[2]) : NAN;
+        w[q] = (double)bins[q].v[2].n;
+        c->n_fit += in;
+    }
+    c->c_mean = nc_ > 0 ? sc / nc_ : NAN;
+    c->phi_mean = np_ > 0 ? sp / np_ : NAN;
+    fit_line(x, y, w, nb, &c->f);
+    free(x);
+    free(y);
+    free(w);
+}
+
+/* The upper ends of the quasi-static I range tried (rheology_qs_sensitivity), the default 0.1 among them */
+static const double i_qs_maxes[] = {0.1, 0.15, 0.2, 0.3};
+
+/* mu0 against C_eff with the quasi-static lines fitted up to i_qs_max: the rule of compute_scaling's
+ * mu0~C_eff (the C_eff bins whose line has errors, weighted by 1/se(mu0)^2, affine), over the model's bins */
+static void qs_sensitivity(struct analysis *a, const char *model, const struct fit_bin *bins, size_t nb,
+                           double i_qs_max)
+{
+    struct qsrow *r = PUSH(a->qs, a->nqs);
+    r->model = model;
+    r->i_qs_max = i_qs_max;
+    r->c_min = r->c_max = NAN;
+    double *x = xcalloc(nb + 1, sizeof *x), *y = xcalloc(nb + 1, sizeof *y), *w = xcalloc(nb + 1, sizeof *w);
+    size_t n = 0;
+    for (size_t b = 0; b < nb;) {
+        size_t e = b;
+        while (e < nb && bins[e].ix == bins[b].ix)
+            e++;
+        struct cbin c = {0};
+        cbin_fit(bins + b, e - b, i_qs_max, &c);
+        if (has_errors(&c.f, c.f.se_intercept) && isfinite(c.c_mean)) {
+            x[n] = c.c_mean;
+            w[n] = 1.0 / (c.f.se_intercept * c.f.se_intercept);
+            y[n++] = c.f.intercept;
+            r->c_min = fmin(isnan(r->c_min) ? INFINITY : r->c_min, c.c_mean);
+            r->c_max = fmax(isnan(r->c_max) ? -INFINITY : r->c_max, c.c_mean);
+        }
+        b = e;
+    }
+    r->n_cbins = n;
+    fit_line(x, y, w, n, &r->f);
+    free(x);
+    free(y);
+    free(w);
+}
+
 static void compute_rheology(struct analysis *a)
 {
     const struct aggregate_opts *o = a->o;
@@ -1277,31 +1353,11 @@ static void compute_rheology(struct analysis *a)
                 e++;
             struct cbin *c = PUSH(a->cb, a->ncb);
             c->model = model;
-            c->ix = bins[b].ix;
-            double sc = 0, nc_ = 0, sp = 0, np_ = 0;
-            double *x = xcalloc(e - b, sizeof *x), *y = xcalloc(e - b, sizeof *y),
-                   *w = xcalloc(e - b, sizeof *w);
-            for (size_t q = b; q < e; q++) {
-                c->n += bins[q].n;
-                sc += bins[q].v[1].mean * (double)bins[q].v[1].n;
-                nc_ += (double)bins[q].v[1].n;
-                sp += bins[q].v[3].mean * (double)bins[q].v[3].n;
-                np_ += (double)bins[q].v[3].n;
-                double im = fit_stats_mean(&bins[q].v[0]);
-                int in = im <= o->i_qs_max && isfinite(fit_stats_mean(&bins[q].v[2]));
-                x[q - b] = in ? im : NAN;
-                y[q - b] = in ? fit_stats_mean(&bins[q].v[2]) : NAN;
-                w[q - b] = (double)bins[q].v[2].n;
-                c->n_fit += in;
-            }
-            c->c_mean = nc_ > 0 ? sc / nc_ : NAN;
-            c->phi_mean = np_ > 0 ? sp / np_ : NAN;
-            fit_line(x, y, w, e - b, &c->f);
-            free(x);
-            free(y);
-            free(w);
+            cbin_fit(bins + b, e - b, o->i_qs_max, c);
             b = e;
         }
+        for (size_t q = 0; q < sizeof i_qs_maxes / sizeof *i_qs_maxes; q++)
+            qs_sensitivity(a, model, bins, nb, i_qs_maxes[q]);
         free(bins);
         free(I);
         free(C);
@@ -2112,6 +2168,26 @@ static void write_pile(struct writer *w, const struct analysis *a)
     sqlite3_finalize(st);
 }
 
+static void write_qs(struct writer *w, const struct analysis *a)
+{
+    sqlite3_stmt *st = wprep(w, "INSERT INTO rheology_qs_sensitivity VALUES (?,?,?,?,?,?,?,?,?,?)");
+    for (size_t i = 0; st && i < a->nqs; i++) {
+        const struct qsrow *r = &a->qs[i];
+        bt(st, 1, r->model);
+        bd(st, 2, r->i_qs_max);
+        sqlite3_bind_int64(st, 3, (sqlite3_int64)r->n_cbins);
+        bd(st, 4, r->c_min);
+        bd(st, 5, r->c_max);
+        bd(st, 6, r->f.intercept);
+        bd(st, 7, r->f.se_intercept);
+        bd(st, 8, r->f.slope);
+        bd(st, 9, r->f.se_slope);
+        bt(st, 10, fit_status_name(r->f.status));
+        wstep(w, st);
+    }
+    sqlite3_finalize(st);
+}
+
 static void write_criteria(struct writer *w, const struct analysis *a)
 {
     sqlite3_stmt *st = wprep(w, "INSERT INTO yield_criterion_jobs VALUES (?,?,?,?,?,?,?,?)");
@@ -2171,7 +2247,7 @@ static const char *const analysis_tables[] = {
     "job_analysis",   "locus_points",     "material_fits",    "static_fits",     "scaling_fits",
     "plug_onset",     "exponent_search",  "exponent_surface", "profile_samples", "rheology_bins",
     "rheology_cbins", "paper_comparison", "pile_samples",     "pile_collapse",    "yield_criterion_jobs",
-    "yield_criterion_fits",
+    "yield_criterion_fits", "rheology_qs_sensitivity",
 };
 
 int aggregate_run(struct db *db, const struct aggregate_opts *opts, struct aggregate_counts *counts,
@@ -2226,6 +2302,7 @@ int aggregate_run(struct db *db, const struct aggregate_opts *opts, struct aggre
     write_rheology(&w, &a);
     write_pile(&w, &a);
     write_criteria(&w, &a);
+    write_qs(&w, &a);
     struct aggregate_counts cn;
     memset(&cn, 0, sizeof cn);
     cn.n_jobs = a.in.nj;

@@ -183,6 +183,23 @@ CREATE TABLE IF NOT EXISTS plug_onset(
   PRIMARY KEY(model, theta)
 ) STRICT;
 
+-- The quasi-static I range (docs/analysis.md, "Rheology"): mu0 = mu(I -> 0, C_eff) is the intercept of a line
+-- through the I bins of a C_eff bin with mean I <= i_qs_max (default 0.1); here the mu0~C_eff fit of
+-- scaling_fits again with i_qs_max 0.1, 0.15, 0.2 and 0.3 (at 0.1 it is scaling_fits' row).
+CREATE TABLE IF NOT EXISTS rheology_qs_sensitivity(
+  model       TEXT NOT NULL,
+  i_qs_max    REAL NOT NULL,
+  n_cbins     INTEGER NOT NULL,             -- C_eff bins whose quasi-static line has errors (3+ I bins)
+  c_eff_min   REAL,                         -- the range of their mean C_eff
+  c_eff_max   REAL,
+  mu0         REAL,                         -- mu0 at C_eff = 0 (intercept), weighted by 1/se(mu0)^2
+  mu0_se      REAL,
+  dmu0_dC_eff REAL,                         -- slope (paper: 1.31, with mu0 = 0.44)
+  dmu0_dC_eff_se REAL,
+  status      TEXT NOT NULL,                -- fit status of the line (fit.h)
+  PRIMARY KEY(model, i_qs_max)
+) STRICT;
+
 -- The yield criterion (docs/analysis.md, "The yield criterion"): the paper defines the yield point only as
 -- where the plug meets the sheared layer (gamma_dot -> 0); dem takes the first height below the surface
 -- where gamma_dot exceeds plug_frac = 0.05 of its maximum (docs/coarse-graining.md). Here every steady,

@@ -738,6 +738,14 @@ static void test_full(void)
     printf("mu(0, C) = %.4f + %.4f C (from %g C bins)\n", m0, m1,
            qd(db, "SELECT n FROM scaling_fits WHERE relation = 'mu0~C_eff'"));
     CHECK(fabs(m0 - 0.44) < 0.02 && fabs(m1 - 1.31) < 0.1, "quasi-static limit recovered: %g + %g C", m0, m1);
+    /* the quasi-static I range: the row of the default 0.1 is the scaling fit itself; the known mu is linear
+     * in I, so every range recovers the same limit */
+    const char *qs01 = "FROM rheology_qs_sensitivity WHERE model = 'hooke_jkr' AND i_qs_max = 0.1";
+    CHECK(m0 == qd(db, "SELECT mu0 %s", qs01) && m1 == qd(db, "SELECT dmu0_dC_eff %s", qs01),
+          "rheology_qs_sensitivity at i_qs_max 0.1 is scaling_fits' mu0~C_eff");
+    CHECK(qd(db, "SELECT count(*) FROM rheology_qs_sensitivity WHERE model = 'hooke_jkr' AND status = 'ok' "
+                 "AND abs(mu0 - 0.44) < 0.02 AND abs(dmu0_dC_eff - 1.31) < 0.1") == 4,
+          "every quasi-static range recovers mu0 = 0.44 + 1.31 C_eff");
 
     /* the paper comparison */
     s = qs(db, "SELECT status_dyn || ' ' || n_dyn || ' ' || printf('%%.3f', mu_s_dyn) FROM material_fits "

@@ -108,6 +108,17 @@ for pair in "mu_s_dyn:mu_s_dyn" "tau_c_dyn/Nc_eff:tau_per_nc_eff" "plug_onset_Nc
     check "yield_criterion_fits at 0.05 gives paper_comparison's $q" test "$same" = 1
 done
 
+# the quasi-static I range: at the default 0.1 the sensitivity table gives paper_comparison's mu0 and slope
+for pair in "mu0(C_eff=0):mu0" "dmu0/dC_eff:dmu0_dC_eff"; do
+    q=${pair%%:*} col=${pair##*:}
+    same=$(sqlite3 "$db" "SELECT abs(c.value - r.$col) <= 1e-12 FROM paper_comparison c JOIN rheology_qs_sensitivity r
+      ON r.model = c.model AND r.i_qs_max = 0.1 WHERE c.model = 'hooke_jkr' AND c.quantity = '$q'")
+    check "rheology_qs_sensitivity at 0.1 gives paper_comparison's $q" test "$same" = 1
+done
+check "a wider quasi-static range reaches the cohesionless bin (C_eff < 0.02 from i_qs_max 0.2 on)" \
+    test "$(sqlite3 "$db" "SELECT group_concat(c_eff_min < 0.02, '') FROM (SELECT c_eff_min FROM
+      rheology_qs_sensitivity WHERE model = 'hooke_jkr' ORDER BY i_qs_max)")" = 0011
+
 # --- 3. every figure results.md shows exists
 n_fig=0
 while IFS= read -r png; do
