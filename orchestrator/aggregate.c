@@ -1685,7 +1685,8 @@ static struct ycjob yield_again(const struct job *j, double plug_frac)
 static void compute_criteria(struct analysis *a)
 {
     const size_t nj = a->in.nj;
-    struct job *saved = xcalloc(nj ? nj : 1, sizeof *saved);
+    if (nj == 0) return; /* nothing to measure (and a->in.j may be NULL) */
+    struct job *saved = xcalloc(nj, sizeof *saved);
     memcpy(saved, a->in.j, nj * sizeof *saved);
     for (size_t f = 0; f < sizeof plug_fracs / sizeof *plug_fracs; f++) {
         for (size_t i = 0; i < nj; i++) {
