@@ -3060,6 +3060,22 @@ int aggregate_report(struct db *db, const char *outdir, FILE *log, char **cause)
             "rheology_cbins "
             "ORDER BY model, c_bin") != 0)
         goto done;
+    sbuf_add(&md, "## The quasi-static I range (`rheology_qs_sensitivity`; the default is 0.1)\n\n");
+    if (md_table(&r, &md,
+                 "model | I up to | C^eff bins with a line | C^eff from | to | μ(0, 0) | ± | slope | ± | "
+                 "status",
+                 "SELECT model, i_qs_max, n_cbins, c_eff_min, c_eff_max, mu0, mu0_se, dmu0_dC_eff, "
+                 "dmu0_dC_eff_se, status FROM rheology_qs_sensitivity ORDER BY model, i_qs_max") != 0)
+        goto done;
+    sbuf_add(&md, "## The yield criterion (`yield_criterion_fits`, per job `yield_criterion_jobs`; dem's "
+                  "threshold: 0.05)\n\n");
+    if (md_table(&r, &md,
+                 "model | γ̇ threshold | loci | μ_s^dyn | ± | τ_c^dyn/N_c^eff | ± | θ | largest N_c^eff "
+                 "without a plug | smallest with | onset | status",
+                 "SELECT model, plug_frac, n_loci, mu_s_dyn, mu_s_dyn_se, tau_per_nc_eff, tau_per_nc_eff_se, "
+                 "onset_theta, nc_eff_max_no_plug, nc_eff_min_plug, nc_eff_onset, onset_status FROM "
+                 "yield_criterion_fits ORDER BY model, plug_frac") != 0)
+        goto done;
     sbuf_add(&md,
              "## Compaction of poured piles (`pile_collapse`; samples in `pile_samples`, `pile_points`)\n\n");
     {
