@@ -39,10 +39,11 @@ double eta_schedule(const double *running, int nr, const double *pending, int np
     return end;
 }
 
-/* one finished job: its scene, contact model ("" when not set), k_n (NaN when not set), total wall time */
+/* one finished job: its scene, contact model ("" when not set), k_n and pile height H (NaN when not set),
+ * total wall time */
 struct done_job {
     char *scene, *model;
-    double kn, wall;
+    double kn, H, wall;
 };
 
 static const char *text_or_empty(sqlite3_stmt *st, int col)
@@ -56,23 +57,27 @@ static int same_kn(double a, double b)
     return (isnan(a) && isnan(b)) || (!isnan(a) && !isnan(b) && fabs(a - b) <= 1e-9 * fabs(b));
 }
 
-/* The predicted wall time of a job of scene, model and kn from the done jobs d[0..nd) (eta.h): those of its
- * scene, model and k_n; else of its scene and model, scaled by (k_n/k_n')^1/2 (k_n of another model is
- * another quantity: Hertz-DMT's has other units); else of its scene; else all. The mean of that set, and in
- * *longest its largest value (the same scaling). *own = 1 when it comes from the first. nd > 0. */
+/* The predicted wall time of a job of scene, model, kn and pile height H from the done jobs d[0..nd) (eta.h):
+ * those of its scene, model and k_n; else of its scene and model, scaled by (k_n/k_n')^1/2 (k_n of another
+ * model is another quantity: Hertz-DMT's has other units); else of its scene; else all. Each done job's wall
+ * time is first scaled by H/H' when both have a height (the grains, and so the cost of a step, grow with
+ * it). The mean of that set, and in *longest its largest value (the same scaling). *own = 1 when it comes
+ * from the first. nd > 0. */
 static double predict(const struct done_job *d, int nd, const char *scene, const char *model, double kn,
-                      int *own, double *longest)
+                      double H, int *own, double *longest)
 {
-    double sum = 0, scaled = 0, same_scene = 0, all = 0, max_own = 0, max_scaled = 0, max_scene = 0, max_all = 0;
+    double sum = 0, scaled = 0, same_scene = 0, all = 0;
+    double max_own = 0, max_scaled = 0, max_scene = 0, max_all = 0;
     int n = 0, ns = 0, nsc = 0;
     for (int k = 0; k < nd; k++) {
-        all += d[k].wall, max_all = fmax(max_all, d[k].wall);
+        const double wall = d[k].wall * (H > 0 && d[k].H > 0 ? H / d[k].H : 1.0);
+        all += wall, max_all = fmax(max_all, wall);
         if (strcmp(d[k].scene, scene) != 0) continue;
-        same_scene += d[k].wall, nsc++, max_scene = fmax(max_scene, d[k].wall);
+        same_scene += wall, nsc++, max_scene = fmax(max_scene, wall);
         if (strcmp(d[k].model, model) != 0) continue;
-        if (same_kn(d[k].kn, kn)) sum += d[k].wall, n++, max_own = fmax(max_own, d[k].wall);
+        if (same_kn(d[k].kn, kn)) sum += wall, n++, max_own = fmax(max_own, wall);
         if (!isnan(kn) && !isnan(d[k].kn) && d[k].kn > 0) {
-            const double w = d[k].wall * sqrt(kn / d[k].kn);
+            const double w = wall * sqrt(kn / d[k].kn);
             scaled += w, ns++, max_scaled = fmax(max_scaled, w);
         }
     }
@@ -146,9 +151,23 @@ int eta_estimate(struct db *db, long long campaign_id, int slots, double now, st
 {
     memset(out, 0, sizeof *out);
     out->seconds = -1;
-    sqlite3_stmt *st = db_stmt(db, "SELECT j.scene, j.kn, t.total, j.model FROM jobs j JOIN (SELECT job_id, sum(wall_s) "
-                                   "AS total FROM attempts WHERE state <> 'lost' AND wall_s IS NOT NULL GROUP "
-                                   "BY job_id) t ON t.job_id = j.id WHERE j.state = 'done'");
+    /* H is a column of jobs once some campaign set it (the parameter columns are added as campaigns come) */
+    sqlite3_stmt *st = db_stmt(db, "SELECT count(*) FROM pragma_table_info('jobs') WHERE name = 'H'");
+    if (!st) return -1;
+    const int has_h = sqlite3_step(st) == SQLITE_ROW && sqlite3_column_int(st, 0);
+    sqlite3_reset(st);
+    /* (literals: db_stmt caches by the text's address) */
+#define DONE_SQL(H)                                                                                          \
+    "SELECT j.scene, j.kn, t.total, j.model, " H " FROM jobs j JOIN (SELECT job_id, sum(wall_s) AS total "   \
+    "FROM attempts WHERE state <> 'lost' AND wall_s IS NOT NULL GROUP BY job_id) t ON t.job_id = j.id "      \
+    "WHERE j.state = 'done'"
+#define LEFT_SQL(H)                                                                                          \
+    "SELECT j.scene, j.kn, j.state, j.model, (SELECT coalesce(sum(a.wall_s), 0) FROM attempts a WHERE "      \
+    "a.job_id = j.id AND a.state NOT IN ('lost', 'running', 'launching') AND a.wall_s IS NOT NULL), "        \
+    "(SELECT max(a.started_at) FROM attempts a WHERE a.job_id = j.id AND a.state IN ('running', "            \
+    "'launching')), j.run_dir, " H " FROM jobs j WHERE j.state IN ('pending', 'running') AND (?1 = 0 OR "    \
+    "j.id IN (SELECT job_id FROM campaign_jobs WHERE campaign_id = ?1)) ORDER BY j.id"
+    st = db_stmt(db, has_h ? DONE_SQL("j.\"H\"") : DONE_SQL("NULL"));
     if (!st) return -1;
     struct done_job *d = NULL;
     double *running = NULL, *pending = NULL;
@@ -159,15 +178,11 @@ int eta_estimate(struct db *db, long long campaign_id, int slots, double now, st
         d[nd].kn = sqlite3_column_type(st, 1) == SQLITE_NULL ? NAN : sqlite3_column_double(st, 1);
         d[nd].wall = sqlite3_column_double(st, 2);
         d[nd].model = xstrdup(text_or_empty(st, 3));
+        d[nd].H = sqlite3_column_type(st, 4) == SQLITE_NULL ? NAN : sqlite3_column_double(st, 4);
         nd++;
     }
     sqlite3_reset(st);
-    st = db_stmt(db, "SELECT j.scene, j.kn, j.state, j.model, (SELECT coalesce(sum(a.wall_s), 0) FROM attempts a WHERE "
-                     "a.job_id = j.id AND a.state NOT IN ('lost', 'running', 'launching') AND a.wall_s IS NOT "
-                     "NULL), (SELECT max(a.started_at) FROM attempts a WHERE a.job_id = j.id AND a.state IN "
-                     "('running', 'launching')), j.run_dir FROM jobs j WHERE j.state IN ('pending', 'running') "
-                     "AND (?1 = 0 "
-                     "OR j.id IN (SELECT job_id FROM campaign_jobs WHERE campaign_id = ?1)) ORDER BY j.id");
+    st = db_stmt(db, has_h ? LEFT_SQL("j.\"H\"") : LEFT_SQL("NULL"));
     if (!st) goto done;
     sqlite3_bind_int64(st, 1, campaign_id);
     while (sqlite3_step(st) == SQLITE_ROW) {
@@ -177,7 +192,8 @@ int eta_estimate(struct db *db, long long campaign_id, int slots, double now, st
         const double kn = sqlite3_column_type(st, 1) == SQLITE_NULL ? NAN : sqlite3_column_double(st, 1);
         int own = 0;
         double longest = 0;
-        const double p = predict(d, nd, scene, text_or_empty(st, 3), kn, &own, &longest);
+        const double h = sqlite3_column_type(st, 7) == SQLITE_NULL ? NAN : sqlite3_column_double(st, 7);
+        const double p = predict(d, nd, scene, text_or_empty(st, 3), kn, h, &own, &longest);
         out->same_class += own;
         if (strcmp((const char *)sqlite3_column_text(st, 2), "running") == 0) {
             double ran = sqlite3_column_double(st, 4), prog = -1;

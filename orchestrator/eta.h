@@ -4,7 +4,9 @@
  * (all its attempts but lost ones: a resumed job's attempts add up) of the done jobs of the same scene,
  * contact model and k_n; else the done jobs of the same scene and model scaled by (k_n / k_n')^1/2 (the
  * steps of a run grow as the inverse time step, t_c ~ (m/k_n)^1/2); else the done jobs of the same scene;
- * else the mean of all done jobs. A running job has its prediction
+ * else the mean of all done jobs. Each done job's time is first scaled by H/H' when both jobs have a pile
+ * height H (a job's grains, and the cost of its steps, grow with it: the ramps of one campaign span H = 10 to
+ * 40 d). A running job has its prediction
  * less the time it has run left; once past that mean, the longest of those done jobs less its time (those
  * that ran to t-max bound it); past that too, a tenth of the prediction (it has outlived them all). A
  * running job whose log tells its progress (checkpoints since its attempt began, and its t-max) is also

@@ -686,6 +686,37 @@ static void test_eta(void)
           "eta without progress since the attempt began: %.6g s (want %.6g)", e.seconds, want1);
     free(f);
     free(rd);
+    /* the pile height: once jobs has an H column, a done job's wall time is scaled by H/H' (ramps of 10 and
+     * 20 d took 100 and 400 s: a 40 d ramp is predicted (400 + 800) / 2 = 600 s, not their mean 250) */
+    db_exec(db, "ALTER TABLE jobs ADD COLUMN \"H\" REAL");
+    const char *hrows[][3] = {{"h10", "10", "100"}, {"h20", "20", "400"}};
+    for (int k = 0; k < 2; k++) {
+        char *sql = xasprintf("INSERT INTO jobs(hash, scene, params, run_dir, created_at, state_changed_at, "
+                              "kn, model, H, state) VALUES ('%s', 'ramp', '{}', 'rh%d', 0, 0, 3e5, "
+                              "'hooke_jkr', %s, 'running')",
+                              hrows[k][0], k, hrows[k][1]);
+        db_exec(db, sql);
+        free(sql);
+        sql = xasprintf("UPDATE jobs SET state = 'done' WHERE hash = '%s'", hrows[k][0]);
+        db_exec(db, sql);
+        free(sql);
+        sql = xasprintf("INSERT INTO attempts(job_id, attempt_no, state, wall_s, started_at) SELECT id, 1, "
+                        "'done', %s, 0 FROM jobs WHERE hash = '%s'",
+                        hrows[k][2], hrows[k][0]);
+        db_exec(db, sql);
+        free(sql);
+    }
+    db_exec(db, "INSERT INTO campaigns(name, created_at) VALUES ('hc', 0)");
+    db_exec(db, "INSERT INTO jobs(hash, scene, params, run_dir, created_at, state_changed_at, kn, model, H) "
+                "VALUES ('h40', 'ramp', '{}', 'rh40', 0, 0, 3e5, 'hooke_jkr', 40)");
+    db_exec(db, "INSERT INTO campaign_jobs(campaign_id, job_id, position) SELECT c.id, j.id, 0 FROM "
+                "campaigns c, jobs j WHERE c.name = 'hc' AND j.hash = 'h40'");
+    sqlite3_stmt *cst = NULL;
+    sqlite3_prepare_v2(db_sql(db), "SELECT id FROM campaigns WHERE name = 'hc'", -1, &cst, NULL);
+    const long long cid = cst && sqlite3_step(cst) == SQLITE_ROW ? sqlite3_column_int64(cst, 0) : -1;
+    sqlite3_finalize(cst);
+    CHECK(eta_estimate(db, cid, 1, 1000, &e) == 0 && fabs(e.seconds - 600) < 1e-6 && e.left == 1,
+          "eta scaled by the pile height: %.6g s (want 600), %lld left", e.seconds, e.left);
     db_close(db);
     free(path);
 }
