@@ -44,6 +44,7 @@ double eta_schedule(const double *running, int nr, const double *pending, int np
 struct done_job {
     char *scene, *model;
     double kn, H, wall;
+    double rate; /* wall seconds per unit of simulated time (its results' sim_time), NaN when unknown */
 };
 
 static const char *text_or_empty(sqlite3_stmt *st, int col)
@@ -57,35 +58,49 @@ static int same_kn(double a, double b)
     return (isnan(a) && isnan(b)) || (!isnan(a) && !isnan(b) && fabs(a - b) <= 1e-9 * fabs(b));
 }
 
+/* one set of done jobs in predict: the sum, count and largest of their (scaled) wall times, and the sum and
+ * count of their (scaled) rates */
+struct tier {
+    double sum, max, rate_sum;
+    int n, n_rate;
+};
+
+static void tier_add(struct tier *t, double wall, double rate)
+{
+    t->sum += wall, t->n++, t->max = fmax(t->max, wall);
+    if (!isnan(rate)) t->rate_sum += rate, t->n_rate++;
+}
+
 /* The predicted wall time of a job of scene, model, kn and pile height H from the done jobs d[0..nd) (eta.h):
  * those of its scene, model and k_n; else of its scene and model, scaled by (k_n/k_n')^1/2 (k_n of another
  * model is another quantity: Hertz-DMT's has other units); else of its scene; else all. Each done job's wall
  * time is first scaled by H/H' when both have a height (the grains, and so the cost of a step, grow with
  * it). The mean of that set, and in *longest its largest value (the same scaling). *own = 1 when it comes
- * from the first. nd > 0. */
+ * from the first. *to_tmax: the time to run to t-max tmax at the mean rate of the same set (wall seconds per
+ * simulated time, the same scalings), never below the mean; the mean when tmax or the rates are unknown.
+ * nd > 0. */
 static double predict(const struct done_job *d, int nd, const char *scene, const char *model, double kn,
-                      double H, int *own, double *longest)
+                      double H, double tmax, int *own, double *longest, double *to_tmax)
 {
-    double sum = 0, scaled = 0, same_scene = 0, all = 0;
-    double max_own = 0, max_scaled = 0, max_scene = 0, max_all = 0;
-    int n = 0, ns = 0, nsc = 0;
+    struct tier own_t = {0}, scaled = {0}, same_scene = {0}, all = {0};
     for (int k = 0; k < nd; k++) {
-        const double wall = d[k].wall * (H > 0 && d[k].H > 0 ? H / d[k].H : 1.0);
-        all += wall, max_all = fmax(max_all, wall);
+        const double f = H > 0 && d[k].H > 0 ? H / d[k].H : 1.0, wall = d[k].wall * f, rate = d[k].rate * f;
+        tier_add(&all, wall, rate);
         if (strcmp(d[k].scene, scene) != 0) continue;
-        same_scene += wall, nsc++, max_scene = fmax(max_scene, wall);
+        tier_add(&same_scene, wall, rate);
         if (strcmp(d[k].model, model) != 0) continue;
-        if (same_kn(d[k].kn, kn)) sum += wall, n++, max_own = fmax(max_own, wall);
+        if (same_kn(d[k].kn, kn)) tier_add(&own_t, wall, rate);
         if (!isnan(kn) && !isnan(d[k].kn) && d[k].kn > 0) {
-            const double w = wall * sqrt(kn / d[k].kn);
-            scaled += w, ns++, max_scaled = fmax(max_scaled, w);
+            const double g = sqrt(kn / d[k].kn);
+            tier_add(&scaled, wall * g, rate * g);
         }
     }
-    *own = n > 0;
-    if (n > 0) return *longest = max_own, sum / n;
-    if (ns > 0) return *longest = max_scaled, scaled / ns;
-    if (nsc > 0) return *longest = max_scene, same_scene / nsc;
-    return *longest = max_all, all / nd;
+    *own = own_t.n > 0;
+    const struct tier *t = own_t.n ? &own_t : scaled.n ? &scaled : same_scene.n ? &same_scene : &all;
+    const double mean = t->sum / t->n;
+    *longest = t->max;
+    *to_tmax = tmax > 0 && t->n_rate ? fmax(mean, t->rate_sum / t->n_rate * tmax) : mean;
+    return mean;
 }
 
 /* The value of "KEY: value" in the run directory's params file (dem's record of its parameters), or NaN. */
@@ -150,27 +165,31 @@ static double progress_left(const char *run_dir, double started_at, double now)
 int eta_estimate(struct db *db, long long campaign_id, int slots, double now, struct eta *out)
 {
     memset(out, 0, sizeof *out);
-    out->seconds = -1;
+    out->seconds = out->seconds_max = -1;
     /* H is a column of jobs once some campaign set it (the parameter columns are added as campaigns come) */
     sqlite3_stmt *st = db_stmt(db, "SELECT count(*) FROM pragma_table_info('jobs') WHERE name = 'H'");
     if (!st) return -1;
     const int has_h = sqlite3_step(st) == SQLITE_ROW && sqlite3_column_int(st, 0);
     sqlite3_reset(st);
+    st = db_stmt(db, "SELECT count(*) FROM pragma_table_info('jobs') WHERE name = 't_max'");
+    if (!st) return -1;
+    const int has_t = sqlite3_step(st) == SQLITE_ROW && sqlite3_column_int(st, 0);
+    sqlite3_reset(st);
     /* (literals: db_stmt caches by the text's address) */
 #define DONE_SQL(H)                                                                                          \
-    "SELECT j.scene, j.kn, t.total, j.model, " H " FROM jobs j JOIN (SELECT job_id, sum(wall_s) AS total "   \
-    "FROM attempts WHERE state <> 'lost' AND wall_s IS NOT NULL GROUP BY job_id) t ON t.job_id = j.id "      \
-    "WHERE j.state = 'done'"
-#define LEFT_SQL(H)                                                                                          \
+    "SELECT j.scene, j.kn, t.total, j.model, " H ", r.sim_time FROM jobs j JOIN (SELECT job_id, "        \
+    "sum(wall_s) AS total FROM attempts WHERE state <> 'lost' AND wall_s IS NOT NULL GROUP BY "         \
+    "job_id) t ON t.job_id = j.id LEFT JOIN results r ON r.job_id = j.id WHERE j.state = 'done'"
+#define LEFT_SQL(H, T)                                                                                       \
     "SELECT j.scene, j.kn, j.state, j.model, (SELECT coalesce(sum(a.wall_s), 0) FROM attempts a WHERE "      \
     "a.job_id = j.id AND a.state NOT IN ('lost', 'running', 'launching') AND a.wall_s IS NOT NULL), "        \
     "(SELECT max(a.started_at) FROM attempts a WHERE a.job_id = j.id AND a.state IN ('running', "            \
-    "'launching')), j.run_dir, " H " FROM jobs j WHERE j.state IN ('pending', 'running') AND (?1 = 0 OR "    \
-    "j.id IN (SELECT job_id FROM campaign_jobs WHERE campaign_id = ?1)) ORDER BY j.id"
+    "'launching')), j.run_dir, " H ", " T " FROM jobs j WHERE j.state IN ('pending', 'running') AND "        \
+    "(?1 = 0 OR j.id IN (SELECT job_id FROM campaign_jobs WHERE campaign_id = ?1)) ORDER BY j.id"
     st = db_stmt(db, has_h ? DONE_SQL("j.\"H\"") : DONE_SQL("NULL"));
     if (!st) return -1;
     struct done_job *d = NULL;
-    double *running = NULL, *pending = NULL;
+    double *running = NULL, *pending = NULL, *running_max = NULL, *pending_max = NULL;
     int nd = 0, cap = 0, rc = -1, nr = 0, np = 0, cr = 0, cp = 0;
     while (sqlite3_step(st) == SQLITE_ROW) {
         if (nd == cap) d = xrealloc(d, (size_t)(cap = cap ? 2 * cap : 64) * sizeof *d);
@@ -179,10 +198,14 @@ int eta_estimate(struct db *db, long long campaign_id, int slots, double now, st
         d[nd].wall = sqlite3_column_double(st, 2);
         d[nd].model = xstrdup(text_or_empty(st, 3));
         d[nd].H = sqlite3_column_type(st, 4) == SQLITE_NULL ? NAN : sqlite3_column_double(st, 4);
+        const double sim = sqlite3_column_type(st, 5) == SQLITE_NULL ? NAN : sqlite3_column_double(st, 5);
+        d[nd].rate = sim > 0 ? d[nd].wall / sim : NAN;
         nd++;
     }
     sqlite3_reset(st);
-    st = db_stmt(db, has_h ? LEFT_SQL("j.\"H\"") : LEFT_SQL("NULL"));
+    const char *left_sql = has_h ? (has_t ? LEFT_SQL("j.\"H\"", "j.t_max") : LEFT_SQL("j.\"H\"", "NULL"))
+                                 : (has_t ? LEFT_SQL("NULL", "j.t_max") : LEFT_SQL("NULL", "NULL"));
+    st = db_stmt(db, left_sql);
     if (!st) goto done;
     sqlite3_bind_int64(st, 1, campaign_id);
     while (sqlite3_step(st) == SQLITE_ROW) {
@@ -193,7 +216,9 @@ int eta_estimate(struct db *db, long long campaign_id, int slots, double now, st
         int own = 0;
         double longest = 0;
         const double h = sqlite3_column_type(st, 7) == SQLITE_NULL ? NAN : sqlite3_column_double(st, 7);
-        const double p = predict(d, nd, scene, text_or_empty(st, 3), kn, h, &own, &longest);
+        const double tmax = sqlite3_column_type(st, 8) == SQLITE_NULL ? NAN : sqlite3_column_double(st, 8);
+        double upper = 0;
+        const double p = predict(d, nd, scene, text_or_empty(st, 3), kn, h, tmax, &own, &longest, &upper);
         out->same_class += own;
         if (strcmp((const char *)sqlite3_column_text(st, 2), "running") == 0) {
             double ran = sqlite3_column_double(st, 4), prog = -1;
@@ -206,26 +231,40 @@ int eta_estimate(struct db *db, long long campaign_id, int slots, double now, st
                     free(dir);
                 }
             }
-            if (nr == cr) running = xrealloc(running, (size_t)(cr = cr ? 2 * cr : 16) * sizeof *running);
+            if (nr == cr) {
+                cr = cr ? 2 * cr : 16;
+                running = xrealloc(running, (size_t)cr * sizeof *running);
+                running_max = xrealloc(running_max, (size_t)cr * sizeof *running_max);
+            }
             /* past the mean: the longest of its kind (a run to t-max) bounds it; past that, a tenth */
             double left = p - ran;
             if (left < 0.1 * p) left = longest - ran;
             left = left > 0.1 * p ? left : 0.1 * p;
             /* its own progress to t-max bounds it; past the mean of its class, it is the better guess */
             if (prog >= 0) left = ran > p ? prog : fmin(left, prog);
+            /* at most: its own pace to t-max, else the class's rate to t-max, less what it has run */
+            running_max[nr] = fmax(left, prog >= 0 ? prog : upper - ran);
             running[nr++] = left;
         } else {
-            if (np == cp) pending = xrealloc(pending, (size_t)(cp = cp ? 2 * cp : 64) * sizeof *pending);
+            if (np == cp) {
+                cp = cp ? 2 * cp : 64;
+                pending = xrealloc(pending, (size_t)cp * sizeof *pending);
+                pending_max = xrealloc(pending_max, (size_t)cp * sizeof *pending_max);
+            }
+            pending_max[np] = upper;
             pending[np++] = p;
         }
     }
     sqlite3_reset(st);
     out->basis = nd;
     if (nd > 0) out->seconds = out->left ? eta_schedule(running, nr, pending, np, slots) : 0;
+    if (nd > 0) out->seconds_max = out->left ? eta_schedule(running_max, nr, pending_max, np, slots) : 0;
     rc = 0;
 done:
     free(running);
     free(pending);
+    free(running_max);
+    free(pending_max);
     for (int k = 0; k < nd; k++) free(d[k].scene), free(d[k].model);
     free(d);
     return rc;

@@ -16,7 +16,9 @@
  * the slot that frees first; the ETA is when the last slot frees. The mean over all jobs that this replaces
  * was off by 2x for the paper campaigns, whose jobs at k_n = 2e6 run 3x longer than those at 2e5.
  * Predictions know nothing of a run that ends early (steady or arrested): they are means over the jobs that
- * did. */
+ * did. The bound seconds_max asks instead how long each job takes to reach its t-max: at its own pace when
+ * it is running and its log tells, else at the mean rate (wall seconds per simulated time) of the done jobs
+ * it is predicted from, times its t-max; never below the prediction. */
 #ifndef SWEEP_ETA_H
 #define SWEEP_ETA_H
 #include <stddef.h>
@@ -25,6 +27,7 @@
 
 struct eta {
     double seconds;        /* < 0: unknown (no job done yet) */
+    double seconds_max;    /* the same if every job ran to its t-max (>= seconds; a bound, not a guess) */
     long long left;        /* unfinished jobs in scope */
     long long basis;       /* done jobs the predictions come from */
     long long same_class;  /* unfinished jobs predicted from done jobs of their own scene, model and k_n */

@@ -74,10 +74,13 @@ int report_status(struct db *db, int verbose, FILE *out)
             name, total, n[JS_DONE], n[JS_RUNNING], n[JS_PENDING], n[JS_FAILED], n[JS_CANCELLED]);
         struct eta ce; /* as if run alone (`sweep resume --campaign NAME`) */
         if (n[JS_PENDING] + n[JS_RUNNING] > 0 && eta_estimate(db, cid, slots, now, &ce) == 0 && ce.seconds >= 0) {
-            char eta[32];
+            char eta[32], most[32];
             format_duration(ce.seconds, eta, sizeof eta);
-            fprintf(out, "  ETA on its own %s (%lld of %lld left predicted from done jobs of their scene, model and k_n)\n",
-                    eta, ce.same_class, ce.left);
+            format_duration(ce.seconds_max, most, sizeof most);
+            fprintf(out,
+                    "  ETA on its own %s, at most %s if every job runs to its t-max (%lld of %lld left "
+                    "predicted from done jobs of their scene, model and k_n)\n",
+                    eta, most, ce.same_class, ce.left);
         }
         /* progress per axis: done / total for each value */
         st = NULL;
@@ -138,11 +141,13 @@ int report_status(struct db *db, int verbose, FILE *out)
     else if (e.left == 0)
         fprintf(out, "nothing left to run\n");
     else if (e.seconds >= 0) {
-        char eta[32];
+        char eta[32], most[32];
         format_duration(e.seconds, eta, sizeof eta);
-        fprintf(out, "ETA %s (%lld jobs left, %lld of them predicted from done jobs of their own scene, model and k_n; "
-                     "%lld done jobs; %d slot(s))\n",
-                eta, e.left, e.same_class, e.basis, slots);
+        format_duration(e.seconds_max, most, sizeof most);
+        fprintf(out,
+                "ETA %s, at most %s if every job runs to its t-max (%lld jobs left, %lld of them predicted "
+                "from done jobs of their own scene, model and k_n; %lld done jobs; %d slot(s))\n",
+                eta, most, e.left, e.same_class, e.basis, slots);
     } else {
         fprintf(out, "ETA unknown (%lld jobs left, none finished yet)\n", e.left);
     }

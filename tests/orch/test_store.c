@@ -645,6 +645,8 @@ static void test_eta(void)
     const double want2 = 200 + p3;
     CHECK(eta_estimate(db, 0, 2, 1000, &e) == 0 && fabs(e.seconds - want2) < 1e-6,
           "eta on 2 slots: %.6g s (want %.6g)", e.seconds, want2);
+    CHECK(e.seconds_max >= e.seconds, "the bound is no lower than the estimate (%g, %g)", e.seconds_max,
+          e.seconds);
     /* a job past its mean (200) but not past the longest of its class (b, 300): that bounds it */
     CHECK(eta_estimate(db, 0, 1, 1000 + 200, &e) == 0 && fabs(e.seconds - (want1 - 150 + 50)) < 1e-6,
           "eta with a running job past the mean of its class: %.6g s (want %.6g)", e.seconds, want1 - 150 + 50);
@@ -689,7 +691,8 @@ static void test_eta(void)
     /* the pile height: once jobs has an H column, a done job's wall time is scaled by H/H' (ramps of 10 and
      * 20 d took 100 and 400 s: a 40 d ramp is predicted (400 + 800) / 2 = 600 s, not their mean 250) */
     db_exec(db, "ALTER TABLE jobs ADD COLUMN \"H\" REAL");
-    const char *hrows[][3] = {{"h10", "10", "100"}, {"h20", "20", "400"}};
+    db_exec(db, "ALTER TABLE jobs ADD COLUMN t_max REAL");
+    const char *hrows[][4] = {{"h10", "10", "100", "50"}, {"h20", "20", "400", "100"}}; /* ..., sim_time */
     for (int k = 0; k < 2; k++) {
         char *sql = xasprintf("INSERT INTO jobs(hash, scene, params, run_dir, created_at, state_changed_at, "
                               "kn, model, H, state) VALUES ('%s', 'ramp', '{}', 'rh%d', 0, 0, 3e5, "
@@ -705,10 +708,15 @@ static void test_eta(void)
                         hrows[k][2], hrows[k][0]);
         db_exec(db, sql);
         free(sql);
+        sql = xasprintf("INSERT INTO results(job_id, ingested_at, sim_time) SELECT id, 0, %s FROM jobs WHERE "
+                        "hash = '%s'",
+                        hrows[k][3], hrows[k][0]);
+        db_exec(db, sql);
+        free(sql);
     }
     db_exec(db, "INSERT INTO campaigns(name, created_at) VALUES ('hc', 0)");
-    db_exec(db, "INSERT INTO jobs(hash, scene, params, run_dir, created_at, state_changed_at, kn, model, H) "
-                "VALUES ('h40', 'ramp', '{}', 'rh40', 0, 0, 3e5, 'hooke_jkr', 40)");
+    db_exec(db, "INSERT INTO jobs(hash, scene, params, run_dir, created_at, state_changed_at, kn, model, H, "
+                "t_max) VALUES ('h40', 'ramp', '{}', 'rh40', 0, 0, 3e5, 'hooke_jkr', 40, 200)");
     db_exec(db, "INSERT INTO campaign_jobs(campaign_id, job_id, position) SELECT c.id, j.id, 0 FROM "
                 "campaigns c, jobs j WHERE c.name = 'hc' AND j.hash = 'h40'");
     sqlite3_stmt *cst = NULL;
@@ -717,6 +725,9 @@ static void test_eta(void)
     sqlite3_finalize(cst);
     CHECK(eta_estimate(db, cid, 1, 1000, &e) == 0 && fabs(e.seconds - 600) < 1e-6 && e.left == 1,
           "eta scaled by the pile height: %.6g s (want 600), %lld left", e.seconds, e.left);
+    /* at most: to its t-max of 200 at their rates, 2 and 4 s per unit of time, scaled to H = 40: 8 x 200 */
+    CHECK(fabs(e.seconds_max - 1600) < 1e-6, "eta if it runs to its t-max: %.6g s (want 1600)",
+          e.seconds_max);
     db_close(db);
     free(path);
 }
