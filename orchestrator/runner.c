@@ -205,9 +205,11 @@ static void show_progress(struct runner *r, int force)
         total += n[i];
     long long finished = n[JS_DONE] + n[JS_FAILED] + n[JS_CANCELLED];
     struct eta e;
-    if (eta_estimate(r->db, r->o->campaign_id, r->o->slots, now_wall(), &e) != 0) e.seconds = -1;
-    char es[32];
+    if (eta_estimate(r->db, r->o->campaign_id, r->o->slots, now_wall(), &e) != 0)
+        e.seconds = e.seconds_max = -1;
+    char es[32], em[32];
     format_duration(e.seconds, es, sizeof es);
+    format_duration(e.seconds_max, em, sizeof em);
     if (r->o->progress) {
         int width = 30;
         int fill = total ? (int)(width * finished / total) : 0;
@@ -215,13 +217,15 @@ static void show_progress(struct runner *r, int force)
         for (int i = 0; i < width; i++)
             bar[i] = i < fill ? '#' : '.';
         bar[width] = '\0';
-        fprintf(stderr, "\r\033[K[%s] %lld/%lld done  %lld running  %lld pending  %lld failed  ETA %s", bar,
-                n[JS_DONE], total, n[JS_RUNNING], n[JS_PENDING], n[JS_FAILED], es);
+        fprintf(stderr, "\r\033[K[%s] %lld/%lld done  %lld running  %lld pending  %lld failed  ETA %s "
+                "(<= %s)", bar, n[JS_DONE], total, n[JS_RUNNING], n[JS_PENDING], n[JS_FAILED], es, em);
         fflush(stderr);
         r->progress_shown = 1;
     } else if (!r->o->quiet) {
-        fprintf(stderr, "sweep: progress %lld/%lld done, %lld running, %lld pending, %lld failed, ETA %s\n",
-                n[JS_DONE], total, n[JS_RUNNING], n[JS_PENDING], n[JS_FAILED], es);
+        fprintf(stderr,
+                "sweep: progress %lld/%lld done, %lld running, %lld pending, %lld failed, ETA %s "
+                "(at most %s)\n",
+                n[JS_DONE], total, n[JS_RUNNING], n[JS_PENDING], n[JS_FAILED], es, em);
     }
 }
 
