@@ -1337,7 +1337,7 @@ static void compute_rheology(struct analysis *a)
         }
         /* distinct jobs per bin: samples come grouped by job */
         for (size_t i = 0; i < n; i++) {
-            struct rbin key;
+            struct rbin key = {0};
             key.b.ix = (long)floor(C[i] / o->c_width);
             key.b.iy = (long)floor(I[i] / o->i_width);
             struct rbin *r = bsearch(&key, a->rb + first, nb, sizeof *r, by_bin_key);
