@@ -13,7 +13,7 @@ set key inside left top spacing 1.1 font ",9"
 set xrange [0:]
 set yrange [0:]
 $d1 << EOD
-0 1.01792282 0
+0 1.118137121 0.1213375308
 100 15.94346871 0
 EOD
 plot $d1 using 1:2:3 with yerrorlines pt 1 title "hooke_jkr" noenhanced, \

@@ -15,6 +15,7 @@ set yrange [0:]
 $d0 << EOD
 10.00685013 4.56038434
 20.34927035 8.221638897
+9.969465906 4.6488383
 EOD
 $d2 << EOD
 10.10789499 19.41708561
@@ -26,8 +27,8 @@ $d4 << EOD
 19.48353363 9.927356228
 19.79784209 9.443086275
 EOD
-plot $d0 using 1:2 with points pt 1 ps 1.2 title "hooke_jkr Nc=0: 1.02 + 0.354 sigma" noenhanced, \
-     [x=0:21.36673386] 1.0179228 + 0.35400365*x with lines dt 2 lw 2 title "" noenhanced, \
+plot $d0 using 1:2 with points pt 1 ps 1.2 title "hooke_jkr Nc=0: 1.12 + 0.349 sigma" noenhanced, \
+     [x=0:21.36673386] 1.1181371 + 0.34906994*x with lines dt 2 lw 2 title "" noenhanced, \
      $d2 using 1:2 with points pt 2 ps 1.2 title "hooke_jkr Nc=100: 15.9 + 0.344 sigma" noenhanced, \
      [x=0:24.19599844] 15.943469 + 0.34365384*x with lines dt 2 lw 2 title "" noenhanced, \
      $d4 using 1:2 with points pt 3 ps 1.2 title "left out (thin-pile tail, no start)" noenhanced
