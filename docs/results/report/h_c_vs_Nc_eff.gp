@@ -12,12 +12,17 @@ set grid
 set key outside right top spacing 1.1 font ",9"
 set logscale x
 $d0 << EOD
-0.460320372 0
+1.301982626 14.89037485
 EOD
 $d1 << EOD
-1.164528663 4.589595975
+0.460320372 0
+1.301982626 12.18292105
 EOD
 $d2 << EOD
+1.164528663 4.589595975
+1.301982626 11.24912804
+EOD
+$d3 << EOD
 0.04117230573 0
 0.1627478283 0
 0.460320372 0
@@ -36,30 +41,34 @@ $d2 << EOD
 0.4117230573 0
 1.000571504 3.656555403
 0.9993570208 3.213433358
+1.165812641 5.558291831
+1.164278878 4.686006402
+1.301170007 5.868881305
 1.227780579 8.775648933
 0.8997554062 6.861860229
 1.100735841 9.072647013
 EOD
-$d4 << EOD
+$d5 << EOD
 0.460320372 0
 1.301982626 6.034951706
 1.164184113 3.857034945
 1.590541458 5.596835471
 1.164528663 2.523438452
 EOD
-$d6 << EOD
+$d7 << EOD
 1.164184113 2.628947014
 1.590541458 4.453324495
 EOD
-$d7 << EOD
+$d8 << EOD
 0.6 0
-0.6 9.072647013
+0.6 14.89037485
 EOD
-plot $d0 using 1:2 with points pt 1 ps 1.2 title "theta = 27 deg" noenhanced, \
-     $d1 using 1:2 with points pt 2 ps 1.2 title "theta = 28 deg" noenhanced, \
-     $d2 using 1:2 with points pt 3 ps 1.2 title "theta = 29 deg" noenhanced, \
-     [x=0.8997554062:1.301982626] 4.80492*x**(0.46423) with lines dt 2 lw 2 title "29 deg plug flow: 4.8 Nc_eff^0.464 (R2 0.027)" noenhanced, \
-     $d4 using 1:2 with points pt 4 ps 1.2 title "theta = 30 deg" noenhanced, \
+plot $d0 using 1:2 with points pt 1 ps 1.2 title "theta = 26 deg" noenhanced, \
+     $d1 using 1:2 with points pt 2 ps 1.2 title "theta = 27 deg" noenhanced, \
+     $d2 using 1:2 with points pt 3 ps 1.2 title "theta = 28 deg" noenhanced, \
+     $d3 using 1:2 with points pt 4 ps 1.2 title "theta = 29 deg" noenhanced, \
+     [x=0.8997554062:1.301982626] 4.7866*x**(0.512699) with lines dt 2 lw 2 title "29 deg plug flow: 4.79 Nc_eff^0.513 (R2 0.035)" noenhanced, \
+     $d5 using 1:2 with points pt 5 ps 1.2 title "theta = 30 deg" noenhanced, \
      [x=1.164184113:1.590541458] 2.59889*x**(1.91315) with lines dt 2 lw 2 title "30 deg plug flow: 2.6 Nc_eff^1.913 (R2 0.495)" noenhanced, \
-     $d6 using 1:2 with points pt 5 ps 1.2 title "theta = 32 deg" noenhanced, \
-     $d7 using 1:2 with lines lw 2 title "paper: plug onset Nc_eff = 0.6 (29 deg)" noenhanced
+     $d7 using 1:2 with points pt 6 ps 1.2 title "theta = 32 deg" noenhanced, \
+     $d8 using 1:2 with lines lw 2 title "paper: plug onset Nc_eff = 0.6 (29 deg)" noenhanced

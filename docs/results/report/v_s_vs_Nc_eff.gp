@@ -13,12 +13,17 @@ set key outside right top spacing 1.1 font ",9"
 set logscale x
 set logscale y
 $d0 << EOD
-0.460320372 4.655721419
+1.301982626 4.27943925
 EOD
 $d1 << EOD
-1.164528663 2.792849196
+0.460320372 4.655721419
+1.301982626 9.172139524
 EOD
 $d2 << EOD
+1.164528663 2.792849196
+1.301982626 14.06843393
+EOD
+$d3 << EOD
 0.04117230573 11.01646021
 0.1627478283 10.5018797
 0.460320372 9.308134775
@@ -37,25 +42,29 @@ $d2 << EOD
 0.4117230573 9.25070874
 1.000571504 5.527836849
 0.9993570208 4.878805073
+1.165812641 4.310762602
+1.164278878 3.573039316
+1.301170007 2.970461924
 1.227780579 4.988123833
 0.8997554062 5.277404553
 1.100735841 3.486047371
 EOD
-$d4 << EOD
+$d5 << EOD
 0.460320372 12.2945569
 1.301982626 5.761744763
 1.164184113 4.559409623
 1.590541458 4.218906357
 1.164528663 7.76419264
 EOD
-$d6 << EOD
+$d7 << EOD
 1.164184113 8.628535195
 1.590541458 9.153452976
 EOD
-plot $d0 using 1:2 with points pt 1 ps 1.2 title "theta = 27 deg" noenhanced, \
-     $d1 using 1:2 with points pt 2 ps 1.2 title "theta = 28 deg" noenhanced, \
-     $d2 using 1:2 with points pt 3 ps 1.2 title "theta = 29 deg" noenhanced, \
-     [x=0.8997554062:1.301982626] 4.738*x**(-0.901798) with lines dt 2 lw 2 title "29 deg plug flow: 4.74 Nc_eff^-0.902 (R2 0.182)" noenhanced, \
-     $d4 using 1:2 with points pt 4 ps 1.2 title "theta = 30 deg" noenhanced, \
+plot $d0 using 1:2 with points pt 1 ps 1.2 title "theta = 26 deg" noenhanced, \
+     $d1 using 1:2 with points pt 2 ps 1.2 title "theta = 27 deg" noenhanced, \
+     $d2 using 1:2 with points pt 3 ps 1.2 title "theta = 28 deg" noenhanced, \
+     $d3 using 1:2 with points pt 4 ps 1.2 title "theta = 29 deg" noenhanced, \
+     [x=0.8997554062:1.301982626] 4.74172*x**(-1.04316) with lines dt 2 lw 2 title "29 deg plug flow: 4.74 Nc_eff^-1.043 (R2 0.225)" noenhanced, \
+     $d5 using 1:2 with points pt 5 ps 1.2 title "theta = 30 deg" noenhanced, \
      [x=1.164184113:1.590541458] 7.18083*x**(-1.09283) with lines dt 2 lw 2 title "30 deg plug flow: 7.18 Nc_eff^-1.093 (R2 0.344)" noenhanced, \
-     $d6 using 1:2 with points pt 5 ps 1.2 title "theta = 32 deg" noenhanced
+     $d7 using 1:2 with points pt 6 ps 1.2 title "theta = 32 deg" noenhanced

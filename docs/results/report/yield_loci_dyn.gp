@@ -13,21 +13,24 @@ set key inside left top spacing 1.1 font ",9"
 set xrange [0:]
 set yrange [0:]
 $d0 << EOD
+4.96898626 2.69752995
+4.876493686 2.797900036
+4.586835091 2.545803826
+12.62614632 6.185041929
+10.1169449 5.211979693
+9.092346092 4.761400329
+EOD
+$d2 << EOD
 3.727488685 2.07115486
 3.397501434 1.917569905
 3.047385939 1.773836505
 2.01987517 1.289381433
 EOD
-$d2 << EOD
+$d4 << EOD
 3.201474155 1.703011445
 3.3111605 1.74156328
 3.805237374 2.03743783
 1.972982462 1.174792397
-EOD
-$d4 << EOD
-4.96898626 2.69752995
-4.876493686 2.797900036
-4.586835091 2.545803826
 EOD
 $d6 << EOD
 4.614963131 2.551944572
@@ -46,12 +49,12 @@ $d10 << EOD
 7.263976696 3.967831294
 5.75828857 2.905130694
 EOD
-plot $d0 using 1:2 with points pt 1 ps 1.2 title "hooke_jkr Nc=138 kn=2e+06 Q=0.94: 0.369 + 0.457 sigma" noenhanced, \
+plot $d0 using 1:2 with points pt 1 ps 1.2 title "hooke_jkr Nc=100 kn=200000 Q=8.7: 0.495 + 0.459 sigma" noenhanced, \
+     [x=0:13.25745364] 0.49529472 + 0.45880524*x with lines dt 2 lw 2 title "" noenhanced, \
+     $d2 using 1:2 with points pt 2 ps 1.2 title "hooke_jkr Nc=138 kn=2e+06 Q=0.94: 0.369 + 0.457 sigma" noenhanced, \
      [x=0:3.91386312] 0.36918042 + 0.45727577*x with lines dt 2 lw 2 title "" noenhanced, \
-     $d2 using 1:2 with points pt 2 ps 1.2 title "hooke_jkr Nc=200 kn=2e+06 Q=8.7: 0.254 + 0.459 sigma" noenhanced, \
+     $d4 using 1:2 with points pt 3 ps 1.2 title "hooke_jkr Nc=200 kn=2e+06 Q=8.7: 0.254 + 0.459 sigma" noenhanced, \
      [x=0:3.995499243] 0.25391735 + 0.45897017*x with lines dt 2 lw 2 title "" noenhanced, \
-     $d4 using 1:2 with points pt 3 ps 1.2 title "hooke_jkr Nc=100 kn=200000 Q=8.7: 0.225 + 0.510 sigma" noenhanced, \
-     [x=0:5.217435573] 0.22515374 + 0.51036667*x with lines dt 2 lw 2 title "" noenhanced, \
      $d6 using 1:2 with points pt 4 ps 1.2 title "hooke_jkr Nc=200 kn=2e+06 Q=2.5: 1.15 + 0.303 sigma" noenhanced, \
      [x=0:4.845711287] 1.1537713 + 0.30296522*x with lines dt 2 lw 2 title "" noenhanced, \
      $d8 using 1:2 with points pt 5 ps 1.2 title "hooke_jkr Nc=215.4 kn=2e+06 Q=8.7: 1.39 + 0.215 sigma" noenhanced, \

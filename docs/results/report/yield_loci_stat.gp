@@ -16,19 +16,26 @@ $d0 << EOD
 10.00685013 4.56038434
 20.34927035 8.221638897
 9.969465906 4.6488383
+20.41248304 8.664584986
 EOD
 $d2 << EOD
+15.09037588 16.18244692
+4.822255958 9.887089915
+EOD
+$d4 << EOD
 10.10789499 19.41708561
 23.04380804 23.86256177
 EOD
-$d4 << EOD
+$d6 << EOD
 9.929095291 4.630013173
 9.784588836 4.878416036
 19.48353363 9.927356228
 19.79784209 9.443086275
 EOD
-plot $d0 using 1:2 with points pt 1 ps 1.2 title "hooke_jkr Nc=0: 1.12 + 0.349 sigma" noenhanced, \
-     [x=0:21.36673386] 1.1181371 + 0.34906994*x with lines dt 2 lw 2 title "" noenhanced, \
-     $d2 using 1:2 with points pt 2 ps 1.2 title "hooke_jkr Nc=100: 15.9 + 0.344 sigma" noenhanced, \
+plot $d0 using 1:2 with points pt 1 ps 1.2 title "hooke_jkr Nc=0: 0.914 + 0.369 sigma" noenhanced, \
+     [x=0:21.43310719] 0.91393755 + 0.36945027*x with lines dt 2 lw 2 title "" noenhanced, \
+     $d2 using 1:2 with points pt 2 ps 1.2 title "hooke_jkr Nc=50: 6.93 + 0.613 sigma" noenhanced, \
+     [x=0:15.84489468] 6.9305776 + 0.61309734*x with lines dt 2 lw 2 title "" noenhanced, \
+     $d4 using 1:2 with points pt 3 ps 1.2 title "hooke_jkr Nc=100: 15.9 + 0.344 sigma" noenhanced, \
      [x=0:24.19599844] 15.943469 + 0.34365384*x with lines dt 2 lw 2 title "" noenhanced, \
-     $d4 using 1:2 with points pt 3 ps 1.2 title "left out (thin-pile tail, no start)" noenhanced
+     $d6 using 1:2 with points pt 4 ps 1.2 title "left out (thin-pile tail, no start)" noenhanced
