@@ -1521,21 +1521,29 @@ static char *exponent_note(const struct search *bs, char which)
                      bs->c.b_lo, bs->c.b_hi, unid, bs->paper.in_region ? "inside" : "outside");
 }
 
+/* The slopes (mu_s^dyn) and their errors of model's dynamic loci that have errors (has_errors) into v, e
+ * (room for a->nm); returns their count; *n_exact (may be NULL) gets the two-point loci left out. */
+static size_t locus_slopes(const struct analysis *a, const char *model, double *v, double *e, size_t *n_exact)
+{
+    size_t n = 0;
+    for (size_t i = 0; i < a->nm; i++) {
+        if (strcmp(a->m[i].model, model)) continue;
+        if (n_exact && a->m[i].dyn.status == FIT_EXACT) ++*n_exact;
+        if (has_errors(&a->m[i].dyn, a->m[i].dyn.se_slope)) {
+            v[n] = a->m[i].dyn.slope;
+            e[n++] = a->m[i].dyn.se_slope;
+        }
+    }
+    return n;
+}
+
 static void compute_comparison(struct analysis *a)
 {
     for (size_t k = 0; k < a->nmodels; k++) {
         const char *model = a->models[k];
-        size_t cap = a->nm + a->np + 1, n = 0;
+        size_t cap = a->nm + a->np + 1, n_exact = 0;
         double *v = xcalloc(cap, sizeof *v), *e = xcalloc(cap, sizeof *e), mean, err, lo, hi;
-        size_t n_exact = 0;
-        for (size_t i = 0; i < a->nm; i++) {
-            if (strcmp(a->m[i].model, model)) continue;
-            if (a->m[i].dyn.status == FIT_EXACT) n_exact++;
-            if (has_errors(&a->m[i].dyn, a->m[i].dyn.se_slope)) {
-                v[n] = a->m[i].dyn.slope;
-                e[n++] = a->m[i].dyn.se_slope;
-            }
-        }
+        size_t n = locus_slopes(a, model, v, e, &n_exact);
         weighted_mean(v, e, n, &mean, &err, &lo, &hi);
         struct compare *c = add_cmp(a, "mu_s_dyn", model, mean, err, n, 0.44, 0.03);
         c->note = n ? xasprintf("1/se^2-weighted mean over %zu locus(es) of 3 points or more, range "
@@ -1648,16 +1656,14 @@ static void compute_comparison(struct analysis *a)
 static const double plug_fracs[] = {0.02, 0.05, 0.10, 0.20};
 #define ONSET_THETA 29.0
 
-/* j's yield point with threshold plug_frac, as dem measures it at the end of an incline run
- * (solver/scene_flow.c: z_base the base top, the bulk window's margins min(3, H/5) d) */
+/* j's yield point with threshold plug_frac, as dem measures it at the end of an incline run (the same
+ * options, measure_opts_flow) */
 static struct ycjob yield_again(const struct job *j, double plug_frac)
 {
     struct ycjob y = {.job_id = j->id, .plug_frac = plug_frac};
     y.h_c = y.z_y = y.sigma = y.tau = NAN;
     struct measure_opts o;
-    measure_opts_default(&o);
-    o.z_base = j->base_top;
-    o.excl_base = o.excl_surf = fmin(o.excl_base, 0.2 * j->H);
+    measure_opts_flow(&o, j->base_top, j->H);
     o.plug_frac = plug_frac;
     const struct profile *p = &j->prof;
     struct measure_surface sf;
@@ -1716,11 +1722,7 @@ static void compute_criteria(struct analysis *a)
             y->model = a->models[k];
             y->plug_frac = plug_fracs[f];
             double *v = xcalloc(b.nm + 1, sizeof *v), *e = xcalloc(b.nm + 1, sizeof *e), lo, hi;
-            for (size_t i = 0; i < b.nm; i++)
-                if (!strcmp(b.m[i].model, y->model) && has_errors(&b.m[i].dyn, b.m[i].dyn.se_slope)) {
-                    v[y->n_loci] = b.m[i].dyn.slope;
-                    e[y->n_loci++] = b.m[i].dyn.se_slope;
-                }
+            y->n_loci = locus_slopes(&b, y->model, v, e, NULL);
             weighted_mean(v, e, y->n_loci, &y->mu, &y->mu_se, &lo, &hi);
             free(v);
             free(e);

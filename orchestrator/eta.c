@@ -53,6 +53,23 @@ static const char *text_or_empty(sqlite3_stmt *st, int col)
     return t ? (const char *)t : "";
 }
 
+/* column i of st as a number, NaN when NULL */
+static double col_num(sqlite3_stmt *st, int i)
+{
+    return sqlite3_column_type(st, i) == SQLITE_NULL ? NAN : sqlite3_column_double(st, i);
+}
+
+/* 1 when the jobs table has the column (parameter columns come with the campaigns), 0 if not, -1: error */
+static int jobs_has_column(struct db *db, const char *name)
+{
+    sqlite3_stmt *st = db_stmt(db, "SELECT count(*) FROM pragma_table_info('jobs') WHERE name = ?");
+    if (!st) return -1;
+    sqlite3_bind_text(st, 1, name, -1, SQLITE_TRANSIENT);
+    const int has = sqlite3_step(st) == SQLITE_ROW && sqlite3_column_int(st, 0);
+    sqlite3_reset(st);
+    return has;
+}
+
 static int same_kn(double a, double b)
 {
     return (isnan(a) && isnan(b)) || (!isnan(a) && !isnan(b) && fabs(a - b) <= 1e-9 * fabs(b));
@@ -166,15 +183,8 @@ int eta_estimate(struct db *db, long long campaign_id, int slots, double now, st
 {
     memset(out, 0, sizeof *out);
     out->seconds = out->seconds_max = -1;
-    /* H is a column of jobs once some campaign set it (the parameter columns are added as campaigns come) */
-    sqlite3_stmt *st = db_stmt(db, "SELECT count(*) FROM pragma_table_info('jobs') WHERE name = 'H'");
-    if (!st) return -1;
-    const int has_h = sqlite3_step(st) == SQLITE_ROW && sqlite3_column_int(st, 0);
-    sqlite3_reset(st);
-    st = db_stmt(db, "SELECT count(*) FROM pragma_table_info('jobs') WHERE name = 't_max'");
-    if (!st) return -1;
-    const int has_t = sqlite3_step(st) == SQLITE_ROW && sqlite3_column_int(st, 0);
-    sqlite3_reset(st);
+    const int has_h = jobs_has_column(db, "H"), has_t = jobs_has_column(db, "t_max");
+    if (has_h < 0 || has_t < 0) return -1;
     /* (literals: db_stmt caches by the text's address) */
 #define DONE_SQL(H)                                                                                          \
     "SELECT j.scene, j.kn, t.total, j.model, " H ", r.sim_time FROM jobs j JOIN (SELECT job_id, "        \
@@ -186,7 +196,7 @@ int eta_estimate(struct db *db, long long campaign_id, int slots, double now, st
     "(SELECT max(a.started_at) FROM attempts a WHERE a.job_id = j.id AND a.state IN ('running', "            \
     "'launching')), j.run_dir, " H ", " T " FROM jobs j WHERE j.state IN ('pending', 'running') AND "        \
     "(?1 = 0 OR j.id IN (SELECT job_id FROM campaign_jobs WHERE campaign_id = ?1)) ORDER BY j.id"
-    st = db_stmt(db, has_h ? DONE_SQL("j.\"H\"") : DONE_SQL("NULL"));
+    sqlite3_stmt *st = db_stmt(db, has_h ? DONE_SQL("j.\"H\"") : DONE_SQL("NULL"));
     if (!st) return -1;
     struct done_job *d = NULL;
     double *running = NULL, *pending = NULL, *running_max = NULL, *pending_max = NULL;
@@ -194,11 +204,11 @@ int eta_estimate(struct db *db, long long campaign_id, int slots, double now, st
     while (sqlite3_step(st) == SQLITE_ROW) {
         if (nd == cap) d = xrealloc(d, (size_t)(cap = cap ? 2 * cap : 64) * sizeof *d);
         d[nd].scene = xstrdup((const char *)sqlite3_column_text(st, 0));
-        d[nd].kn = sqlite3_column_type(st, 1) == SQLITE_NULL ? NAN : sqlite3_column_double(st, 1);
+        d[nd].kn = col_num(st, 1);
         d[nd].wall = sqlite3_column_double(st, 2);
         d[nd].model = xstrdup(text_or_empty(st, 3));
-        d[nd].H = sqlite3_column_type(st, 4) == SQLITE_NULL ? NAN : sqlite3_column_double(st, 4);
-        const double sim = sqlite3_column_type(st, 5) == SQLITE_NULL ? NAN : sqlite3_column_double(st, 5);
+        d[nd].H = col_num(st, 4);
+        const double sim = col_num(st, 5);
         d[nd].rate = sim > 0 ? d[nd].wall / sim : NAN;
         nd++;
     }
@@ -212,11 +222,11 @@ int eta_estimate(struct db *db, long long campaign_id, int slots, double now, st
         out->left++;
         if (nd == 0) continue;
         const char *scene = (const char *)sqlite3_column_text(st, 0);
-        const double kn = sqlite3_column_type(st, 1) == SQLITE_NULL ? NAN : sqlite3_column_double(st, 1);
+        const double kn = col_num(st, 1);
         int own = 0;
         double longest = 0;
-        const double h = sqlite3_column_type(st, 7) == SQLITE_NULL ? NAN : sqlite3_column_double(st, 7);
-        const double tmax = sqlite3_column_type(st, 8) == SQLITE_NULL ? NAN : sqlite3_column_double(st, 8);
+        const double h = col_num(st, 7);
+        const double tmax = col_num(st, 8);
         double upper = 0;
         const double p = predict(d, nd, scene, text_or_empty(st, 3), kn, h, tmax, &own, &longest, &upper);
         out->same_class += own;

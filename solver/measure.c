@@ -33,6 +33,13 @@ void measure_opts_default(struct measure_opts *o)
     o->plug_skip = 0.5;
 }
 
+void measure_opts_flow(struct measure_opts *o, double base_top, double H)
+{
+    measure_opts_default(o);
+    o->z_base = base_top;
+    o->excl_base = o->excl_surf = fmin(o->excl_base, 0.2 * H);
+}
+
 static int fail(char **cause, int code, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 static int fail(char **cause, int code, const char *fmt, ...)
 {

@@ -40,6 +40,10 @@ struct measure_opts {
 /* measure_opts_default: z_base 0, excl_base 3, excl_surf 3, plug_frac 0.05, plug_abs 0, plug_hmin 1,
  * plug_skip 0.5. */
 void measure_opts_default(struct measure_opts *o);
+/* measure_opts_flow: the defaults as an incline or ramp run applies them to its final profile: z_base the
+ * top of the rough base, and for thin layers bulk-window margins of at most a fifth of the nominal pile
+ * height H (solver/scene_flow.c; sweep's aggregation measures stored profiles again with the same). */
+void measure_opts_flow(struct measure_opts *o, double base_top, double H);
 
 /* measure_interp: linear interpolation of f at height zq. If one bracketing node is NaN the other is used;
  * MEASURE_EINVAL if zq is outside [z[0], z[n-1]] or both brackets are NaN. */

@@ -515,10 +515,7 @@ int flow_results(struct flow *f, struct results *res, struct cg_profile **profil
             return EXIT_UNSTABLE;
         }
         struct measure_opts o;
-        measure_opts_default(&o);
-        o.z_base = f->st.base_top;
-        /* thin layers: the bulk window excludes at most a fifth of the nominal height at each end */
-        o.excl_base = o.excl_surf = fmin(o.excl_base, 0.2 * p->H);
+        measure_opts_flow(&o, f->st.base_top, p->H); /* thin layers: margins of at most H/5 */
         mrc = measure_profile(*profile, &o, &m, NULL);
     }
     int surf_ok = have && (mrc == 0 || m.surf.n_bulk > 0);
