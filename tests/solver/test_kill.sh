@@ -2,9 +2,11 @@
 # test_kill.sh: a run survives SIGKILL at any instant (DESIGN "restart is exact", schema/checkpoint-h5.md
 # "replacement is atomic", docs/durability.md). A small incline writes a checkpoint after every sample
 # (--checkpoint-every 0.001, i.e. every ~700 steps, so much of its time is spent writing checkpoint.h5); it is
-# SIGKILLed at >= 24 moments drawn from a seeded bash RANDOM (5..300 ms after each start; the very first
-# start 20 ms after it, usually before any checkpoint), every fourth one aimed at a checkpoint write (the
-# kill follows the appearance of this process's .checkpoint.h5.tmp.PID).
+# SIGKILLed at >= 24 moments drawn from a seeded bash RANDOM, each 2..30% of the uninterrupted run's measured
+# wall time after a start (so that the kills land whatever the machine's speed: with fixed delays a fast
+# machine finished most runs before their kill; the very first start dies after 2%, usually before any
+# checkpoint), every fourth one aimed at a checkpoint write (the kill follows the appearance of this
+# process's .checkpoint.h5.tmp.PID).
 # After each kill the run is continued with `dem resume DIR`, which must run on (exit 0, or be killed
 # again) or, only when no checkpoint was ever written, exit 2 naming DIR/checkpoint.h5; any other status
 # (a crash signal, 1, 3, 75, or 2 while a checkpoint exists) fails. After every kill checkpoint.h5, when
@@ -36,8 +38,22 @@ same_run() { # DIR_A DIR_B: final checkpoint, result.h5 and summary.yaml agree (
 }
 
 # --- the uninterrupted reference -----------------------------------------------------------------------------
-"$DEM" "${ARGS[@]}" --out "$TMP/ref" >"$TMP/ref.log" 2>&1
-check "reference run exits 0" test $? -eq 0
+# run twice: the kill moments scale with the faster of the two wall times (the first may pay for cold caches)
+REF_US=
+for r in ref ref2; do
+    t0=$(date +%s%N)
+    "$DEM" "${ARGS[@]}" --out "$TMP/$r" >"$TMP/$r.log" 2>&1
+    check "uninterrupted run $r exits 0" test $? -eq 0
+    us=$((($(date +%s%N) - t0) / 1000)) # wall time in microseconds, process start included
+    [ -n "$REF_US" ] && [ "$REF_US" -le "$us" ] || REF_US=$us
+done
+check "two uninterrupted runs agree bit for bit" same_run "$TMP/ref" "$TMP/ref2"
+delay() { # PERMILLE: sleep PERMILLE/1000 of the reference run's wall time (at least 1 ms)
+    local us=$((REF_US * $1 / 1000))
+    [ "$us" -ge 1000 ] || us=1000
+    sleep "$(printf '%d.%06d' $((us / 1000000)) $((us % 1000000)))"
+}
+echo "    reference wall time $((REF_US / 1000)) ms; kills 2..30% of it after a start"
 nck=$(grep -c '^checkpoint at' "$TMP/ref/log")
 check "reference run wrote a checkpoint per sample ($nck)" test "$nck" -ge 50
 echo "    reference: stage $("$CK" attr "$TMP/ref/checkpoint.h5" /scene/stage) at step $("$CK" attr "$TMP/ref/checkpoint.h5" /step)"
@@ -65,12 +81,12 @@ while :; do
         "$DEM" "${cmd[@]}" >"$TMP/att.log" 2>&1 &
         pid=$!
         if [ "$attempts" -eq 1 ]; then
-            sleep 0.02 # the very first start dies young: before its first checkpoint, on most machines
+            delay 20 # the very first start dies young: before its first checkpoint, on most machines
         elif [ $((attempts % 4)) -eq 0 ]; then
             # aim at a checkpoint write: kill as soon as this process's temporary file appears
             while kill -0 "$pid" 2>/dev/null && [ ! -e "$DIR/.checkpoint.h5.tmp.$pid" ]; do :; done
         else
-            sleep "$(printf '0.%03d' $((5 + RANDOM % 296)))"
+            delay $((20 + RANDOM % 281))
         fi
         kill -KILL "$pid" 2>/dev/null
         { wait "$pid"; } 2>/dev/null; rc=$?
