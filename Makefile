@@ -53,7 +53,7 @@ SOLVER_SRC := $(wildcard solver/*.c)
 SOLVER_OBJ := $(SOLVER_SRC:solver/%.c=$(BUILD)/solver/%.o)
 SOLVER_LIB := $(filter-out $(BUILD)/solver/main.o,$(SOLVER_OBJ))
 ORCH_SRC   := $(wildcard orchestrator/*.c)
-ORCH_OBJ   := $(ORCH_SRC:orchestrator/%.c=$(BUILD)/orch/%.o) $(BUILD)/solver/measure.o # aggregate: dem's yield point
+ORCH_OBJ   := $(ORCH_SRC:orchestrator/%.c=$(BUILD)/orch/%.o) $(BUILD)/solver/measure.o $(BUILD)/solver/alloc.o # aggregate: dem's yield point; both: allocation
 ORCH_LIB   := $(filter-out $(BUILD)/orch/main.o,$(ORCH_OBJ))
 TEST_SRC   := $(wildcard tests/solver/test_*.c)
 TEST_BIN   := $(TEST_SRC:tests/solver/%.c=$(BUILD)/tests/%)

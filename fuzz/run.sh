@@ -18,9 +18,9 @@
 #   DEM           a built dem, for the describe-snapshot freshness check (default build/dem when present)
 #
 # Targets (each links only the project sources it needs, never a main.c):
-#   params    fuzz_params.c   + solver/params.c solver/util.c
-#   campaign  fuzz_campaign.c + orchestrator/{campaign,demdesc,ydoc,xalloc,proc,sha256}.c
-#   summary   fuzz_summary.c  + solver/summary.c solver/atomic.c solver/util.c
+#   params    fuzz_params.c   + solver/params.c solver/util.c solver/alloc.c
+#   campaign  fuzz_campaign.c + orchestrator/{campaign,demdesc,ydoc,xalloc,proc,sha256}.c solver/alloc.c
+#   summary   fuzz_summary.c  + solver/summary.c solver/atomic.c solver/util.c solver/alloc.c
 # Built with -fsanitize=fuzzer,address,undefined (UBSan fatal). Fuzzing runs niced, one target at a time, in
 # libFuzzer's fork mode with crashes, timeouts and OOMs ignored so that a finding does not end the run; every
 # finding is saved under $FUZZ_WORK/artifacts/TARGET/ (crash-*, timeout-*, oom-*). The seed corpus is
@@ -38,10 +38,10 @@ ALL_TARGETS="params campaign summary"
 
 sources_of() {
     case $1 in
-    params) echo fuzz/fuzz_params.c solver/params.c solver/util.c ;;
+    params) echo fuzz/fuzz_params.c solver/params.c solver/util.c solver/alloc.c ;;
     campaign) echo fuzz/fuzz_campaign.c orchestrator/campaign.c orchestrator/demdesc.c orchestrator/ydoc.c \
-        orchestrator/xalloc.c orchestrator/proc.c orchestrator/sha256.c ;;
-    summary) echo fuzz/fuzz_summary.c solver/summary.c solver/atomic.c solver/util.c ;;
+        orchestrator/xalloc.c orchestrator/proc.c orchestrator/sha256.c solver/alloc.c ;;
+    summary) echo fuzz/fuzz_summary.c solver/summary.c solver/atomic.c solver/util.c solver/alloc.c ;;
     *) return 1 ;;
     esac
 }

@@ -1,21 +1,13 @@
-/* xalloc.h: allocation that never returns NULL, growable strings, small file and time helpers for sweep.
+/* xalloc.h: allocation (alloc.h, shared with dem), growable strings, small file and time helpers for sweep.
  * Service module without state. Allocation failure prints "sweep: out of memory" and aborts: the
  * orchestrator keeps no state that a restart cannot rebuild from the database and the run directories. */
 #ifndef SWEEP_XALLOC_H
 #define SWEEP_XALLOC_H
+#include "alloc.h"
+
 #include <stdarg.h>
 #include <stddef.h>
 
-void *xmalloc(size_t n);
-void *xcalloc(size_t count, size_t size);
-void *xrealloc(void *p, size_t n);
-/* xreallocarray: p resized to count * size bytes; aborts on overflow. */
-void *xreallocarray(void *p, size_t count, size_t size);
-char *xstrdup(const char *s);
-char *xstrndup(const char *s, size_t n);
-/* xasprintf: formatted string in fresh memory (caller frees). */
-char *xasprintf(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
-char *xvasprintf(const char *fmt, va_list ap) __attribute__((format(printf, 1, 0)));
 /* set_cause: if cause is not NULL, replace *cause (freeing the old one) with a formatted message.
  * Returns -1 so that `return set_cause(cause, ...)` reads as the failure path. */
 int set_cause(char **cause, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
