@@ -230,7 +230,7 @@ signal_case() {
     mkdir -p "$TMP/$name.b"
     "$DEM" "$@" --out "$TMP/$name.b" --t-max "$t" >"$TMP/$name.b.log" 2>&1 &
     local pid=$! k
-    for k in $(seq 600); do grep -q '^checkpoint at' "$TMP/$name.b/log" 2>/dev/null && break; sleep 0.05; done
+    for k in $(seq 6000); do grep -q '^checkpoint at' "$TMP/$name.b/log" 2>/dev/null && break; sleep 0.005; done
     kill -"$sig" "$pid" 2>/dev/null
     wait "$pid"; RC=$?
     check "$name: SIG$sig -> exit 75 (got $RC)" test "$RC" -eq 75
@@ -243,7 +243,7 @@ signal_case() {
     check "$name: no summary.yaml for the stopped run" test ! -e "$TMP/$name.b/summary.yaml"
     resume_compare "$name" "$t"
 }
-signal_case incline-term TERM 6 "${INCLINE0[@]}" --t-avg 100 --checkpoint-every 1
+signal_case incline-term TERM 20 "${INCLINE0[@]}" --t-avg 100 --checkpoint-every 1
 signal_case ramp-int INT 5 "${RAMP[@]}" --model hooke_dmt_hyst --checkpoint-every 1
 
 # --- SIGTERM while dem is still setting up (building the scene, reading the checkpoint) ---------------------
