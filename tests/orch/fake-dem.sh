@@ -221,6 +221,7 @@ run_loop() { # from step $STEP to fake-steps
         echo "step $STEP of $steps" >>"$OUT/log"
     done
     [ "$mode" = nosummary ] && { trace_end; exit 0; }
+    trap '' TERM INT # done: a stop signal now would leave a completion recorded without its summary
     now_ns
     echo "completed $NOW_NS" >>"$OUT/fake-completions"
     local t1=$EPOCHREALTIME

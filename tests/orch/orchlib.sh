@@ -5,6 +5,16 @@ FAKE="$COHESIM_ROOT/tests/orch/fake-dem.sh"
 export COHESIM_DEM="$FAKE"
 export SWEEP_BUSY_TIMEOUT_MS=${SWEEP_BUSY_TIMEOUT_MS:-5000}
 SCRATCH=$(mktemp -d "/tmp/sweep-test-$(basename "$0" .sh)-XXXXXX")
+# The tests expect the 2 cores of the development and CI machines (-j 2 gives each job 1 thread, -j 1 one
+# job of 2 threads when widened...). On a host with more, this shell and all it starts are pinned to the
+# first two CPUs of its affinity mask, so that sweep counts 2 cores there too.
+first_two_cpus() { # LIST ("0-3,8,10-11" as taskset -pc prints it): its first two CPUs, "0,1"
+    echo "$1" | awk -F, '{ for (i = 1; i <= NF && n < 2; i++) { m = split($i, e, "-"); hi = (m > 1) ? e[2] : e[1]
+        for (x = e[1] + 0; x <= hi + 0 && n < 2; x++) c[++n] = x } } END { print c[1] "," c[2] }'
+}
+if command -v taskset >/dev/null && [ "$(nproc)" -gt 2 ]; then
+    taskset -pc "$(first_two_cpus "$(taskset -pc $$ | sed 's/.*: //')")" $$ >/dev/null
+fi
 # kill_run_groups RUNS_DIR...: SIGKILL the process group of every run directory whose lock is held. A held
 # lock proves the group is still ours (the shim or its dem lives, so the group id cannot have been reused).
 kill_run_groups() {

@@ -135,6 +135,7 @@ check "E: resume submits it, then dies before recording the id (exit 98)" test $
 "$SWEEP" resume --db e/e.db >e/out3 2>&1 &
 E_PID=$!
 first_done() { [ -n "$(ls e/e.runs/*/summary.yaml 2>/dev/null)" ]; }
+wait_for grep -qs "adopted" e/out3 # the adoption is what this resume must show before it dies
 wait_for first_done
 kill -9 "$E_PID" 2>/dev/null
 wait "$E_PID" 2>/dev/null

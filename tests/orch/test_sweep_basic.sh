@@ -105,7 +105,7 @@ cp "$FAKE" mydem.sh
 cat >swap.yaml <<'Y'
 campaign: swap
 scene: incline
-params: {fake-sleep: 1, fake-steps: 2}
+params: {fake-sleep: 3, fake-steps: 2}
 axes:
   theta: [21, 22, 23]
 Y

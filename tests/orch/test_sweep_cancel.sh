@@ -7,19 +7,21 @@ source "$COHESIM_ROOT/tests/orch/orchlib.sh"
 cat >c.yaml <<'Y'
 campaign: cancel
 scene: incline
-params: {H: 10, fake-sleep: 2, fake-steps: 20}
+params: {H: 10, fake-sleep: 4, fake-steps: 20}
 axes:
   theta: [22, 23, 24, 25]
 Y
 "$SWEEP" run c.yaml -j 1 >run.out 2>run.err &
 pid=$!
 wait_for bash -c "[ \"\$('$SWEEP' query \"SELECT count(*) FROM attempts WHERE state = 'running'\" 2>/dev/null)\" = 1 ]"
-h3=$(q "SELECT hash FROM jobs WHERE theta = 24")
-"$SWEEP" cancel "${h3:0:10}" >c1.out; rc=$?
-check "cancel a pending job by hash prefix" [ "$rc|$(q "SELECT state FROM jobs WHERE theta = 24")" = "0|cancelled" ]
+# the running job first, while most of its 4 s are left (the runner looks for cancellations about once a
+# second), then a pending one
 run_id=$(q "SELECT job_id FROM attempts WHERE state = 'running'")
 "$SWEEP" cancel "$run_id" >c2.out
 check "cancelling a running job defers to the live runner" grep -q "the runner (pid $pid on" c2.out
+h3=$(q "SELECT hash FROM jobs WHERE theta = 24")
+"$SWEEP" cancel "${h3:0:10}" >c1.out; rc=$?
+check "cancel a pending job by hash prefix" [ "$rc|$(q "SELECT state FROM jobs WHERE theta = 24")" = "0|cancelled" ]
 wait_for bash -c "[ \"\$('$SWEEP' query \"SELECT state FROM attempts WHERE job_id = $run_id\")\" = cancelled ]"
 check "the runner stopped the running job" [ "$(q "SELECT state FROM attempts WHERE job_id = $run_id")|$(q "SELECT state FROM jobs WHERE id = $run_id")" = "cancelled|cancelled" ]
 "$SWEEP" cancel --all >c3.out

@@ -33,7 +33,9 @@ for i in $(seq 1 6); do
     if [ $((RANDOM % 3)) = 0 ] || [ "$i" = 2 ]; then    # the machine "reboots": every child dies too
         now=$(date +%s%N)
         kill_run_groups campaign.runs
-        sleep 0.05
+        # until the killed groups are gone (their run locks free; at most 2 s each): a process that takes
+        # long to die on a loaded host must not count as alive beside the next resume's
+        for l in campaign.runs/*/.sweep/lock; do [ -e "$l" ] && flock -w 2 "$l" true 2>/dev/null; done
         # SIGKILL leaves no "end" line: close the open intervals of the processes now dead (zombies count
         # as dead; a shim that was still starting when we looked may have escaped and lives on)
         awk '$1 == "start" { s[$3] = $4 } $1 == "end" { delete s[$3] } END { for (p in s) print p, s[p] }' "$FAKE_DEM_TRACE" |

@@ -12,10 +12,24 @@ if ! command -v sqlite3 >/dev/null; then
 fi
 # hold_lock SECONDS: an exclusive write lock on campaign.db from another process, in the background
 hold_lock() {
+    rm -f lock.out # the last locker's "locked" must not be taken for this one's
     { echo "PRAGMA busy_timeout = 10000; BEGIN EXCLUSIVE; SELECT 'locked';"; sleep "$1"; echo "COMMIT;"; } |
         sqlite3 campaign.db >lock.out 2>&1 &
     LOCKER=$!
     wait_for grep -q locked lock.out
+}
+# hold_lock_open / release_lock: the same lock, held until the test releases it (whatever the host's speed)
+hold_lock_open() {
+    rm -f lock.out release.fifo
+    mkfifo release.fifo
+    { echo "PRAGMA busy_timeout = 10000; BEGIN EXCLUSIVE; SELECT 'locked';"; read -r _ <release.fifo
+      echo "COMMIT;"; } | sqlite3 campaign.db >lock.out 2>&1 &
+    LOCKER=$!
+    wait_for grep -q locked lock.out
+}
+release_lock() {
+    echo >release.fifo
+    wait $LOCKER
 }
 
 cat >c.yaml <<'Y'
@@ -39,15 +53,15 @@ check "and the run completes" [ "$(q "SELECT count(*) FROM jobs WHERE state = 'd
 
 # a long lock: sweep gives up with a clear message and writes nothing
 sed 's/theta: \[22, 23, 24, 25\]/theta: [30]/' c.yaml >c3.yaml
-hold_lock 1.2
+hold_lock_open
 SWEEP_BUSY_TIMEOUT_MS=300 "$SWEEP" run c3.yaml -j 2 >long.out 2>long.err; rc=$?
-wait $LOCKER
+release_lock
 check "a lock past the busy timeout: exit 3" [ $rc -eq 3 ]
 check "the message says the database is locked" grep -q "database .*campaign.db is locked by another process" long.err
 check "nothing was written" [ "$(q "SELECT count(*) FROM jobs")|$(q "SELECT count(*) FROM lease")" = "6|0" ]
-hold_lock 1
+hold_lock_open
 "$SWEEP" status >st.txt 2>&1; rc=$?
-wait $LOCKER
+release_lock
 check "status works while a writer holds the lock (exit $rc)" grep -q "campaign lock: 6 jobs: 6 done" st.txt
 
 # a lock in the middle of a run: outcomes are recorded when it goes away, nothing runs twice

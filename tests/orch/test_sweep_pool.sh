@@ -14,7 +14,9 @@ Y
 for n in 1 3; do
     export FAKE_DEM_TRACE="$SCRATCH/trace$n"
     : >"$FAKE_DEM_TRACE"
-    "$SWEEP" run c.yaml --db pool$n.db -j $n -q; rc=$?
+    # with 3 slots, jobs of 1 s: three start-ups staggered by a loaded host still overlap
+    [ $n = 1 ] && cp c.yaml cn.yaml || sed 's/fake-sleep: 0.2/fake-sleep: 1/' c.yaml >cn.yaml
+    "$SWEEP" run cn.yaml --db pool$n.db -j $n -q; rc=$?
     unset FAKE_DEM_TRACE
     m=$(count_overlap "$SCRATCH/trace$n")
     check "-j $n: run exits 0" [ $rc -eq 0 ]

@@ -8,7 +8,7 @@ source "$COHESIM_ROOT/tests/orch/orchlib.sh"
 cat >c.yaml <<'Y'
 campaign: sig
 scene: incline
-params: {H: 10, fake-sleep: 1.0, fake-steps: 10}
+params: {H: 10, fake-sleep: 4.0, fake-steps: 10}
 axes:
   theta: [22, 23, 24, 25]
 Y
@@ -18,7 +18,9 @@ for sig in INT TERM; do
     "$SWEEP" run c.yaml -j 2 >run.out 2>run.err &
     pid=$!
     wait_for running 2
-    sleep 0.5
+    # both children past their first step (a checkpoint each: their signal handlers are in place), with
+    # 3.6 s of their 4 left: the signal cannot miss a job on a fast host or a loaded one
+    wait_for bash -c '[ "$(ls campaign.runs/*/checkpoint.h5 2>/dev/null | wc -l)" = 2 ]'
     kill -$sig $pid
     wait $pid; rc=$?
     check "SIG$sig: sweep exits 75" [ $rc -eq 75 ]
@@ -35,7 +37,7 @@ check "the interruption is explained" grep -q "interrupted: \`sweep resume --db 
 
 # a deadline without SLURM (an interactive allocation, a reclaimed instance): `timeout -s TERM` is the same
 # clean stop (docs/orchestrator.md, Interruptions); jobs of 20 s, so that the deadline finds them running
-sed 's/fake-sleep: 1.0/fake-sleep: 20/' c.yaml >slow.yaml
+sed 's/fake-sleep: 4.0/fake-sleep: 20/' c.yaml >slow.yaml
 timeout -s TERM 3 "$SWEEP" run slow.yaml --db slow.db -j 2 >slow.out 2>slow.err; rc=$?
 check "timeout -s TERM: timeout exits 124 (sweep stopped by it)" [ $rc -eq 124 ]
 check "timeout -s TERM: both running children stopped at a checkpoint, recorded 'interrupted'" \
@@ -52,10 +54,11 @@ check "resume: every job completed exactly once" [ "$(cat campaign.runs/*/fake-c
 
 # a second runner refuses while the first lives; a dead first runner is taken over
 rm -rf campaign.db* campaign.runs
-"$SWEEP" run c.yaml -j 1 >first.out 2>&1 &
+sed 's/fake-sleep: 4.0/fake-sleep: 1.0/' c.yaml >quick.yaml # 4 jobs one after the other: the runner lives 4 s
+"$SWEEP" run quick.yaml -j 1 >first.out 2>&1 &
 pid=$!
 wait_for running 1
-"$SWEEP" run c.yaml -j 1 >second.out 2>second.err; rc=$?
+"$SWEEP" run quick.yaml -j 1 >second.out 2>second.err; rc=$?
 check "second run refuses (exit 4)" [ $rc -eq 4 ]
 check "the refusal names the owner's pid and host" grep -q "is being run by pid $pid on host $(hostname)" second.err
 "$SWEEP" resume >third.out 2>third.err; rc=$?

@@ -637,6 +637,9 @@ static void test_kill(void)
      * does not depend on the machine's speed or load */
     int k = 0;
     for (; k < 60 || ((mid_write < 10 || advanced < 5) && k < 300); k++) {
+        /* every 60 kills with too few commits between: writes got slower since the calibration (the disk
+         * busy with another program's fsyncs), so the moments stretch to match */
+        if (k > 0 && k % 60 == 0 && advanced < 5) tw *= 2;
         s ^= s << 13, s ^= s >> 7, s ^= s << 17;
         double u = (double)(s >> 11) * 0x1.0p-53;
         useconds_t delay = (useconds_t)(1e6 * tw * (0.05 + 1.15 * u));

@@ -253,23 +253,32 @@ signal_case ramp-int INT 5 "${RAMP[@]}" --model hooke_dmt_hyst --checkpoint-ever
 # resume` to the end equals the straight run.
 BIG=(incline --Lx 20 --Ly 20 --H 22.7)
 straight setup-term 0.002 "${BIG[@]}"
-mkdir -p "$TMP/setup-term.b"
-"$DEM" "${BIG[@]}" --t-max 0.002 --out "$TMP/setup-term.b" >"$TMP/setup-term.b.log" 2>&1 &
-pid=$!
-while kill -0 "$pid" 2>/dev/null && [ ! -s "$TMP/setup-term.b/params" ]; do :; done
-kill -TERM "$pid" 2>/dev/null
-{ wait "$pid"; } 2>/dev/null; RC=$?
-check "setup-term: SIGTERM while a fresh run builds its scene -> exit 75 (got $RC; 143 = killed by the signal)" \
+# The windows are short (~0.1 s and ~40 ms): a signal that comes too late, when the polling shell was
+# descheduled on a loaded host or the window closed first on a fast one, finds a finished run (exit 0). Such
+# a miss is tried again, up to 5 times; any status but 0 and 75 fails at once.
+for try in 1 2 3 4 5; do
+    rm -rf "$TMP/setup-term.b" && mkdir -p "$TMP/setup-term.b"
+    "$DEM" "${BIG[@]}" --t-max 0.002 --out "$TMP/setup-term.b" >"$TMP/setup-term.b.log" 2>&1 &
+    pid=$!
+    while kill -0 "$pid" 2>/dev/null && [ ! -s "$TMP/setup-term.b/params" ]; do :; done
+    kill -TERM "$pid" 2>/dev/null
+    { wait "$pid"; } 2>/dev/null; RC=$?
+    [ "$RC" -eq 0 ] || break
+done
+check "setup-term: SIGTERM while a fresh run builds its scene -> exit 75 (got $RC on try $try; 143 = killed by the signal)" \
     test "$RC" -eq 75
 if [ "$RC" -eq 75 ]; then resume_compare setup-term 0.002; fi
-cp -r "$TMP/setup-term.a" "$TMP/setup-read.b"
-"$DEM" resume "$TMP/setup-read.b" --t-max 0.004 >"$TMP/setup-read.log" 2>&1 &
-pid=$!
 has_open() { local fd; for fd in 3 4 5 6 7; do [ "/proc/$1/fd/$fd" -ef "$2" ] && return 0; done; return 1; }
-while kill -0 "$pid" 2>/dev/null && ! has_open "$pid" "$TMP/setup-read.b/checkpoint.h5"; do :; done
-kill -TERM "$pid" 2>/dev/null
-{ wait "$pid"; } 2>/dev/null; RC=$?
-check "setup-term: SIGTERM while dem resume reads the checkpoint -> exit 75 (got $RC)" test "$RC" -eq 75
+for try in 1 2 3 4 5; do
+    rm -rf "$TMP/setup-read.b" && cp -r "$TMP/setup-term.a" "$TMP/setup-read.b"
+    "$DEM" resume "$TMP/setup-read.b" --t-max 0.004 >"$TMP/setup-read.log" 2>&1 &
+    pid=$!
+    while kill -0 "$pid" 2>/dev/null && ! has_open "$pid" "$TMP/setup-read.b/checkpoint.h5"; do :; done
+    kill -TERM "$pid" 2>/dev/null
+    { wait "$pid"; } 2>/dev/null; RC=$?
+    [ "$RC" -eq 0 ] || break
+done
+check "setup-term: SIGTERM while dem resume reads the checkpoint -> exit 75 (got $RC on try $try)" test "$RC" -eq 75
 dem_run setup-read.r resume "$TMP/setup-read.b" --t-max 0.002
 check "setup-term: the checkpoint is still usable after that" test "$RC" -eq 0
 

@@ -275,6 +275,9 @@ static void test_kill(void)
      * the kills land depends on the machine's speed (sanitizers, load), the checks below do not */
     int kills = 0, intact = 0, advanced = 0, mid_write = 0, k = 0;
     for (; k < 60 || ((mid_write < 10 || advanced < 5) && k < 600); k++) {
+        /* every 60 kills with too few commits between: writes got slower since the calibration (the disk
+         * busy with another program's fsyncs), so the moments stretch to match */
+        if (k > 0 && k % 60 == 0 && advanced < 5) tw *= 2;
         s ^= s << 13, s ^= s >> 7, s ^= s << 17;
         double u = (double)(s >> 11) * 0x1.0p-53;
         pid_t pid = fork();
