@@ -40,11 +40,13 @@ $d3 << EOD
 0.5623413252 0
 0.4117230573 0
 1.000571504 3.656555403
+1.000097675 2.217068312
 0.9993570208 3.213433358
 1.000205143 1.970280713
 1.165812641 5.558291831
 1.164278878 4.686006402
 1.301170007 5.868881305
+1.301838386 4.5326834
 1.227780579 8.775648933
 0.8997554062 6.861860229
 1.100735841 9.072647013
@@ -68,7 +70,7 @@ plot $d0 using 1:2 with points pt 1 ps 1.2 title "theta = 26 deg" noenhanced, \
      $d1 using 1:2 with points pt 2 ps 1.2 title "theta = 27 deg" noenhanced, \
      $d2 using 1:2 with points pt 3 ps 1.2 title "theta = 28 deg" noenhanced, \
      $d3 using 1:2 with points pt 4 ps 1.2 title "theta = 29 deg" noenhanced, \
-     [x=0.8997554062:1.301982626] 4.15494*x**(1.13793) with lines dt 2 lw 2 title "29 deg plug flow: 4.15 Nc_eff^1.138 (R2 0.118)" noenhanced, \
+     [x=0.8997554062:1.301982626] 3.82851*x**(1.40288) with lines dt 2 lw 2 title "29 deg plug flow: 3.83 Nc_eff^1.403 (R2 0.166)" noenhanced, \
      $d5 using 1:2 with points pt 5 ps 1.2 title "theta = 30 deg" noenhanced, \
      [x=1.164184113:1.590541458] 2.59889*x**(1.91315) with lines dt 2 lw 2 title "30 deg plug flow: 2.6 Nc_eff^1.913 (R2 0.495)" noenhanced, \
      $d7 using 1:2 with points pt 6 ps 1.2 title "theta = 32 deg" noenhanced, \

@@ -41,11 +41,13 @@ $d3 << EOD
 0.5623413252 7.607869327
 0.4117230573 9.25070874
 1.000571504 5.527836849
+1.000097675 5.88486787
 0.9993570208 4.878805073
 1.000205143 5.34398902
 1.165812641 4.310762602
 1.164278878 3.573039316
 1.301170007 2.970461924
+1.301838386 3.472059504
 1.227780579 4.988123833
 0.8997554062 5.277404553
 1.100735841 3.486047371
@@ -65,7 +67,7 @@ plot $d0 using 1:2 with points pt 1 ps 1.2 title "theta = 26 deg" noenhanced, \
      $d1 using 1:2 with points pt 2 ps 1.2 title "theta = 27 deg" noenhanced, \
      $d2 using 1:2 with points pt 3 ps 1.2 title "theta = 28 deg" noenhanced, \
      $d3 using 1:2 with points pt 4 ps 1.2 title "theta = 29 deg" noenhanced, \
-     [x=0.8997554062:1.301982626] 4.83313*x**(-1.12752) with lines dt 2 lw 2 title "29 deg plug flow: 4.83 Nc_eff^-1.128 (R2 0.272)" noenhanced, \
+     [x=0.8997554062:1.301982626] 4.9688*x**(-1.26211) with lines dt 2 lw 2 title "29 deg plug flow: 4.97 Nc_eff^-1.262 (R2 0.343)" noenhanced, \
      $d5 using 1:2 with points pt 5 ps 1.2 title "theta = 30 deg" noenhanced, \
      [x=1.164184113:1.590541458] 7.18083*x**(-1.09283) with lines dt 2 lw 2 title "30 deg plug flow: 7.18 Nc_eff^-1.093 (R2 0.344)" noenhanced, \
      $d7 using 1:2 with points pt 6 ps 1.2 title "theta = 32 deg" noenhanced
