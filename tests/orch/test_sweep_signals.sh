@@ -54,7 +54,7 @@ check "resume: every job completed exactly once" [ "$(cat campaign.runs/*/fake-c
 
 # a second runner refuses while the first lives; a dead first runner is taken over
 rm -rf campaign.db* campaign.runs
-sed 's/fake-sleep: 4.0/fake-sleep: 1.0/' c.yaml >quick.yaml # 4 jobs one after the other: the runner lives 4 s
+sed 's/fake-sleep: 4.0/fake-sleep: 3.0/' c.yaml >quick.yaml # the first job's 3 s outlast the refusals and the kill
 "$SWEEP" run quick.yaml -j 1 >first.out 2>&1 &
 pid=$!
 wait_for running 1
