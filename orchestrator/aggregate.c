@@ -51,6 +51,7 @@ void aggregate_opts_default(struct aggregate_opts *o)
     o->c_width = 0.02;
     o->i_width = 0.01;
     o->i_qs_max = 0.1;
+    o->trend_width = 0.1;
     fit_trim_opts_default(&o->trim);
     o->sigma_min_stat = 0;
     o->grid = (struct fit_grid){0.0, 1.0, 41, 0.0, 1.0, 41};
@@ -591,6 +592,7 @@ struct compare {
     double value, se, paper, tol;
     size_t n;
     int above; /* within = value > paper (a lower bound: E9's non-collapse), not |value - paper| <= tol */
+    int sign;  /* a trend (E8): within = 1 when sign * value > 2 se, 0 when < -2 se, else NULL */
     char *note;
 };
 
@@ -610,6 +612,17 @@ struct qsrow {
     size_t n_cbins;       /* C_eff bins whose quasi-static line has errors */
     double c_min, c_max;  /* their mean C_eff range */
     struct fit_line f;    /* mu0 = intercept + slope C_eff */
+};
+
+/* mu and phi against C_eff at fixed I, in one band of I (rheology_trends, compute_trend) */
+struct trend {
+    const char *model;
+    double i_lo, i_hi;          /* the band of bin-mean I: [i_lo, i_hi) */
+    size_t n_samples, n_bins;   /* samples and 2D bins in I bins with two or more C_eff bins */
+    size_t n_ibins;             /* those I bins */
+    double c_min, c_max;        /* their bins' mean C_eff range */
+    double slope[2], se[2];     /* d mu/d C_eff and d phi/d C_eff, with standard errors */
+    int status;                 /* FIT_OK, FIT_TOO_FEW (no residual degree of freedom) or FIT_DEGENERATE */
 };
 
 /* the dynamic-yield numbers of one model with one threshold (yield_criterion_fits) */
@@ -649,6 +662,8 @@ struct analysis {
     size_t nyf;
     struct qsrow *qs; /* the quasi-static I range (compute_rheology) */
     size_t nqs;
+    struct trend *tr; /* trends in C_eff at fixed I (compute_rheology) */
+    size_t ntr;
     const char **models;
     size_t nmodels;
 };
@@ -687,6 +702,7 @@ static void analysis_free_derived(struct analysis *a)
     free(a->yj);
     free(a->yf);
     free(a->qs);
+    free(a->tr);
 }
 
 static void analysis_free(struct analysis *a)
@@ -1294,6 +1310,114 @@ static void qs_sensitivity(struct analysis *a, const char *model, const struct f
     free(w);
 }
 
+/* The bands of I of rheology_trends (ACCEPTANCE E8 asks for mu rising with C_eff at small I and the mu(I)
+ * curves merging at high I, and for phi falling with C_eff): [0, w), [w, 2w), [2w, 3w) and from 3w on,
+ * w = trend_width */
+#define TREND_BANDS 4
+/* the residual degrees of freedom a band's slopes need (below: not_enough_data, no mark in paper_comparison):
+ * from 5 on, the marks' 2 se is at least Student's one-sided 95 % quantile (t_0.95(5) = 2.015) */
+#define TREND_MIN_DOF 5
+
+static int by_ibin(const void *pa, const void *pb)
+{
+    const struct fit_bin *a = *(const struct fit_bin *const *)pa, *b = *(const struct fit_bin *const *)pb;
+    if (a->iy != b->iy) return a->iy < b->iy ? -1 : 1;
+    return a->ix < b->ix ? -1 : a->ix > b->ix;
+}
+
+/* The slopes of mu and phi against C_eff over the 2D bins whose mean I lies in [i_lo, i_hi), with an
+ * intercept of their own for every I bin (a within-I-bin regression, so that I's own effect on mu and phi
+ * cannot enter a slope in C_eff through the correlation of I and C_eff across a band): with bin means C, y
+ * and counts n, and Cbar_i, ybar_i the n-weighted means of I bin i,
+ *   slope = sum n (C - Cbar_i)(y - ybar_i) / Sxx,  Sxx = sum n (C - Cbar_i)^2,
+ *   se^2 = [sum n r^2 / (m - g - 1)] / Sxx,  r = y - ybar_i - slope (C - Cbar_i),
+ * m the bins of the g I bins that hold two C_eff bins or more (the others carry no slope); at least
+ * TREND_MIN_DOF residual degrees of freedom, else not_enough_data. The depth samples of one job are
+ * correlated, so se is a lower bound of the error. */
+static void compute_trend(struct analysis *a, const char *model, const struct fit_bin *bins, size_t nb,
+                          double i_lo, double i_hi)
+{
+    struct trend *t = PUSH(a->tr, a->ntr);
+    t->model = model;
+    t->i_lo = i_lo;
+    t->i_hi = i_hi;
+    t->c_min = t->c_max = NAN;
+    for (int k = 0; k < 2; k++)
+        t->slope[k] = t->se[k] = NAN;
+    const struct fit_bin **in = xcalloc(nb + 1, sizeof *in);
+    size_t m = 0;
+    for (size_t q = 0; q < nb; q++) {
+        double im = fit_stats_mean(&bins[q].v[0]);
+        if (im >= i_lo && im < i_hi && isfinite(fit_stats_mean(&bins[q].v[1])) &&
+            isfinite(fit_stats_mean(&bins[q].v[2])) && isfinite(fit_stats_mean(&bins[q].v[3])))
+            in[m++] = &bins[q];
+    }
+    qsort(in, m, sizeof *in, by_ibin);
+    double sxx = 0, sxy[2] = {0, 0};
+    size_t used = 0;
+    for (int pass = 0; pass < 2; pass++) { /* 0: the sums of the slopes; 1: the residuals */
+        double rss[2] = {0, 0};
+        for (size_t b = 0; b < m;) {
+            size_t e = b;
+            while (e < m && in[e]->iy == in[b]->iy)
+                e++;
+            if (e - b >= 2) {
+                double W = 0, cb = 0, yb[2] = {0, 0};
+                for (size_t q = b; q < e; q++) {
+                    double w = (double)in[q]->n;
+                    W += w;
+                    cb += w * fit_stats_mean(&in[q]->v[1]);
+                    for (int k = 0; k < 2; k++)
+                        yb[k] += w * fit_stats_mean(&in[q]->v[2 + k]);
+                }
+                cb /= W;
+                for (int k = 0; k < 2; k++)
+                    yb[k] /= W;
+                for (size_t q = b; q < e; q++) {
+                    double w = (double)in[q]->n, dc = fit_stats_mean(&in[q]->v[1]) - cb;
+                    for (int k = 0; k < 2; k++) {
+                        double dy = fit_stats_mean(&in[q]->v[2 + k]) - yb[k];
+                        if (pass == 0)
+                            sxy[k] += w * dc * dy;
+                        else
+                            rss[k] += w * (dy - t->slope[k] * dc) * (dy - t->slope[k] * dc);
+                    }
+                    if (pass == 0) {
+                        sxx += w * dc * dc;
+                        t->n_samples += in[q]->n;
+                        double c = fit_stats_mean(&in[q]->v[1]);
+                        t->c_min = isnan(t->c_min) ? c : fmin(t->c_min, c);
+                        t->c_max = isnan(t->c_max) ? c : fmax(t->c_max, c);
+                    }
+                }
+                if (pass == 0) {
+                    t->n_ibins++;
+                    used += e - b;
+                }
+            }
+            b = e;
+        }
+        if (pass == 0) {
+            t->n_bins = used;
+            if (used < t->n_ibins + 1 + TREND_MIN_DOF) {
+                t->status = FIT_TOO_FEW;
+                break;
+            }
+            if (!(sxx > 0)) {
+                t->status = FIT_DEGENERATE;
+                break;
+            }
+            for (int k = 0; k < 2; k++)
+                t->slope[k] = sxy[k] / sxx;
+        } else {
+            for (int k = 0; k < 2; k++)
+                t->se[k] = sqrt(rss[k] / (double)(used - t->n_ibins - 1) / sxx);
+            t->status = FIT_OK;
+        }
+    }
+    free(in);
+}
+
 static void compute_rheology(struct analysis *a)
 {
     const struct aggregate_opts *o = a->o;
@@ -1358,6 +1482,9 @@ static void compute_rheology(struct analysis *a)
         }
         for (size_t q = 0; q < sizeof i_qs_maxes / sizeof *i_qs_maxes; q++)
             qs_sensitivity(a, model, bins, nb, i_qs_maxes[q]);
+        for (int q = 0; q < TREND_BANDS; q++)
+            compute_trend(a, model, bins, nb, q * o->trend_width,
+                          q + 1 < TREND_BANDS ? (q + 1) * o->trend_width : INFINITY);
         free(bins);
         free(I);
         free(C);
@@ -1449,6 +1576,40 @@ static struct compare *add_cmp(struct analysis *a, const char *quantity, const c
     c->paper = paper;
     c->tol = tol;
     return c;
+}
+
+/* ACCEPTANCE E8's trends, from rheology_trends: mu rising and phi falling with C_eff in the lowest band of I
+ * with a slope, and the mu(I) curves merging at high I (the slope of mu in C_eff falling from that band to
+ * the highest band with a slope); marked by sign (within = 1 when the paper's sign holds by more than 2 se) */
+static void compare_trends(struct analysis *a, const char *model)
+{
+    const struct trend *lo = NULL, *hi = NULL;
+    for (size_t i = 0; i < a->ntr; i++)
+        if (!strcmp(a->tr[i].model, model) && a->tr[i].status == FIT_OK) {
+            if (!lo) lo = &a->tr[i];
+            hi = &a->tr[i];
+        }
+    static const char *const name[2] = {"dmu/dC_eff(small I)", "dphi/dC_eff(small I)"};
+    static const char *const what[2] = {"mu rises", "phi falls"};
+    for (int k = 0; k < 2; k++) {
+        struct compare *c = add_cmp(a, name[k], model, lo ? lo->slope[k] : NAN, lo ? lo->se[k] : NAN,
+                                    lo ? lo->n_bins : 0, NAN, NAN);
+        c->sign = k ? -1 : 1;
+        c->note = lo ? xasprintf("%s with C_eff at small I: the slope at fixed I over mean I in [%g, %g) "
+                                 "(ACCEPTANCE E8 trend; within: the sign by more than 2 se)",
+                                 what[k], lo->i_lo, lo->i_hi)
+                     : xstrdup("no band of I with a slope in C_eff (rheology_trends)");
+    }
+    const int two = lo && hi != lo;
+    struct compare *c = add_cmp(a, "mu_curves_merge", model, two ? lo->slope[0] - hi->slope[0] : NAN,
+                                two ? hypot(lo->se[0], hi->se[0]) : NAN, two ? lo->n_bins + hi->n_bins : 0,
+                                NAN, NAN);
+    c->sign = 1;
+    c->note = two ? xasprintf("d mu/d C_eff at mean I in [%g, %g) minus at I >= %g: the mu(I) curves of the "
+                              "C_eff bins merge at high I when positive (ACCEPTANCE E8 trend; within: by more "
+                              "than 2 se)",
+                              lo->i_lo, lo->i_hi, hi->i_lo)
+                  : xstrdup("fewer than two bands of I with a slope in C_eff (rheology_trends)");
 }
 
 static const struct scaling *find_scaling(const struct analysis *a, const char *rel, const char *model,
@@ -1619,6 +1780,7 @@ static void compute_comparison(struct analysis *a)
         c->note = xstrdup("intercept of mu(I->0) against C_eff over the C_eff bins (ACCEPTANCE E8)");
         c = add_cmp(a, "dmu0/dC_eff", model, s->f.slope, s->f.se_slope, s->f.n, 1.31, NAN);
         c->note = xstrdup("slope of mu(I->0) against C_eff (paper: 1.31, from Eq. 3)");
+        compare_trends(a, model);
         /* compaction of the piles (ACCEPTANCE E9): phi(C_eff) collapses within 0.01, phi(C) differs by
          * more than 0.02; measured as the largest mean offset between two overlapping pile curves */
         for (int var = 0; var < 2; var++) {
@@ -2110,6 +2272,8 @@ static void write_rheology(struct writer *w, const struct analysis *a)
         bd(st, 7, c->tol);
         if (c->above && isfinite(c->value))
             sqlite3_bind_int(st, 8, c->value > c->paper);
+        else if (c->sign && isfinite(c->value) && c->se > 0 && fabs(c->value) > 2 * c->se)
+            sqlite3_bind_int(st, 8, c->sign * c->value > 0);
         else if (isfinite(c->value) && isfinite(c->tol))
             sqlite3_bind_int(st, 8, fabs(c->value - c->paper) <= c->tol);
         bt(st, 9, c->note);
@@ -2191,6 +2355,29 @@ static void write_qs(struct writer *w, const struct analysis *a)
     sqlite3_finalize(st);
 }
 
+static void write_trends(struct writer *w, const struct analysis *a)
+{
+    sqlite3_stmt *st = wprep(w, "INSERT INTO rheology_trends VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?)");
+    for (size_t i = 0; st && i < a->ntr; i++) {
+        const struct trend *t = &a->tr[i];
+        bt(st, 1, t->model);
+        bd(st, 2, t->i_lo);
+        bd(st, 3, t->i_hi); /* NULL: no upper end */
+        sqlite3_bind_int64(st, 4, (sqlite3_int64)t->n_samples);
+        sqlite3_bind_int64(st, 5, (sqlite3_int64)t->n_bins);
+        sqlite3_bind_int64(st, 6, (sqlite3_int64)t->n_ibins);
+        bd(st, 7, t->c_min);
+        bd(st, 8, t->c_max);
+        bd(st, 9, t->slope[0]);
+        bd(st, 10, t->se[0]);
+        bd(st, 11, t->slope[1]);
+        bd(st, 12, t->se[1]);
+        bt(st, 13, fit_status_name(t->status));
+        wstep(w, st);
+    }
+    sqlite3_finalize(st);
+}
+
 static void write_criteria(struct writer *w, const struct analysis *a)
 {
     sqlite3_stmt *st = wprep(w, "INSERT INTO yield_criterion_jobs VALUES (?,?,?,?,?,?,?,?)");
@@ -2237,10 +2424,11 @@ static char *options_json(const struct aggregate_opts *o)
         sbuf_add(&b, "null");
     sbuf_addf(&b,
               ",\"sample_dz\":%.17g,\"edge_points\":%d,\"i_min\":%.17g,\"c_width\":%.17g,\"i_width\":%.17g,"
-              "\"i_qs_max\":%.17g,\"trim\":{\"min_points\":%zu,\"k_sigma\":%.17g,\"rel_floor\":%.17g},"
+              "\"i_qs_max\":%.17g,\"trend_width\":%.17g,\"trim\":{\"min_points\":%zu,\"k_sigma\":%.17g,\"rel_floor\":%.17g},"
               "\"sigma_min_stat\":%.17g,\"grid\":{\"a\":[%.17g,%.17g,%d],\"b\":[%.17g,%.17g,%d]},\"lr_crit\":"
               "%.17g,\"pile_edge_points\":%d,\"pile_log_width\":%.17g}",
-              o->sample_dz, o->edge_points, o->i_min, o->c_width, o->i_width, o->i_qs_max, o->trim.min_points,
+              o->sample_dz, o->edge_points, o->i_min, o->c_width, o->i_width, o->i_qs_max, o->trend_width,
+              o->trim.min_points,
               o->trim.k_sigma, o->trim.rel_floor, o->sigma_min_stat, o->grid.a_min, o->grid.a_max, o->grid.na,
               o->grid.b_min, o->grid.b_max, o->grid.nb, o->lr_crit, o->pile_edge_points, o->pile_log_width);
     return sbuf_take(&b);
@@ -2250,7 +2438,7 @@ static const char *const analysis_tables[] = {
     "job_analysis",   "locus_points",     "material_fits",    "static_fits",     "scaling_fits",
     "plug_onset",     "exponent_search",  "exponent_surface", "profile_samples", "rheology_bins",
     "rheology_cbins", "paper_comparison", "pile_samples",     "pile_collapse",    "yield_criterion_jobs",
-    "yield_criterion_fits", "rheology_qs_sensitivity",
+    "yield_criterion_fits", "rheology_qs_sensitivity", "rheology_trends",
 };
 
 int aggregate_run(struct db *db, const struct aggregate_opts *opts, struct aggregate_counts *counts,
@@ -2306,6 +2494,7 @@ int aggregate_run(struct db *db, const struct aggregate_opts *opts, struct aggre
     write_pile(&w, &a);
     write_criteria(&w, &a);
     write_qs(&w, &a);
+    write_trends(&w, &a);
     struct aggregate_counts cn;
     memset(&cn, 0, sizeof cn);
     cn.n_jobs = a.in.nj;
@@ -3068,6 +3257,14 @@ int aggregate_report(struct db *db, const char *outdir, FILE *log, char **cause)
                  "status",
                  "SELECT model, i_qs_max, n_cbins, c_eff_min, c_eff_max, mu0, mu0_se, dmu0_dC_eff, "
                  "dmu0_dC_eff_se, status FROM rheology_qs_sensitivity ORDER BY model, i_qs_max") != 0)
+        goto done;
+    sbuf_add(&md, "## Trends in C^eff at fixed I (`rheology_trends`; ACCEPTANCE E8: μ rises and φ falls with "
+                  "C^eff at small I, the μ(I) curves merge at high I)\n\n");
+    if (md_table(&r, &md,
+                 "model | I from | to | samples | bins | I bins | C^eff from | to | dμ/dC^eff | ± | dφ/dC^eff | ± "
+                 "| status",
+                 "SELECT model, i_lo, i_hi, n_samples, n_bins, n_ibins, c_eff_min, c_eff_max, dmu_dC_eff, "
+                 "dmu_dC_eff_se, dphi_dC_eff, dphi_dC_eff_se, status FROM rheology_trends ORDER BY model, i_lo") != 0)
         goto done;
     sbuf_add(&md, "## The yield criterion (`yield_criterion_fits`, per job `yield_criterion_jobs`; dem's "
                   "threshold: 0.05)\n\n");

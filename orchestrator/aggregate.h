@@ -22,6 +22,8 @@ struct aggregate_opts {
     double i_min;            /* 0.01: samples with I below it are dropped (the plug, near the yield point) */
     double c_width, i_width; /* 0.02, 0.01: bin widths in C_eff and I */
     double i_qs_max;         /* 0.1: I range of the quasi-static mu0 fit per C_eff bin */
+    double trend_width;      /* 0.1: width of the bands of I of rheology_trends: [0, w), [w, 2w), [2w, 3w),
+                                from 3w on */
     struct fit_trim_opts trim; /* the thick-pile rule of the static loci (fit.h) */
     double sigma_min_stat;     /* > 0: fit the static loci on sigma >= this instead of the rule; default 0 */
     struct fit_grid grid;      /* (a, b) grid: a 0..1, b 0..1, 41 x 41 (step 0.025) */

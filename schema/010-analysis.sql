@@ -200,6 +200,28 @@ CREATE TABLE IF NOT EXISTS rheology_qs_sensitivity(
   PRIMARY KEY(model, i_qs_max)
 ) STRICT;
 
+-- Trends in C_eff at fixed I (docs/analysis.md, "Rheology", item 9; ACCEPTANCE E8: mu rising with C_eff at
+-- small I, the mu(I) curves merging at high I, phi falling with C_eff). In each band of the bins' mean I,
+-- the slopes of mu and phi against C_eff over the rheology_bins means, weighted by their counts, with an
+-- intercept per I bin (a within-I-bin regression). Only I bins with two C_eff bins or more count.
+CREATE TABLE IF NOT EXISTS rheology_trends(
+  model       TEXT NOT NULL,
+  i_lo        REAL NOT NULL,                -- the band of mean I: [i_lo, i_hi)
+  i_hi        REAL,                         -- NULL: no upper end
+  n_samples   INTEGER NOT NULL,
+  n_bins      INTEGER NOT NULL,             -- rheology_bins rows used
+  n_ibins     INTEGER NOT NULL,             -- I bins among them (one intercept each)
+  c_eff_min   REAL,                         -- the range of the used bins' mean C_eff
+  c_eff_max   REAL,
+  dmu_dC_eff  REAL,
+  dmu_dC_eff_se REAL,                       -- from the residuals; a lower bound (depth samples correlate)
+  dphi_dC_eff REAL,
+  dphi_dC_eff_se REAL,
+  status      TEXT NOT NULL,                -- ok; not_enough_data (no residual degree of freedom);
+                                            -- x_does_not_vary (one C_eff per I bin)
+  PRIMARY KEY(model, i_lo)
+) STRICT;
+
 -- The yield criterion (docs/analysis.md, "The yield criterion"): the paper defines the yield point only as
 -- where the plug meets the sheared layer (gamma_dot -> 0); dem takes the first height below the surface
 -- where gamma_dot exceeds plug_frac = 0.05 of its maximum (docs/coarse-graining.md). Here every steady,
@@ -350,7 +372,8 @@ CREATE TABLE IF NOT EXISTS paper_comparison(
   paper_value REAL,
   tolerance   REAL,                         -- ACCEPTANCE.md tolerance, NULL when none is set
   within      INTEGER,                      -- |value - paper_value| <= tolerance; NULL when undecidable;
-                                            -- phi_offset_max(C) (a lower bound): value > paper_value
+                                            -- phi_offset_max(C) (a lower bound): value > paper_value;
+                                            -- the E8 trends (no paper_value): the paper's sign by > 2 se
   note        TEXT,
   PRIMARY KEY(quantity, model)
 ) STRICT;

@@ -518,6 +518,17 @@ static char *dump(struct db *db)
     return sbuf_take(&b);
 }
 
+/* rheology_trends against the known profiles: d mu/d C_eff = 1.31 and d phi/d C_eff = -0.008 at fixed I in
+ * every band with slopes */
+static void check_trend_slopes(struct db *db)
+{
+    const char *w = "FROM rheology_trends WHERE model = 'hooke_jkr' AND status = 'ok'";
+    double dmu = qd(db, "SELECT max(abs(dmu_dC_eff - 1.31)) %s", w);
+    double dphi = qd(db, "SELECT max(abs(dphi_dC_eff + 0.008)) %s", w);
+    CHECK(dmu < 0.02, "the known d mu/d C_eff = 1.31 at fixed I in every band (worst off by %g)", dmu);
+    CHECK(dphi < 0.002, "the known d phi/d C_eff = -0.008 at fixed I in every band (worst off by %g)", dphi);
+}
+
 static void test_full(void)
 {
     char *path = xasprintf("%s/camp.db", tmp), *cause = NULL;
@@ -747,6 +758,31 @@ static void test_full(void)
                  "AND abs(mu0 - 0.44) < 0.02 AND abs(dmu0_dC_eff - 1.31) < 0.1") == 4,
           "every quasi-static range recovers mu0 = 0.44 + 1.31 C_eff");
 
+    /* trends in C_eff at fixed I: I falls and C_eff rises with height in every profile, so a line through a
+     * band would mix mu's 0.5 I into its slope in C_eff; the intercept per I bin keeps it out */
+    /* trends in C_eff at fixed I: I falls and C_eff rises with height in every profile, so a line through a
+     * band would mix mu's 0.5 I into its slope in C_eff; the intercept per I bin keeps it out. The known
+     * profiles reach I = 0.2: with the default bands of 0.1 only the first has slopes (the merge test then
+     * has no second band: a separate aggregation below uses bands of 0.05) */
+    CHECK(qd(db, "SELECT count(*) FROM rheology_trends WHERE model = 'hooke_jkr' AND status = 'ok'") == 1 &&
+              qd(db, "SELECT count(*) FROM rheology_trends WHERE model = 'hooke_jkr'") == 4,
+          "rheology_trends: four bands, the first with slopes");
+    check_trend_slopes(db);
+    CHECK(qd(db, "SELECT count(*) FROM rheology_trends WHERE status = 'ok' AND (n_bins < n_ibins + 6 OR "
+                 "dmu_dC_eff_se IS NULL)") == 0 &&
+              qd(db, "SELECT count(*) FROM rheology_trends WHERE status = 'not_enough_data' AND dmu_dC_eff IS "
+                     "NOT NULL") == 0,
+          "a band with slopes has 5 residual degrees of freedom and errors; one without has no slope");
+    CHECK(qd(db, "SELECT within FROM paper_comparison WHERE quantity = 'dmu/dC_eff(small I)' AND model = "
+                 "'hooke_jkr'") == 1,
+          "E8 trend: mu rises with C_eff at small I");
+    CHECK(qd(db, "SELECT within FROM paper_comparison WHERE quantity = 'dphi/dC_eff(small I)' AND model = "
+                 "'hooke_jkr'") == 1,
+          "E8 trend: phi falls with C_eff at small I");
+    CHECK(qd(db, "SELECT count(*) FROM paper_comparison WHERE quantity = 'mu_curves_merge' AND model = 'hooke_jkr' "
+                 "AND value IS NULL AND within IS NULL") == 1,
+          "E8 trend: one band with slopes, no merge measured");
+
     /* the paper comparison */
     s = qs(db, "SELECT status_dyn || ' ' || n_dyn || ' ' || printf('%%.3f', mu_s_dyn) FROM material_fits "
                "WHERE Nc = 250");
@@ -826,8 +862,29 @@ static void test_full(void)
     free(why);
     free(out);
 
-    /* campaign filter */
+    /* trends with bands of 0.05 in I: the known profiles (I up to 0.2) give slopes in several bands, all
+     * 1.31, so the mu(I) curves do not merge: the merge is 0 within rounding, and marked only by its sign */
     struct aggregate_opts o;
+    aggregate_opts_default(&o);
+    o.trend_width = 0.05;
+    CHECK(aggregate_run(db, &o, &cn, &cause) == 0, "aggregate with trend_width 0.05: %s", cause ? cause : "");
+    CHECK(qd(db, "SELECT count(*) FROM rheology_trends WHERE model = 'hooke_jkr' AND status = 'ok'") >= 2 &&
+              fabs(qd(db, "SELECT max(i_lo) FROM rheology_trends") - 0.15) < 1e-12,
+          "trend_width 0.05: bands from 0, 0.05, 0.1, 0.15, two or more with slopes (%g)",
+          qd(db, "SELECT count(*) FROM rheology_trends WHERE model = 'hooke_jkr' AND status = 'ok'"));
+    check_trend_slopes(db);
+    CHECK(qd(db, "SELECT count(*) FROM paper_comparison WHERE quantity = 'mu_curves_merge' AND model = 'hooke_jkr' "
+                 "AND abs(value) < 0.03 AND se > 0 AND within IS (CASE WHEN abs(value) > 2 * se THEN value > 0 END)") ==
+              1,
+          "E8 trend: the known mu has one slope in C_eff at every I (merge %g +- %g), marked by its sign",
+          qd(db, "SELECT value FROM paper_comparison WHERE quantity = 'mu_curves_merge' AND model = 'hooke_jkr'"),
+          qd(db, "SELECT se FROM paper_comparison WHERE quantity = 'mu_curves_merge' AND model = 'hooke_jkr'"));
+    char *opts = qs(db, "SELECT options FROM analysis_runs ORDER BY id DESC LIMIT 1");
+    CHECK(opts && strstr(opts, "\"trend_width\":0.05") != NULL, "the run's options record trend_width: %s",
+          opts ? opts : "(none)");
+    free(opts);
+
+    /* campaign filter */
     aggregate_opts_default(&o);
     o.campaign = "sub";
     CHECK(aggregate_run(db, &o, &cn, &cause) == 0, "aggregate --campaign sub: %s", cause ? cause : "");
@@ -839,7 +896,7 @@ static void test_full(void)
     cause = NULL;
     CHECK(aggregate_run(db, &o, &cn, &cause) == -1 && cause && strstr(cause, "no campaign named nope"),
           "unknown campaign refused: %s", cause ? cause : "");
-    CHECK(qd(db, "SELECT count(*) FROM analysis_runs") == 3, "a refused run writes nothing");
+    CHECK(qd(db, "SELECT count(*) FROM analysis_runs") == 4, "a refused run writes nothing");
 
     /* a locked database: refused with a clear message, the previous analysis kept */
     double before = qd(db, "SELECT count(*) FROM job_analysis");
