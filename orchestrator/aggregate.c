@@ -622,7 +622,8 @@ struct trend {
     size_t n_ibins;             /* those I bins */
     double c_min, c_max;        /* their bins' mean C_eff range */
     double slope[2], se[2];     /* d mu/d C_eff and d phi/d C_eff, with standard errors */
-    int status;                 /* FIT_OK, FIT_TOO_FEW (no residual degree of freedom) or FIT_DEGENERATE */
+    int status;                 /* FIT_OK, FIT_TOO_FEW (under TREND_MIN_DOF residual degrees of freedom) or
+                                   FIT_DEGENERATE (C_eff constant within every I bin) */
 };
 
 /* the dynamic-yield numbers of one model with one threshold (yield_criterion_fits) */
@@ -1353,68 +1354,60 @@ static void compute_trend(struct analysis *a, const char *model, const struct fi
             in[m++] = &bins[q];
     }
     qsort(in, m, sizeof *in, by_ibin);
-    double sxx = 0, sxy[2] = {0, 0};
+    /* each used bin's weight and its deviations from the weighted means of its I bin */
+    double *w = xcalloc(m + 1, sizeof *w), *dc = xcalloc(m + 1, sizeof *dc), *dy = xcalloc(2 * m + 2, sizeof *dy);
     size_t used = 0;
-    for (int pass = 0; pass < 2; pass++) { /* 0: the sums of the slopes; 1: the residuals */
-        double rss[2] = {0, 0};
-        for (size_t b = 0; b < m;) {
-            size_t e = b;
-            while (e < m && in[e]->iy == in[b]->iy)
-                e++;
-            if (e - b >= 2) {
-                double W = 0, cb = 0, yb[2] = {0, 0};
-                for (size_t q = b; q < e; q++) {
-                    double w = (double)in[q]->n;
-                    W += w;
-                    cb += w * fit_stats_mean(&in[q]->v[1]);
-                    for (int k = 0; k < 2; k++)
-                        yb[k] += w * fit_stats_mean(&in[q]->v[2 + k]);
-                }
-                cb /= W;
+    for (size_t b = 0; b < m;) {
+        size_t e = b;
+        while (e < m && in[e]->iy == in[b]->iy)
+            e++;
+        if (e - b >= 2) { /* one C_eff bin alone carries no slope */
+            double W = 0, cb = 0, yb[2] = {0, 0};
+            for (size_t q = b; q < e; q++) {
+                W += (double)in[q]->n;
+                cb += (double)in[q]->n * fit_stats_mean(&in[q]->v[1]);
                 for (int k = 0; k < 2; k++)
-                    yb[k] /= W;
-                for (size_t q = b; q < e; q++) {
-                    double w = (double)in[q]->n, dc = fit_stats_mean(&in[q]->v[1]) - cb;
-                    for (int k = 0; k < 2; k++) {
-                        double dy = fit_stats_mean(&in[q]->v[2 + k]) - yb[k];
-                        if (pass == 0)
-                            sxy[k] += w * dc * dy;
-                        else
-                            rss[k] += w * (dy - t->slope[k] * dc) * (dy - t->slope[k] * dc);
-                    }
-                    if (pass == 0) {
-                        sxx += w * dc * dc;
-                        t->n_samples += in[q]->n;
-                        double c = fit_stats_mean(&in[q]->v[1]);
-                        t->c_min = isnan(t->c_min) ? c : fmin(t->c_min, c);
-                        t->c_max = isnan(t->c_max) ? c : fmax(t->c_max, c);
-                    }
-                }
-                if (pass == 0) {
-                    t->n_ibins++;
-                    used += e - b;
-                }
+                    yb[k] += (double)in[q]->n * fit_stats_mean(&in[q]->v[2 + k]);
             }
-            b = e;
+            for (size_t q = b; q < e; q++, used++) {
+                double c = fit_stats_mean(&in[q]->v[1]);
+                w[used] = (double)in[q]->n;
+                dc[used] = c - cb / W;
+                for (int k = 0; k < 2; k++)
+                    dy[2 * used + k] = fit_stats_mean(&in[q]->v[2 + k]) - yb[k] / W;
+                t->n_samples += in[q]->n;
+                t->c_min = isnan(t->c_min) ? c : fmin(t->c_min, c);
+                t->c_max = isnan(t->c_max) ? c : fmax(t->c_max, c);
+            }
+            t->n_ibins++;
         }
-        if (pass == 0) {
-            t->n_bins = used;
-            if (used < t->n_ibins + 1 + TREND_MIN_DOF) {
-                t->status = FIT_TOO_FEW;
-                break;
-            }
-            if (!(sxx > 0)) {
-                t->status = FIT_DEGENERATE;
-                break;
-            }
-            for (int k = 0; k < 2; k++)
-                t->slope[k] = sxy[k] / sxx;
-        } else {
-            for (int k = 0; k < 2; k++)
-                t->se[k] = sqrt(rss[k] / (double)(used - t->n_ibins - 1) / sxx);
-            t->status = FIT_OK;
-        }
+        b = e;
     }
+    t->n_bins = used;
+    double sxx = 0;
+    for (size_t u = 0; u < used; u++)
+        sxx += w[u] * dc[u] * dc[u];
+    if (used < t->n_ibins + 1 + TREND_MIN_DOF) {
+        t->status = FIT_TOO_FEW;
+    } else if (!(sxx > 0)) {
+        t->status = FIT_DEGENERATE;
+    } else {
+        for (int k = 0; k < 2; k++) {
+            double sxy = 0, rss = 0;
+            for (size_t u = 0; u < used; u++)
+                sxy += w[u] * dc[u] * dy[2 * u + k];
+            t->slope[k] = sxy / sxx;
+            for (size_t u = 0; u < used; u++) {
+                double r = dy[2 * u + k] - t->slope[k] * dc[u];
+                rss += w[u] * r * r;
+            }
+            t->se[k] = sqrt(rss / (double)(used - t->n_ibins - 1) / sxx);
+        }
+        t->status = FIT_OK;
+    }
+    free(w);
+    free(dc);
+    free(dy);
     free(in);
 }
 
