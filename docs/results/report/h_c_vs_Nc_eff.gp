@@ -13,6 +13,7 @@ set key outside right top spacing 1.1 font ",9"
 set logscale x
 $d0 << EOD
 1.301982626 14.89037485
+1.164184113 14.27421174
 EOD
 $d1 << EOD
 0.460320372 0

@@ -14,9 +14,9 @@ set xrange [0:]
 set yrange [0:]
 $d1 << EOD
 0 0.9139375458 0.3334614804
-50 6.930577619 0
-100 15.94346871 0
+50 7.308813699 1.306209091
+100 14.61435062 2.020967662
 EOD
 plot $d1 using 1:2:3 with yerrorlines pt 1 title "hooke_jkr" noenhanced, \
-     0.15527006*x with lines dt 2 lw 2 title "hooke_jkr fit: 0.1553 x" noenhanced, \
+     0.14615006*x with lines dt 2 lw 2 title "hooke_jkr fit: 0.1462 x" noenhanced, \
      0.07*x with lines dt 2 lw 2 title "paper Eq. 4: 0.07 N_c" noenhanced

@@ -25,6 +25,7 @@ $d2 << EOD
 3.397501434 1.917569905
 3.047385939 1.773836505
 2.01987517 1.289381433
+12.23954931 6.048311382
 EOD
 $d4 << EOD
 3.201474155 1.703011445
@@ -51,8 +52,8 @@ $d10 << EOD
 EOD
 plot $d0 using 1:2 with points pt 1 ps 1.2 title "hooke_jkr Nc=100 kn=200000 Q=8.7: 0.495 + 0.459 sigma" noenhanced, \
      [x=0:13.25745364] 0.49529472 + 0.45880524*x with lines dt 2 lw 2 title "" noenhanced, \
-     $d2 using 1:2 with points pt 2 ps 1.2 title "hooke_jkr Nc=138 kn=2e+06 Q=0.94: 0.369 + 0.457 sigma" noenhanced, \
-     [x=0:3.91386312] 0.36918042 + 0.45727577*x with lines dt 2 lw 2 title "" noenhanced, \
+     $d2 using 1:2 with points pt 2 ps 1.2 title "hooke_jkr Nc=138 kn=2e+06 Q=0.94: 0.343 + 0.466 sigma" noenhanced, \
+     [x=0:12.85152677] 0.34293116 + 0.46601552*x with lines dt 2 lw 2 title "" noenhanced, \
      $d4 using 1:2 with points pt 3 ps 1.2 title "hooke_jkr Nc=200 kn=2e+06 Q=8.7: 0.254 + 0.459 sigma" noenhanced, \
      [x=0:3.995499243] 0.25391735 + 0.45897017*x with lines dt 2 lw 2 title "" noenhanced, \
      $d6 using 1:2 with points pt 4 ps 1.2 title "hooke_jkr Nc=200 kn=2e+06 Q=2.5: 1.15 + 0.303 sigma" noenhanced, \

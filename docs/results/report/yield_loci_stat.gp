@@ -21,10 +21,12 @@ EOD
 $d2 << EOD
 15.09037588 16.18244692
 4.822255958 9.887089915
+15.96173867 15.41407186
 EOD
 $d4 << EOD
 10.10789499 19.41708561
 23.04380804 23.86256177
+11.95093135 18.40282048
 EOD
 $d6 << EOD
 9.929095291 4.630013173
@@ -34,8 +36,8 @@ $d6 << EOD
 EOD
 plot $d0 using 1:2 with points pt 1 ps 1.2 title "hooke_jkr Nc=0: 0.914 + 0.369 sigma" noenhanced, \
      [x=0:21.43310719] 0.91393755 + 0.36945027*x with lines dt 2 lw 2 title "" noenhanced, \
-     $d2 using 1:2 with points pt 2 ps 1.2 title "hooke_jkr Nc=50: 6.93 + 0.613 sigma" noenhanced, \
-     [x=0:15.84489468] 6.9305776 + 0.61309734*x with lines dt 2 lw 2 title "" noenhanced, \
-     $d4 using 1:2 with points pt 3 ps 1.2 title "hooke_jkr Nc=100: 15.9 + 0.344 sigma" noenhanced, \
-     [x=0:24.19599844] 15.943469 + 0.34365384*x with lines dt 2 lw 2 title "" noenhanced, \
+     $d2 using 1:2 with points pt 2 ps 1.2 title "hooke_jkr Nc=50: 7.31 + 0.545 sigma" noenhanced, \
+     [x=0:16.75982561] 7.3088137 + 0.54515709*x with lines dt 2 lw 2 title "" noenhanced, \
+     $d4 using 1:2 with points pt 3 ps 1.2 title "hooke_jkr Nc=100: 14.6 + 0.396 sigma" noenhanced, \
+     [x=0:24.19599844] 14.614351 + 0.39552936*x with lines dt 2 lw 2 title "" noenhanced, \
      $d6 using 1:2 with points pt 4 ps 1.2 title "left out (thin-pile tail, no start)" noenhanced
