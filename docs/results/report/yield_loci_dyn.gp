@@ -13,19 +13,21 @@ set key inside left top spacing 1.1 font ",9"
 set xrange [0:]
 set yrange [0:]
 $d0 << EOD
+3.727488685 2.07115486
+3.397501434 1.917569905
+3.047385939 1.773836505
+2.01987517 1.289381433
+12.23954931 6.048311382
+9.181104446 4.610574972
+7.5001826 3.993465446
+EOD
+$d2 << EOD
 4.96898626 2.69752995
 4.876493686 2.797900036
 4.586835091 2.545803826
 12.62614632 6.185041929
 10.1169449 5.211979693
 9.092346092 4.761400329
-EOD
-$d2 << EOD
-3.727488685 2.07115486
-3.397501434 1.917569905
-3.047385939 1.773836505
-2.01987517 1.289381433
-12.23954931 6.048311382
 EOD
 $d4 << EOD
 3.201474155 1.703011445
@@ -36,6 +38,7 @@ EOD
 $d6 << EOD
 4.614963131 2.551944572
 3.565803891 2.234085814
+15.39615617 7.512861209
 EOD
 $d8 << EOD
 3.791327288 2.200985421
@@ -50,14 +53,14 @@ $d10 << EOD
 7.263976696 3.967831294
 5.75828857 2.905130694
 EOD
-plot $d0 using 1:2 with points pt 1 ps 1.2 title "hooke_jkr Nc=100 kn=200000 Q=8.7: 0.495 + 0.459 sigma" noenhanced, \
+plot $d0 using 1:2 with points pt 1 ps 1.2 title "hooke_jkr Nc=138 kn=2e+06 Q=0.94: 0.349 + 0.468 sigma" noenhanced, \
+     [x=0:12.85152677] 0.34905226 + 0.46848655*x with lines dt 2 lw 2 title "" noenhanced, \
+     $d2 using 1:2 with points pt 2 ps 1.2 title "hooke_jkr Nc=100 kn=200000 Q=8.7: 0.495 + 0.459 sigma" noenhanced, \
      [x=0:13.25745364] 0.49529472 + 0.45880524*x with lines dt 2 lw 2 title "" noenhanced, \
-     $d2 using 1:2 with points pt 2 ps 1.2 title "hooke_jkr Nc=138 kn=2e+06 Q=0.94: 0.343 + 0.466 sigma" noenhanced, \
-     [x=0:12.85152677] 0.34293116 + 0.46601552*x with lines dt 2 lw 2 title "" noenhanced, \
      $d4 using 1:2 with points pt 3 ps 1.2 title "hooke_jkr Nc=200 kn=2e+06 Q=8.7: 0.254 + 0.459 sigma" noenhanced, \
      [x=0:3.995499243] 0.25391735 + 0.45897017*x with lines dt 2 lw 2 title "" noenhanced, \
-     $d6 using 1:2 with points pt 4 ps 1.2 title "hooke_jkr Nc=200 kn=2e+06 Q=2.5: 1.15 + 0.303 sigma" noenhanced, \
-     [x=0:4.845711287] 1.1537713 + 0.30296522*x with lines dt 2 lw 2 title "" noenhanced, \
+     $d6 using 1:2 with points pt 4 ps 1.2 title "hooke_jkr Nc=200 kn=2e+06 Q=2.5: 0.548 + 0.452 sigma" noenhanced, \
+     [x=0:16.16596398] 0.54823454 + 0.45189052*x with lines dt 2 lw 2 title "" noenhanced, \
      $d8 using 1:2 with points pt 5 ps 1.2 title "hooke_jkr Nc=215.4 kn=2e+06 Q=8.7: 1.39 + 0.215 sigma" noenhanced, \
      [x=0:4.591202552] 1.3860145 + 0.21495663*x with lines dt 2 lw 2 title "" noenhanced, \
      $d10 using 1:2 with points pt 6 ps 1.2 title "left out (see locus_points.reason)" noenhanced
