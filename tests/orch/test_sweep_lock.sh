@@ -10,26 +10,24 @@ if ! command -v sqlite3 >/dev/null; then
     echo "0 passed, 0 failed, 1 skipped"
     exit 0
 fi
-# hold_lock SECONDS: an exclusive write lock on campaign.db from another process, in the background
-hold_lock() {
-    rm -f lock.out # the last locker's "locked" must not be taken for this one's
-    { echo "PRAGMA busy_timeout = 10000; BEGIN EXCLUSIVE; SELECT 'locked';"; sleep "$1"; echo "COMMIT;"; } |
-        sqlite3 campaign.db >lock.out 2>&1 &
-    LOCKER=$!
-    wait_for grep -q locked lock.out
-}
-# hold_lock_open / release_lock: the same lock, held until the test releases it (whatever the host's speed)
+# hold_lock_open / release_lock: an exclusive write lock on campaign.db from another process, in the
+# background, held until the test releases it (whatever the host's speed)
 hold_lock_open() {
-    rm -f lock.out release.fifo
+    rm -f lock.out release.fifo # the last locker's "locked" must not be taken for this one's
     mkfifo release.fifo
     { echo "PRAGMA busy_timeout = 10000; BEGIN EXCLUSIVE; SELECT 'locked';"; read -r _ <release.fifo
       echo "COMMIT;"; } | sqlite3 campaign.db >lock.out 2>&1 &
     LOCKER=$!
-    wait_for grep -q locked lock.out
+    wait_for grep -qs locked lock.out
 }
 release_lock() {
     echo >release.fifo
     wait $LOCKER
+}
+# hold_lock SECONDS: the same lock, released SECONDS after it was taken (`wait $LOCKER` for its end)
+hold_lock() {
+    hold_lock_open
+    { sleep "$1"; echo >release.fifo; } &
 }
 
 cat >c.yaml <<'Y'
