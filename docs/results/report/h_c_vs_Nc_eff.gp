@@ -15,18 +15,21 @@ $d0 << EOD
 1.301982626 14.89037485
 1.164184113 14.27421174
 1.590541458 18.0862999
+1.164528663 13.33304246
 EOD
 $d2 << EOD
 0.460320372 0
 1.301982626 12.18292105
 1.164184113 10.67653476
+1.590541458 15.19136393
 EOD
-$d3 << EOD
+$d4 << EOD
 1.164528663 4.589595975
 1.301982626 11.24912804
 1.164184113 8.83822171
+1.590541458 11.93526343
 EOD
-$d5 << EOD
+$d6 << EOD
 0.04117230573 0
 0.1627478283 0
 0.460320372 0
@@ -56,29 +59,30 @@ $d5 << EOD
 0.8997554062 6.861860229
 1.100735841 9.072647013
 EOD
-$d7 << EOD
+$d8 << EOD
 0.460320372 0
 1.301982626 6.034951706
 1.164184113 3.857034945
 1.590541458 5.596835471
 1.164528663 2.523438452
 EOD
-$d9 << EOD
+$d10 << EOD
 1.164184113 2.628947014
 1.590541458 4.453324495
 EOD
-$d10 << EOD
+$d11 << EOD
 0.6 0
 0.6 18.0862999
 EOD
 plot $d0 using 1:2 with points pt 1 ps 1.2 title "theta = 26 deg" noenhanced, \
-     [x=1.164184113:1.590541458] 12.4483*x**(0.783608) with lines dt 2 lw 2 title "26 deg plug flow: 12.4 Nc_eff^0.784 (R2 0.963)" noenhanced, \
+     [x=1.164184113:1.590541458] 12.0323*x**(0.866221) with lines dt 2 lw 2 title "26 deg plug flow: 12 Nc_eff^0.866 (R2 0.948)" noenhanced, \
      $d2 using 1:2 with points pt 2 ps 1.2 title "theta = 27 deg" noenhanced, \
-     $d3 using 1:2 with points pt 3 ps 1.2 title "theta = 28 deg" noenhanced, \
-     [x=1.164184113:1.301982626] 2.94128*x**(5.0801) with lines dt 2 lw 2 title "28 deg plug flow: 2.94 Nc_eff^5.080 (R2 0.499)" noenhanced, \
-     $d5 using 1:2 with points pt 4 ps 1.2 title "theta = 29 deg" noenhanced, \
+     [x=1.164184113:1.590541458] 9.01643*x**(1.12691) with lines dt 2 lw 2 title "27 deg plug flow: 9.02 Nc_eff^1.127 (R2 1.000)" noenhanced, \
+     $d4 using 1:2 with points pt 3 ps 1.2 title "theta = 28 deg" noenhanced, \
+     [x=1.164184113:1.590541458] 5.0705*x**(2.04292) with lines dt 2 lw 2 title "28 deg plug flow: 5.07 Nc_eff^2.043 (R2 0.471)" noenhanced, \
+     $d6 using 1:2 with points pt 4 ps 1.2 title "theta = 29 deg" noenhanced, \
      [x=0.8997554062:1.301982626] 3.82851*x**(1.40288) with lines dt 2 lw 2 title "29 deg plug flow: 3.83 Nc_eff^1.403 (R2 0.166)" noenhanced, \
-     $d7 using 1:2 with points pt 5 ps 1.2 title "theta = 30 deg" noenhanced, \
+     $d8 using 1:2 with points pt 5 ps 1.2 title "theta = 30 deg" noenhanced, \
      [x=1.164184113:1.590541458] 2.59889*x**(1.91315) with lines dt 2 lw 2 title "30 deg plug flow: 2.6 Nc_eff^1.913 (R2 0.495)" noenhanced, \
-     $d9 using 1:2 with points pt 6 ps 1.2 title "theta = 32 deg" noenhanced, \
-     $d10 using 1:2 with lines lw 2 title "paper: plug onset Nc_eff = 0.6 (29 deg)" noenhanced
+     $d10 using 1:2 with points pt 6 ps 1.2 title "theta = 32 deg" noenhanced, \
+     $d11 using 1:2 with lines lw 2 title "paper: plug onset Nc_eff = 0.6 (29 deg)" noenhanced

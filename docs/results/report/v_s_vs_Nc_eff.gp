@@ -16,18 +16,21 @@ $d0 << EOD
 1.301982626 4.27943925
 1.164184113 3.717226161
 1.590541458 2.805334172
+1.164528663 5.848872936
 EOD
 $d2 << EOD
 0.460320372 4.655721419
 1.301982626 9.172139524
 1.164184113 7.275189291
+1.590541458 6.511019703
 EOD
-$d3 << EOD
+$d4 << EOD
 1.164528663 2.792849196
 1.301982626 14.06843393
 1.164184113 11.34561345
+1.590541458 11.03481356
 EOD
-$d5 << EOD
+$d6 << EOD
 0.04117230573 11.01646021
 0.1627478283 10.5018797
 0.460320372 9.308134775
@@ -57,24 +60,25 @@ $d5 << EOD
 0.8997554062 5.277404553
 1.100735841 3.486047371
 EOD
-$d7 << EOD
+$d8 << EOD
 0.460320372 12.2945569
 1.301982626 5.761744763
 1.164184113 4.559409623
 1.590541458 4.218906357
 1.164528663 7.76419264
 EOD
-$d9 << EOD
+$d10 << EOD
 1.164184113 8.628535195
 1.590541458 9.153452976
 EOD
 plot $d0 using 1:2 with points pt 1 ps 1.2 title "theta = 26 deg" noenhanced, \
-     [x=1.164184113:1.590541458] 4.81836*x**(-1.04431) with lines dt 2 lw 2 title "26 deg plug flow: 4.82 Nc_eff^-1.044 (R2 0.590)" noenhanced, \
+     [x=1.164184113:1.590541458] 6.10466*x**(-1.61934) with lines dt 2 lw 2 title "26 deg plug flow: 6.1 Nc_eff^-1.619 (R2 0.608)" noenhanced, \
      $d2 using 1:2 with points pt 2 ps 1.2 title "theta = 27 deg" noenhanced, \
-     $d3 using 1:2 with points pt 3 ps 1.2 title "theta = 28 deg" noenhanced, \
-     [x=1.164184113:1.301982626] 1.62426*x**(8.174) with lines dt 2 lw 2 title "28 deg plug flow: 1.62 Nc_eff^8.174 (R2 0.361)" noenhanced, \
-     $d5 using 1:2 with points pt 4 ps 1.2 title "theta = 29 deg" noenhanced, \
+     [x=1.164184113:1.590541458] 8.81033*x**(-0.515506) with lines dt 2 lw 2 title "27 deg plug flow: 8.81 Nc_eff^-0.516 (R2 0.217)" noenhanced, \
+     $d4 using 1:2 with points pt 3 ps 1.2 title "theta = 28 deg" noenhanced, \
+     [x=1.164184113:1.590541458] 4.72802*x**(2.2153) with lines dt 2 lw 2 title "28 deg plug flow: 4.73 Nc_eff^2.215 (R2 0.194)" noenhanced, \
+     $d6 using 1:2 with points pt 4 ps 1.2 title "theta = 29 deg" noenhanced, \
      [x=0.8997554062:1.301982626] 4.9688*x**(-1.26211) with lines dt 2 lw 2 title "29 deg plug flow: 4.97 Nc_eff^-1.262 (R2 0.343)" noenhanced, \
-     $d7 using 1:2 with points pt 5 ps 1.2 title "theta = 30 deg" noenhanced, \
+     $d8 using 1:2 with points pt 5 ps 1.2 title "theta = 30 deg" noenhanced, \
      [x=1.164184113:1.590541458] 7.18083*x**(-1.09283) with lines dt 2 lw 2 title "30 deg plug flow: 7.18 Nc_eff^-1.093 (R2 0.344)" noenhanced, \
-     $d9 using 1:2 with points pt 6 ps 1.2 title "theta = 32 deg" noenhanced
+     $d10 using 1:2 with points pt 6 ps 1.2 title "theta = 32 deg" noenhanced
