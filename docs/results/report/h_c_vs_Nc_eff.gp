@@ -22,12 +22,14 @@ $d2 << EOD
 1.301982626 12.18292105
 1.164184113 10.67653476
 1.590541458 15.19136393
+1.164528663 10.85045111
 EOD
 $d4 << EOD
 1.164528663 4.589595975
 1.301982626 11.24912804
 1.164184113 8.83822171
 1.590541458 11.93526343
+1.164528663 7.674187388
 EOD
 $d6 << EOD
 0.04117230573 0
@@ -77,9 +79,9 @@ EOD
 plot $d0 using 1:2 with points pt 1 ps 1.2 title "theta = 26 deg" noenhanced, \
      [x=1.164184113:1.590541458] 12.0323*x**(0.866221) with lines dt 2 lw 2 title "26 deg plug flow: 12 Nc_eff^0.866 (R2 0.948)" noenhanced, \
      $d2 using 1:2 with points pt 2 ps 1.2 title "theta = 27 deg" noenhanced, \
-     [x=1.164184113:1.590541458] 9.01643*x**(1.12691) with lines dt 2 lw 2 title "27 deg plug flow: 9.02 Nc_eff^1.127 (R2 1.000)" noenhanced, \
+     [x=1.164184113:1.590541458] 9.09849*x**(1.1049) with lines dt 2 lw 2 title "27 deg plug flow: 9.1 Nc_eff^1.105 (R2 0.998)" noenhanced, \
      $d4 using 1:2 with points pt 3 ps 1.2 title "theta = 28 deg" noenhanced, \
-     [x=1.164184113:1.590541458] 5.0705*x**(2.04292) with lines dt 2 lw 2 title "28 deg plug flow: 5.07 Nc_eff^2.043 (R2 0.471)" noenhanced, \
+     [x=1.164184113:1.590541458] 5.32342*x**(1.92463) with lines dt 2 lw 2 title "28 deg plug flow: 5.32 Nc_eff^1.925 (R2 0.468)" noenhanced, \
      $d6 using 1:2 with points pt 4 ps 1.2 title "theta = 29 deg" noenhanced, \
      [x=0.8997554062:1.301982626] 3.82851*x**(1.40288) with lines dt 2 lw 2 title "29 deg plug flow: 3.83 Nc_eff^1.403 (R2 0.166)" noenhanced, \
      $d8 using 1:2 with points pt 5 ps 1.2 title "theta = 30 deg" noenhanced, \

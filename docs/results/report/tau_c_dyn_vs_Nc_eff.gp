@@ -16,9 +16,9 @@ $d1 << EOD
 1.301982626 0.495294722 0.1076116097
 1.164184113 0.3490522559 0.04749125028
 1.590541458 0.5624034076 0.1529409919
-1.164528663 0.2399436895 0.02417659021
+1.164528663 0.2682948462 0.1300439087
 1.301588604 1.386014502 0
 EOD
 plot $d1 using 1:2:3 with yerrorlines pt 1 title "hooke_jkr" noenhanced, \
-     0.23685334*x with lines dt 2 lw 2 title "hooke_jkr fit: 0.2369 x" noenhanced, \
+     0.31269807*x with lines dt 2 lw 2 title "hooke_jkr fit: 0.3127 x" noenhanced, \
      1.31*x with lines dt 2 lw 2 title "paper Eq. 3: 1.31 N_c^eff" noenhanced

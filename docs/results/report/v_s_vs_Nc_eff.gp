@@ -23,12 +23,14 @@ $d2 << EOD
 1.301982626 9.172139524
 1.164184113 7.275189291
 1.590541458 6.511019703
+1.164528663 10.4298838
 EOD
 $d4 << EOD
 1.164528663 2.792849196
 1.301982626 14.06843393
 1.164184113 11.34561345
 1.590541458 11.03481356
+1.164528663 15.71777109
 EOD
 $d6 << EOD
 0.04117230573 11.01646021
@@ -74,9 +76,9 @@ EOD
 plot $d0 using 1:2 with points pt 1 ps 1.2 title "theta = 26 deg" noenhanced, \
      [x=1.164184113:1.590541458] 6.10466*x**(-1.61934) with lines dt 2 lw 2 title "26 deg plug flow: 6.1 Nc_eff^-1.619 (R2 0.608)" noenhanced, \
      $d2 using 1:2 with points pt 2 ps 1.2 title "theta = 27 deg" noenhanced, \
-     [x=1.164184113:1.590541458] 8.81033*x**(-0.515506) with lines dt 2 lw 2 title "27 deg plug flow: 8.81 Nc_eff^-0.516 (R2 0.217)" noenhanced, \
+     [x=1.164184113:1.590541458] 10.3992*x**(-0.918436) with lines dt 2 lw 2 title "27 deg plug flow: 10.4 Nc_eff^-0.918 (R2 0.397)" noenhanced, \
      $d4 using 1:2 with points pt 3 ps 1.2 title "theta = 28 deg" noenhanced, \
-     [x=1.164184113:1.590541458] 4.72802*x**(2.2153) with lines dt 2 lw 2 title "28 deg plug flow: 4.73 Nc_eff^2.215 (R2 0.194)" noenhanced, \
+     [x=1.164184113:1.590541458] 7.10471*x**(1.22561) with lines dt 2 lw 2 title "28 deg plug flow: 7.1 Nc_eff^1.226 (R2 0.057)" noenhanced, \
      $d6 using 1:2 with points pt 4 ps 1.2 title "theta = 29 deg" noenhanced, \
      [x=0.8997554062:1.301982626] 4.9688*x**(-1.26211) with lines dt 2 lw 2 title "29 deg plug flow: 4.97 Nc_eff^-1.262 (R2 0.343)" noenhanced, \
      $d8 using 1:2 with points pt 5 ps 1.2 title "theta = 30 deg" noenhanced, \
