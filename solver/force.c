@@ -31,6 +31,7 @@ struct force_out {
     double *f8;    /* the rows of grains j < jend (and of every i): the sim's own (s->f8) */
     double *spill; /* the rows of the other j: the thread's spill buffer */
     int jend, jfrozen; /* j goes to the sim's rows when j < jend or j >= jfrozen */
+    const struct grain_view *gv; /* where the grains' velocities and spins are read (s->view[t]) */
     double max_overlap;
     int64_t ncontacts;
 };
@@ -65,10 +66,11 @@ struct batch {
  * -ffp-contract=off), so the results are unchanged. Kept scalar: GCC would vectorise it with gathers,
  * which are slower on this hardware than scalar loads from the few cache lines of each grain. */
 __attribute__((noinline, optimize("no-tree-vectorize"))) static void gather_inputs(const struct sim *restrict s,
+                                                                                  const struct grain_view *gv,
                                                                                   struct batch *restrict b, int nb)
 {
-    const double *restrict vx = s->vx, *restrict vy = s->vy, *restrict vz = s->vz;
-    const double *restrict wx = s->wx, *restrict wy = s->wy, *restrict wz = s->wz;
+    const double *restrict vx = gv->vx, *restrict vy = gv->vy, *restrict vz = gv->vz;
+    const double *restrict wx = gv->wx, *restrict wy = gv->wy, *restrict wz = gv->wz;
     const double *restrict r = s->r, *restrict invm = s->invm;
     const struct contact_hist *restrict hist = s->nb.hist;
     for (int q = 0; q < nb; q++) {
@@ -152,7 +154,7 @@ static inline __attribute__((always_inline)) void batch_flush(struct sim *restri
                                                               int nb, struct force_out *o, const int model,
                                                               const int cohesive)
 {
-    gather_inputs(s, b, nb);
+    gather_inputs(s, o->gv, b, nb);
     double ov = batch_law(s, b, nb, model, cohesive);
     if (ov > o->max_overlap) o->max_overlap = ov;
     const int jend = o->jend, jfrozen = o->jfrozen;
@@ -206,7 +208,7 @@ static inline __attribute__((always_inline)) double entry_branch(const double *r
 
 static __attribute__((noinline)) int collect(struct sim *restrict s, int t, int64_t *qp, struct batch *restrict b)
 {
-    const double *restrict xr = s->xr;
+    const double *restrict xr = s->view[t].xr;
     const int32_t *restrict near = s->near_k[t], *restrict ni = s->near_i[t];
     const uint32_t *restrict ne = s->near_e[t];
     uint8_t *restrict live = s->near_live[t];
@@ -256,7 +258,7 @@ static void near_build(struct sim *restrict s, int t, int64_t k0, int64_t k1)
     int32_t *restrict ok = s->near_k[t], *restrict oi = s->near_i[t];
     uint32_t *restrict oe = s->near_e[t];
     uint8_t *restrict ol = s->near_live[t];
-    const double *restrict xr = s->xr;
+    const double *restrict xr = s->view[t].xr;
     const uint32_t *restrict entry = s->nb.entry;
     const int32_t *restrict row = s->nb.row;
     const double *ox = s->nb.ox, *oy = s->nb.oy, ns = s->near_skin;
@@ -384,6 +386,10 @@ static void pair_rows(struct sim *s, int t, int i0, int i1, int g0, int g1, int 
  * list alone, so it is the same after a restart, and the results stay deterministic for a given thread
  * count. Computed once per build. */
 #define SPLIT_W 4.5
+/* A grain's integration in the same units: 4.4 ns per grain and step against 1.5 ns per unit of the pair
+ * loop (one thread, the standard 10,000-grain chute: docs/performance.md, session 14). sim.c's fused loop
+ * has each thread integrate its own rows, so the split weighs both. */
+#define INTEG_W 2.7
 
 /* Bounds b[0] = 0 <= b[1] <= ... <= b[nt] = n of nt ranges of about equal cost, from the cumulative cost cum
  * (n + 1 values, cum[0] = 0): b[t] is the first index whose cumulative cost reaches t/nt of the total,
@@ -462,7 +468,7 @@ static void row_splits(struct sim *s, int nt)
     cum[0] = 0;
     jmax[0] = -1;
     for (int i = 0; i < nm; i++) { /* in row order: the cumulative cost and the running largest j */
-        total += (double)(nb->start[i + 1] - nb->start[i]) + SPLIT_W * contacts[i];
+        total += (double)(nb->start[i + 1] - nb->start[i]) + SPLIT_W * contacts[i] + INTEG_W;
         cum[i + 1] = total;
         if (jmax[i] > jmax[i + 1]) jmax[i + 1] = jmax[i];
         if (has_frozen[i]) flast = i, ffirst = ffirst < 0 ? i : ffirst;
@@ -503,7 +509,8 @@ static void pack_alloc(struct sim *s)
 {
     if (s->xr_cap < s->cap) {
         free(s->xr);
-        s->xr = xmalloc((size_t)s->cap * 4 * sizeof *s->xr);
+        s->xr = aligned_alloc(64, (size_t)s->cap * 4 * sizeof *s->xr);
+        if (!s->xr) die(EXIT_FAILURE, "out of memory");
         s->xr_cap = s->cap;
     }
     if (s->f8_cap < s->cap) {
@@ -511,6 +518,11 @@ static void pack_alloc(struct sim *s)
         s->f8 = rows_alloc(s->cap);
         s->f8_cap = s->cap;
     }
+}
+
+void force_views_shared(struct sim *s)
+{
+    for (int t = 0; t < SIM_THREADS_MAX; t++) s->view[t] = sim_shared_view(s);
 }
 
 /* The rows of f8 into fx..tz, and f8 zeroed (sim.h). */
@@ -597,13 +609,16 @@ void force_thread_zero(struct sim *s, int t, int nt, int packed)
 /* Thread t's pair loop over its rows, into the rows s->f8 and its spill rows; near_ok: its near list
  * stands (else it is rebuilt first). Its largest overlap and contact count go to *max_overlap and
  * *ncontacts. */
-void force_thread_pairs(struct sim *s, int t, int nt, int near_ok, double *max_overlap, int64_t *ncontacts)
+void force_thread_pairs(struct sim *s, int t, int near_ok, double *max_overlap, int64_t *ncontacts)
 {
     const int nm = s->nm, r0 = s->split_row[t], r1 = s->split_row[t + 1], fown = s->split_frozen;
     /* on this thread's stack: the threads' diagnostics in one array would share a cache line, written at
      * every batch */
-    struct force_out mine = {.f8 = s->f8, .spill = s->tbuf[t], .jend = r1, .jfrozen = fown == t ? nm : s->n};
-    pair_rows(s, t, r0, r1, (int)((int64_t)nm * t / nt), (int)((int64_t)nm * (t + 1) / nt), near_ok, &mine);
+    struct force_out mine = {
+        .f8 = s->f8, .spill = s->tbuf[t], .jend = r1, .jfrozen = fown == t ? nm : s->n, .gv = &s->view[t]};
+    /* the near list's reference positions of the grains of its own rows: those it integrates (sim.c's fused
+     * loop integrates a thread's rows right after its pair loop, with no barrier between) */
+    pair_rows(s, t, r0, r1, r0, r1, near_ok, &mine);
     *max_overlap = mine.max_overlap;
     *ncontacts = mine.ncontacts;
 }
@@ -639,6 +654,7 @@ static void force_run(struct sim *s, int packed, int publish)
 {
     if (s->xr_cap < s->cap) packed = 0;
     pack_alloc(s);
+    force_views_shared(s);
     const int nt = s->record ? 1 : sim_threads(s); /* the pair-force record is serial */
     s->nrec = 0;
     const int z0 = packed ? s->nm : 0; /* first grain whose row is still to zero */
@@ -647,7 +663,7 @@ static void force_run(struct sim *s, int packed, int publish)
     if (nt == 1) {
         if (!packed) pack_positions(s, 0, s->n);
         zero_rows(s->f8, z0, s->n); /* the mobile rows are zero when packed */
-        struct force_out o = {.f8 = s->f8, .jend = s->n, .jfrozen = s->n}; /* every j direct */
+        struct force_out o = {.f8 = s->f8, .jend = s->n, .jfrozen = s->n, .gv = &s->view[0]}; /* every j direct */
         pair_rows(s, 0, 0, s->nm, 0, s->nm, near_ok, &o);
         s->max_overlap = o.max_overlap;
         s->ncontacts = o.ncontacts;
@@ -663,7 +679,7 @@ static void force_run(struct sim *s, int packed, int publish)
             if (!packed) {
 #pragma omp barrier
             }
-            force_thread_pairs(s, t, nt, near_ok, &mo[t], &nc[t]);
+            force_thread_pairs(s, t, near_ok, &mo[t], &nc[t]);
 #pragma omp barrier
             force_thread_spills(s, t, nt);
         }

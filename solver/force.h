@@ -22,8 +22,11 @@ void force_publish(struct sim *s);
  * (the integrator zeroed their mobile part and packed xr: packed = 1). When the near lists do not stand
  * (near_ok = 0) on the same list, each thread first calls force_thread_writeback. */
 void force_threads_begin(struct sim *s, int nt);
+/* Every thread's view (s->view) on the shared arrays: force_run does it; sim.c's fused loop, which gives the
+ * threads t > 0 private views, does it again when it ends. */
+void force_views_shared(struct sim *s);
 void force_thread_zero(struct sim *s, int t, int nt, int packed);
-void force_thread_pairs(struct sim *s, int t, int nt, int near_ok, double *max_overlap, int64_t *ncontacts);
+void force_thread_pairs(struct sim *s, int t, int near_ok, double *max_overlap, int64_t *ncontacts);
 void force_thread_spills(struct sim *s, int t, int nt);
 /* force_thread_spills in two parts: into any range g0 <= i < g1 of mobile grains (sim.c's fused loop adds
  * them right before it integrates those grains, with no barrier between), and into thread t's share of the

@@ -2,6 +2,7 @@
 #include "sim.h"
 
 #include <math.h>
+#include <sched.h>
 #include <stdlib.h>
 #include <string.h>
 #include "force.h"
@@ -75,9 +76,15 @@ void sim_destroy(struct sim *s)
         free(s->near_e[t]), free(s->near_live[t]);
     }
     free(s->xr);
+    for (int t = 0; t < SIM_THREADS_MAX; t++) free(s->view_mem[t]);
     free(s->f8);
     free(s->error);
     free(s);
+}
+
+struct grain_view sim_shared_view(const struct sim *s)
+{
+    return (struct grain_view){s->xr, s->vx, s->vy, s->vz, s->wx, s->wy, s->wz};
 }
 
 double sim_mass_of_diameter(double d, double polydispersity)
@@ -316,6 +323,27 @@ double sim_contact_energy(const struct sim *s)
 
 void sim_record_pairs(struct sim *s, int on) { s->record = on; }
 
+/* The checks every 128 steps, on the step's full velocities (KE) and positions (U, the contact potential,
+ * adhesive wells negative): 0 when they pass, 1 when KE is not finite, 2 on an energy blow-up: the
+ * mechanical energy E = KE + U can only fall, apart from the work of gravity (M g v dt per step, tiny over
+ * 128 steps); E rising by more than nine times the last KE + |U| while the grains already move (KE per
+ * grain above 1 m g d) is not physics at these time steps. */
+enum { CHECK_OK, CHECK_KE_NAN, CHECK_BLOWUP };
+static int energy_check(const struct sim *s, double ke, double u)
+{
+    if (!isfinite(ke)) return CHECK_KE_NAN;
+    if ((ke + u) - (s->ke_check + s->u_check) > 9.0 * (s->ke_check + fabs(s->u_check)) && ke > 1.0 * s->nm)
+        return CHECK_BLOWUP;
+    return CHECK_OK;
+}
+
+static int trouble(struct sim *s, const char *what, double value);
+static int energy_trouble(struct sim *s, int why, double ke)
+{
+    return why == CHECK_KE_NAN ? trouble(s, "kinetic energy is not finite", ke)
+                               : trouble(s, "energy blow-up: the mechanical energy grew more than tenfold in 128 steps", ke);
+}
+
 static int trouble(struct sim *s, const char *what, double value)
 {
     free(s->error);
@@ -394,35 +422,48 @@ static void correct(struct sim *s)
 
 /* correct() of this step followed by drift() of the next one, in one pass over memory (the integrator is
  * memory-bound): per grain exactly the operations of correct, swap, drift, in that order, so the result is
- * bit-identical to calling them one after the other. Grains i0 <= i < i1. The step's forces are read from
- * their rows s->f8 (sim.h); they become the old forces ofx..otz (no swap needed) and their rows are zeroed
- * for the next evaluation, which so needs no zeroing pass of its mobile grains (force_evaluate with packed =
- * 1). The new positions are also written into the packed s->xr (x, y, z; R unchanged), so that the next
- * force evaluation needs no pack pass. */
-static int correct_drift_rows_f8(struct sim *s, int i0, int i1)
+ * bit-identical to calling them one after the other. Grains i0 <= i < i1, their velocities, spins and
+ * packed positions in the view gv (sim.h: the shared arrays outside sim.c's fused loop). The step's forces
+ * are read from their rows s->f8 (sim.h); they become the old forces ofx..otz (no swap needed) and their
+ * rows are zeroed for the next evaluation, which so needs no zeroing pass of its mobile grains
+ * (force_evaluate with packed = 1). The new positions are also written into the packed xr (x, y, z; R
+ * unchanged), so that the next force evaluation needs no pack pass. part = INTEG_CORRECT does only the
+ * correct (the velocities of the step, for the checks: sim.c's fused loop), INTEG_DRIFT the rest from
+ * those velocities (the same values as kept in registers by INTEG_BOTH). Returns bit 0 when a grain moved
+ * more than half the skin since the list build, bit 1 when one moved half the near list's. */
+enum { INTEG_BOTH, INTEG_CORRECT, INTEG_DRIFT };
+static inline __attribute__((always_inline)) int integrate_rows(struct sim *s, const struct grain_view *gv, int i0,
+                                                                int i1, const int part)
 {
     const double dt = s->dt, hdt = 0.5 * dt, hdt2 = 0.5 * dt * dt, gx = s->g[0], gy = s->g[1], gz = s->g[2];
     const double half_skin2 = 0.25 * s->nb.skin * s->nb.skin, half_near2 = 0.25 * s->near_skin * s->near_skin;
     double *restrict x = s->x, *restrict y = s->y, *restrict z = s->z;
-    double *restrict vx = s->vx, *restrict vy = s->vy, *restrict vz = s->vz;
-    double *restrict wx = s->wx, *restrict wy = s->wy, *restrict wz = s->wz;
+    double *restrict vx = gv->vx, *restrict vy = gv->vy, *restrict vz = gv->vz;
+    double *restrict wx = gv->wx, *restrict wy = gv->wy, *restrict wz = gv->wz;
     const double *restrict nx0 = s->nx0, *restrict ny0 = s->ny0, *restrict nz0 = s->nz0;
     double *restrict f8 = s->f8;
     double *restrict ofx = s->ofx, *restrict ofy = s->ofy, *restrict ofz = s->ofz;
     double *restrict otx = s->otx, *restrict oty = s->oty, *restrict otz = s->otz;
     const double *restrict invm = s->invm, *restrict invI = s->invI;
     const double *restrict x0 = s->nb.x0, *restrict y0 = s->nb.y0, *restrict z0 = s->nb.z0;
-    double *restrict xr = s->xr;
+    double *restrict xr = gv->xr;
     int moved = 0, near = 0;
 #pragma GCC ivdep
     for (int i = i0; i < i1; i++) {
         double *restrict row = f8 + 8 * (size_t)i;
         const double fx = row[0], fy = row[1], fz = row[2], tx = row[3], ty = row[4], tz = row[5];
         const double im = invm[i], iI = invI[i], imh = im * hdt, iIh = iI * hdt;
-        double ux = vx[i] + (fx - ofx[i]) * imh, uy = vy[i] + (fy - ofy[i]) * imh;
-        double uz = vz[i] + (fz - ofz[i]) * imh;
-        double px = wx[i] + (tx - otx[i]) * iIh, py = wy[i] + (ty - oty[i]) * iIh;
-        double pz = wz[i] + (tz - otz[i]) * iIh;
+        double ux, uy, uz, px, py, pz;
+        if (part == INTEG_DRIFT) {
+            ux = vx[i], uy = vy[i], uz = vz[i], px = wx[i], py = wy[i], pz = wz[i];
+        } else {
+            ux = vx[i] + (fx - ofx[i]) * imh, uy = vy[i] + (fy - ofy[i]) * imh, uz = vz[i] + (fz - ofz[i]) * imh;
+            px = wx[i] + (tx - otx[i]) * iIh, py = wy[i] + (ty - oty[i]) * iIh, pz = wz[i] + (tz - otz[i]) * iIh;
+        }
+        if (part == INTEG_CORRECT) {
+            vx[i] = ux, vy[i] = uy, vz[i] = uz, wx[i] = px, wy[i] = py, wz[i] = pz;
+            continue;
+        }
         const double ax = fx * im + gx, ay = fy * im + gy, az = fz * im + gz;
         x[i] += dt * ux + hdt2 * ax;
         y[i] += dt * uy + hdt2 * ay;
@@ -440,6 +481,21 @@ static int correct_drift_rows_f8(struct sim *s, int i0, int i1)
     return moved | near << 1;
 }
 
+static int correct_drift_rows_f8(struct sim *s, const struct grain_view *gv, int i0, int i1)
+{
+    return integrate_rows(s, gv, i0, i1, INTEG_BOTH);
+}
+
+static void correct_rows_f8(struct sim *s, const struct grain_view *gv, int i0, int i1)
+{
+    integrate_rows(s, gv, i0, i1, INTEG_CORRECT);
+}
+
+static int drift_rows_f8(struct sim *s, const struct grain_view *gv, int i0, int i1)
+{
+    return integrate_rows(s, gv, i0, i1, INTEG_DRIFT);
+}
+
 /* correct_drift over all mobile grains; returns bit 0 when the list must be rebuilt, bit 1 when the near list
  * must (force.c). With --threads T > 1 (and enough grains) the grains are split into T static contiguous
  * ranges, one per thread: those of force.c's integrator_splits when the force evaluation just made used the
@@ -448,7 +504,8 @@ static int correct_drift_rows_f8(struct sim *s, int i0, int i1)
 static int correct_drift(struct sim *s)
 {
     const int nm = s->nm, nt = sim_threads(s);
-    if (nt == 1) return correct_drift_rows_f8(s, 0, nm);
+    const struct grain_view sv = sim_shared_view(s);
+    if (nt == 1) return correct_drift_rows_f8(s, &sv, 0, nm);
     const int fitted = s->split_nt == nt && s->split_build == s->nb.builds;
     int moved = 0;
 #pragma omp parallel num_threads(nt) reduction(| : moved)
@@ -457,99 +514,259 @@ static int correct_drift(struct sim *s)
         const int even0 = t == 0 ? 0 : (int)((int64_t)nm * t / nth) & ~7;
         const int even1 = t == nth - 1 ? nm : (int)((int64_t)nm * (t + 1) / nth) & ~7;
         const int i0 = fitted ? s->integ_row[t] : even0, i1 = fitted ? s->integ_row[t + 1] : even1;
-        moved |= correct_drift_rows_f8(s, i0, i1);
+        moved |= correct_drift_rows_f8(s, &sv, i0, i1);
     }
     return moved;
 }
 
+/* Private views (sim.h, view): thread t > 0 of the fused loop reads and writes its grains' packed
+ * positions, velocities and spins in a copy of its own, and writes the shared arrays (the view of thread
+ * 0) and the views of the other lower threads only for the grains their rows reach. A line of the band so crosses between the cores once per step (to the reader) instead of twice
+ * (there, and back when its owner writes it again); docs/performance.md, session 14. */
+
+/* The arrays of a view in one 64-byte aligned block of thread t, staggered like grow's (GRAIN_STAGGER). */
+static void view_alloc(struct sim *s, int t)
+{
+    const size_t cap = (size_t)s->cap, pad = GRAIN_STAGGER / sizeof(double);
+    if (s->view_cap[t] < s->cap) {
+        free(s->view_mem[t]);
+        const size_t bytes = (4 * cap + 6 * (cap + pad) + pad) * sizeof(double);
+        s->view_mem[t] = aligned_alloc(64, (bytes + 63) & ~(size_t)63);
+        if (!s->view_mem[t]) die(EXIT_FAILURE, "out of memory (%zu bytes)", bytes);
+        s->view_cap[t] = s->cap;
+    }
+    double *m = s->view_mem[t];
+    struct grain_view *v = &s->view[t];
+    v->xr = m, m += 4 * cap + pad;
+    double **a[] = {&v->vx, &v->vy, &v->vz, &v->wx, &v->wy, &v->wz};
+    for (int k = 0; k < 6; k++) *a[k] = m, m += cap + pad;
+}
+
+/* grains g0 <= i < g1 of view src into view dst (ordinary stores) */
+static void view_copy(const struct grain_view *dst, const struct grain_view *src, int g0, int g1)
+{
+    if (g1 <= g0) return;
+    const size_t n = (size_t)(g1 - g0) * sizeof(double);
+    memcpy(dst->xr + 4 * (size_t)g0, src->xr + 4 * (size_t)g0, 4 * n);
+    memcpy(dst->vx + g0, src->vx + g0, n), memcpy(dst->vy + g0, src->vy + g0, n);
+    memcpy(dst->vz + g0, src->vz + g0, n), memcpy(dst->wx + g0, src->wx + g0, n);
+    memcpy(dst->wy + g0, src->wy + g0, n), memcpy(dst->wz + g0, src->wz + g0, n);
+}
+
+/* The first grain of thread t's rows that no lower thread's rows reach (t's rows r0 <= i < r1; a multiple
+ * of 8 or r1): the grains below it are published at every step. */
+static int view_band_end(const struct sim *s, int t)
+{
+    const int r0 = s->split_row[t], r1 = s->split_row[t + 1];
+    int e = r0;
+    for (int u = 0; u < t; u++) e = s->split_band[u] > e ? s->split_band[u] : e;
+    e = (e + 7) & ~7;
+    return e < r1 ? e : r1;
+}
+
+/* The end of the grains of thread t (rows r0 <= i < r1) it publishes to the view of thread u < t: those
+ * below the end of u's band, by whole lines, up to view_band_end; r0 when u's rows reach none of them. */
+static int published_end(const struct sim *s, int t, int u)
+{
+    const int r0 = s->split_row[t], e = view_band_end(s, t), b = (s->split_band[u] + 7) & ~7;
+    return s->split_band[u] <= r0 ? r0 : b < e ? b : e;
+}
+
+/* Thread t's grains r0 <= i < e that lower threads' rows reach (e = view_band_end), in its view, then
+ * copied to those threads' views. (Non-temporal stores for the copies were no faster with the vCPUs far
+ * apart, and slower with them close: docs/performance.md, session 14.) */
+static int integrate_band(struct sim *s, int t, int r0, int e)
+{
+    const struct grain_view *gv = &s->view[t];
+    const int res = correct_drift_rows_f8(s, gv, r0, e);
+    for (int u = 0; u < t; u++) view_copy(&s->view[u], gv, r0, published_end(s, t, u));
+    return res;
+}
+
+/* Wait until *done (another thread's count of finished pair loops) reaches seq. */
+static void wait_pairs(const atomic_llong *done, int64_t seq)
+{
+    for (unsigned spins = 0; atomic_load_explicit(done, memory_order_acquire) < seq; spins++) {
+        if (spins >= 1u << 14) sched_yield();
+#if defined(__x86_64__) || defined(__i386__)
+        else __builtin_ia32_pause();
+#endif
+    }
+}
+
+/* Why fused_steps stopped before its k steps (besides a list build being due). */
+enum { FUSED_RAN, FUSED_OVERLAP, FUSED_OVERLAP_AT_CHECK, FUSED_CHECK_FAILED };
+
+/* The checks of a check step (every 128) inside the fused loop, on the step's full velocities: thread 0
+ * sums KE in grain order, as sim_kinetic_energy does (every thread t > 0 first copied its velocities into
+ * the shared arrays), the threads share U's blocks as sim_contact_energy does (part[], one per block of
+ * ENERGY_BLOCK rows), and a barrier later every thread reads the same values. */
+static void fused_energies(struct sim *s, int t, int nt, double *part, double *ke)
+{
+    const int nm = s->nm, nblk = (nm + ENERGY_BLOCK - 1) / ENERGY_BLOCK;
+    if (t == 0) *ke = sim_kinetic_energy(s);
+    for (int b = (int)((int64_t)nblk * t / nt); b < (int)((int64_t)nblk * (t + 1) / nt); b++) {
+        const int i0 = b * ENERGY_BLOCK, i1 = i0 + ENERGY_BLOCK < nm ? i0 + ENERGY_BLOCK : nm;
+        part[b] = rows_contact_energy(s, i0, i1);
+    }
+}
+
 /* The fused loop on threads: up to k steps in one parallel region, each exactly the work of sim_run's
  * prepacked step followed by its fused integrator step (force_evaluate with packed = 1, correct_drift),
- * with two barriers per step (after the pair loops, after the integrator; util.h's spinning
- * team_barrier) instead of two parallel regions and an OpenMP barrier (docs/performance.md, session 6: a
- * region costs about 2.8 us, an OpenMP barrier 1.35 us). Each thread adds the spills of the grains it
- * integrates right before integrating them (force_thread_spills_into), so the spill sums need no phase and
- * no barrier of their own: the thread holding the band no longer sums it alone while the others wait
- * (docs/performance.md, session 7). The caller passes k steps that are neither the last of its call nor a
- * check step, so none needs the serial correct. Every thread decides from the same shared values (the
- * threads' overlap and moved flags), so all leave the loop together. Returns the steps begun; *overlap = 1
- * when the last of them stopped after its forces (an overlap beyond the limit: they are in the rows s->f8,
- * spills added, and the caller does the serial rest of that step), else every step begun was integrated
- * and *moved holds the last one's bit 0 (a list build is due); 0 when the runtime gave a smaller team than
- * asked for (nothing done). The results are those of the unfused loop, bit for bit. */
-static int64_t fused_steps(struct sim *s, int64_t k, int *moved, int *overlap)
+ * with one barrier per step (util.h's spinning team_barrier, after the integrator) instead of parallel
+ * regions and OpenMP barriers (docs/performance.md, session 6: a region costs about 2.8 us, an OpenMP
+ * barrier 1.35 us). Each thread integrates its own rows (force.c, row_splits, whose split weighs the pair
+ * loop and the integrator together), in its view (sim.h, view: threads t > 0 work on private copies).
+ * Right after its pair loop a thread publishes that it is done (a release store of the step's number) and
+ * integrates its grains that receive no spill; then it waits only for the threads whose spills reach its
+ * rows (those before it: the half list points up the z-sorted pile; every thread when the frozen grains are
+ * spilled), adds their spills (force_thread_spills_into), integrates the rest and copies them to the views
+ * of the threads that read them (integrate_band). The barrier then orders every step's writes before the
+ * next step's reads: the band copied before the lower threads' next pair loops, the spill rows read before
+ * their owners zero them again. A check step (every 128) completes the velocities first (correct_rows_f8),
+ * takes two more barriers for the overlap limit and the energy checks (fused_energies) and then drifts
+ * (drift_rows_f8): the serial path's correct, checks, swap and drift, so the checks need no serial pass and
+ * no unfused steps around them (docs/performance.md, session 14). The caller passes k steps none of which is
+ * the last of its call. After each barrier every thread decides from the same shared values (the threads'
+ * overlap and moved flags, the energies), so all leave the loop together. Returns the steps begun and in
+ * *stop why it stopped early: FUSED_OVERLAP when the last step's forces had an overlap beyond the limit
+ * (that step integrated: the run stops there, as on one thread), FUSED_OVERLAP_AT_CHECK and
+ * FUSED_CHECK_FAILED (*check_why: energy_check's value) when a check step failed, its velocities completed
+ * and not drifted, its forces in the rows s->f8, as the serial path leaves them; else *moved holds the
+ * last step's bit 0 (a list build is due). 0 when the runtime gave a smaller team than asked for (nothing
+ * done). Every grain is integrated by the operations of the unfused loop: the results are its results, bit
+ * for bit. */
+static int64_t fused_steps(struct sim *s, int64_t k, int *moved, int *stop, int *check_why)
 {
     const int nt = sim_threads(s);
     force_threads_begin(s, nt);
+    force_views_shared(s); /* view[0]: the shared arrays (pack_alloc may have moved xr) */
+    for (int t = 1; t < nt; t++) view_alloc(s, t);
+    /* what each thread publishes, one cache line per thread (adjacent values written by two cores at every
+     * step would move their line between them); the values of step q in slot q & 1, as a thread past the
+     * barrier of step q may write those of step q + 1 while another still reads those of step q (no thread
+     * gets further ahead: the next barrier waits for every thread) */
+    struct {
+        _Alignas(64) atomic_llong done; /* the last step (1, 2, ...) whose pair loop it finished */
+        double mo[2];
+        int64_t nc[2];
+        int mv[2];
+    } pub[SIM_THREADS_MAX];
+    for (int t = 0; t < nt; t++) atomic_init(&pub[t].done, 0);
     double mo[SIM_THREADS_MAX];
     int64_t nc[SIM_THREADS_MAX];
-    int mv[SIM_THREADS_MAX];
     int64_t begun = 0, nb_total = 0;
-    int stop_overlap = 0, last_moved = 0;
+    int why_stop = FUSED_RAN, why_check = CHECK_OK, last_moved = 0;
     const int near_entry = force_near_stands(s, nt);
     const int writeback_ok = s->near_of_build == s->nb.builds; /* on the same list (else a fresh build) */
+    const int frozen_spilled = s->split_frozen < 0; /* their sums need every thread's pair loop */
+    const struct grain_view shared = sim_shared_view(s);
+    double *part = xmalloc(((size_t)s->nm / ENERGY_BLOCK + 2) * sizeof *part), ke = 0;
+    const int nblk = (s->nm + ENERGY_BLOCK - 1) / ENERGY_BLOCK;
     struct team_barrier bar;
     team_barrier_init(&bar, nt);
 #pragma omp parallel num_threads(nt)
     {
         const int t = thread_num();
+        const struct grain_view *gv = &s->view[t];
         int phase = 0;
-        const int i0 = s->integ_row[t], i1 = s->integ_row[t + 1];
-        int near_ok = near_entry, m = 0;
+        const int i0 = s->split_row[t], i1 = s->split_row[t + 1], ib = view_band_end(s, t);
+        int near_ok = near_entry, m = 0, why = FUSED_RAN, cwhy = CHECK_OK;
         int64_t q, near_builds = 0;
         /* a team smaller than asked for (a thread limit of the runtime) would wait at the first barrier
          * forever: then no step is taken here, and sim_run takes them one by one */
         const int short_team = thread_count() != nt;
+        if (t > 0 && !short_team) { /* thread t's view: its rows, the grains they reach, the frozen ones */
+            view_copy(&s->view[t], &shared, i0, s->split_band[t]);
+            view_copy(&s->view[t], &shared, s->nm, s->n);
+        }
         for (q = 0; q < k && !short_team; q++) {
+            const int par = (int)(q & 1), check = ((s->step + q + 1) & 127) == 0;
             if (!near_ok && (q > 0 || writeback_ok)) force_thread_writeback(s, t);
             force_thread_zero(s, t, nt, 1);
-            force_thread_pairs(s, t, nt, near_ok, &mo[t], &nc[t]);
+            force_thread_pairs(s, t, near_ok, &pub[t].mo[par], &pub[t].nc[par]);
             near_builds += !near_ok;
+            atomic_store_explicit(&pub[t].done, q + 1, memory_order_release);
+            /* the grains no other thread spills into, then the others once their spills are in */
+            int mv = 0;
+            if (check) correct_rows_f8(s, gv, ib, i1);
+            else mv = correct_drift_rows_f8(s, gv, ib, i1);
+            for (int u = 0; u < nt; u++)
+                if (u != t && (frozen_spilled || (u < t && s->split_band[u] > i0))) wait_pairs(&pub[u].done, q + 1);
+            force_thread_spills_frozen(s, t, nt);
+            force_thread_spills_into(s, nt, i0, ib);
+            if (check) {
+                correct_rows_f8(s, gv, i0, ib);
+                if (t > 0) view_copy(&shared, gv, i0, i1); /* the velocities, for thread 0's KE */
+                team_barrier(&bar, &phase);
+                double over = 0;
+                for (int u = 0; u < nt; u++) over = pub[u].mo[par] > over ? pub[u].mo[par] : over;
+                if (over > s->p.overlap_limit) { /* as the serial path: after correct, before the checks */
+                    why = FUSED_OVERLAP_AT_CHECK;
+                    q++;
+                    break;
+                }
+                fused_energies(s, t, nt, part, &ke);
+                team_barrier(&bar, &phase);
+                double u = 0;
+                for (int b = 0; b < nblk; b++) u += part[b];
+                cwhy = energy_check(s, ke, u);
+                if (cwhy) {
+                    why = FUSED_CHECK_FAILED;
+                    q++;
+                    break;
+                }
+                team_barrier(&bar, &phase); /* every thread has read ke_check and u_check */
+                if (t == 0) s->ke_check = ke, s->u_check = u;
+                mv = drift_rows_f8(s, gv, i0, i1);
+                for (int w = 0; w < t; w++) view_copy(&s->view[w], gv, i0, published_end(s, t, w));
+                pub[t].mv[par] = mv;
+            } else {
+                pub[t].mv[par] = mv | integrate_band(s, t, i0, ib);
+            }
             team_barrier(&bar, &phase);
             double over = 0;
-            for (int u = 0; u < nt; u++) over = mo[u] > over ? mo[u] : over;
-            if (over > s->p.overlap_limit) { /* the caller does this step's serial correct and stops */
-                force_thread_spills(s, t, nt);
-                break;
-            }
-            /* the spills into the grains this thread integrates, then those grains: no barrier between */
-            force_thread_spills_frozen(s, t, nt);
-            force_thread_spills_into(s, nt, i0, i1);
-            mv[t] = correct_drift_rows_f8(s, i0, i1);
-            team_barrier(&bar, &phase);
             m = 0;
-            for (int u = 0; u < nt; u++) m |= mv[u];
+            for (int u = 0; u < nt; u++) {
+                over = pub[u].mo[par] > over ? pub[u].mo[par] : over;
+                m |= pub[u].mv[par];
+            }
             near_ok = !(m >> 1); /* same list, same thread count: only the displacement test can fail */
-            if (m & 1) {
+            if (over > s->p.overlap_limit || (m & 1)) {
+                why = over > s->p.overlap_limit ? FUSED_OVERLAP : FUSED_RAN;
                 q++;
                 break;
             }
         }
+        /* the shared arrays current again: what thread t did not copy to them at every step */
+        if (t > 0 && !short_team) view_copy(&shared, gv, published_end(s, t, 0), i1);
         if (t == 0 && !short_team) {
-            const int over_stop = q < k && !(m & 1);
-            begun = over_stop ? q + 1 : q;
-            stop_overlap = over_stop;
+            begun = q;
+            why_stop = why;
+            why_check = cwhy;
             last_moved = m;
             nb_total = near_builds;
         }
     }
+    free(part);
+    force_views_shared(s);
     if (begun == 0) return 0;
+    const int last = (int)((begun - 1) & 1);
+    for (int u = 0; u < nt; u++) mo[u] = pub[u].mo[last], nc[u] = pub[u].nc[last];
     force_threads_diag(s, nt, mo, nc);
     for (int64_t q = 0; q < begun; q++) s->time += s->dt, s->step++;
     force_near_done(s, nt, nb_total);
-    s->near_moved = stop_overlap ? 0 : last_moved >> 1;
-    *moved = stop_overlap ? 0 : last_moved & 1;
-    *overlap = stop_overlap;
+    const int integrated = why_stop == FUSED_RAN || why_stop == FUSED_OVERLAP;
+    s->near_moved = integrated ? last_moved >> 1 : 0;
+    *moved = integrated ? last_moved & 1 : 0;
+    *stop = why_stop;
+    *check_why = why_check;
     return begun;
 }
 
-/* Steps from the next one on that are neither the last of the call (st of nsteps) nor a check step (every
- * 128): the fused loop may take them. */
-static int64_t fusable_steps(const struct sim *s, int64_t st, int64_t nsteps)
-{
-    int64_t k = 0;
-    while (st + k < nsteps - 1 && ((s->step + k + 1) & 127) != 0) k++;
-    return k;
-}
+/* Steps from the next one on that are not the last of the call (st of nsteps): the fused loop may take
+ * them. */
+static int64_t fusable_steps(int64_t st, int64_t nsteps) { return nsteps - 1 - st; }
 
 int sim_run(struct sim *s, int64_t nsteps)
 {
@@ -570,22 +787,23 @@ int sim_run(struct sim *s, int64_t nsteps)
         }
         if (packed && sim_threads(s) > 1 && s->near_nt == sim_threads(s) && !s->ext && !s->record &&
             s->xr_cap >= s->cap) {
-            const int64_t k = fusable_steps(s, st, nsteps);
+            const int64_t k = fusable_steps(st, nsteps);
             if (k > 0) {
-                int overlap = 0;
-                const int64_t begun = fused_steps(s, k, &moved, &overlap);
+                int stop = FUSED_RAN, why = CHECK_OK;
+                const int64_t begun = fused_steps(s, k, &moved, &stop, &why);
                 if (begun > 0) {
                     st += begun - 1;
-                    if (!overlap) continue; /* packed stays 1: xr current, the mobile rows zero */
-                    packed = 0;
-                    goto forces_done;
+                    if (stop == FUSED_RAN) continue; /* packed stays 1: xr current, the mobile rows zero */
+                    if (stop != FUSED_OVERLAP) force_publish(s); /* fx..tz: the forces, as the serial path has them */
+                    if (stop == FUSED_CHECK_FAILED) return energy_trouble(s, why, sim_kinetic_energy(s));
+                    /* that step's forces had the overlap: the serial path stops at the same step */
+                    return trouble(s, "overlap beyond --overlap-limit (fraction of a diameter)", s->max_overlap);
                 }
             }
         }
         s->time += s->dt;
         s->step++;
         force_evaluate(s, packed); /* the forces are in the rows s->f8 */
-    forces_done:
         packed = 0;
         /* the velocities are completed (correct) at the end of the call and every 128 steps, for the
          * checks; in between, correct and the next drift are fused */
@@ -596,16 +814,10 @@ int sim_run(struct sim *s, int64_t nsteps)
             if (s->max_overlap > s->p.overlap_limit)
                 return trouble(s, "overlap beyond --overlap-limit (fraction of a diameter)", s->max_overlap);
             if (check) {
-                double ke = sim_kinetic_energy(s);
-                if (!isfinite(ke)) return trouble(s, "kinetic energy is not finite", ke);
-                /* energy blow-up: the mechanical energy E = KE + U (U: the contact potential, adhesive wells
-                 * negative) can only fall, apart from the work of gravity (M g v dt per step, tiny over 128
-                 * steps); E rising by more than nine times the last KE + |U| while the grains already move
-                 * (KE per grain above 1 m g d) is not physics at these time steps */
-                const double u = sim_contact_energy(s);
-                if ((ke + u) - (s->ke_check + s->u_check) > 9.0 * (s->ke_check + fabs(s->u_check)) &&
-                    ke > 1.0 * s->nm)
-                    return trouble(s, "energy blow-up: the mechanical energy grew more than tenfold in 128 steps", ke);
+                const double ke = sim_kinetic_energy(s);
+                const double u = isfinite(ke) ? sim_contact_energy(s) : 0;
+                const int why = energy_check(s, ke, u);
+                if (why) return energy_trouble(s, why, ke);
                 s->ke_check = ke;
                 s->u_check = u;
             }

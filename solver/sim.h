@@ -29,6 +29,11 @@
  * chute (docs/performance.md, session 5). */
 #define SIM_NEAR_SKIN 0.01
 
+/* Where a pair loop reads the grains: packed x, y, z, R (4 per grain) and the velocities and spins. */
+struct grain_view {
+    double *xr, *vx, *vy, *vz, *wx, *wy, *wz;
+};
+
 struct sim {
     struct params p;
     struct contact_params cp;
@@ -74,6 +79,14 @@ struct sim {
 
     double *xr; /* packed x, y, z, R per grain (force.c, refreshed every force evaluation) */
     int xr_cap;
+    /* view[t]: the packed positions, velocities and spins thread t's pair loop reads (force.c). The shared
+     * arrays (xr, vx..wz) for every thread, except inside sim.c's fused loop: there every thread t > 0 works
+     * on a private copy of its grains (view_mem[t]), so that no other core ever reads the lines it writes at
+     * every step, and publishes to the lower threads' views only the grains their rows reach
+     * (docs/performance.md, session 14). */
+    struct grain_view view[SIM_THREADS_MAX];
+    double *view_mem[SIM_THREADS_MAX];
+    int view_cap[SIM_THREADS_MAX];
     /* the forces being accumulated, one 64-byte row per grain (fx, fy, fz, tx, ty, tz, 0, 0; force.c): the
      * pair loops add into these rows (on threads, spills through tbuf), and sim_run's integrator reads them,
      * keeps them as the old forces (ofx..otz) and zeroes them; force_publish copies them into fx..tz when
@@ -114,6 +127,8 @@ struct sim {
 };
 
 struct sim *sim_create(const struct params *p);
+/* The shared arrays as a view (struct grain_view). */
+struct grain_view sim_shared_view(const struct sim *s);
 void sim_destroy(struct sim *s);
 /* Make room for n grains (arrays of capacity >= n; contents of new slots zero). */
 void sim_reserve(struct sim *s, int n);
