@@ -974,6 +974,70 @@ static void test_a11_threads(int threads, int frozen)
     sim_destroy(s3);
 }
 
+/* The fused loop's private views and band copies (sim.c: each thread t > 0 reads and writes its grains in a
+ * copy of its own and copies to the lower threads' views the grains their rows reach) with thin row ranges:
+ * the z-sorted 512-grain packing between frozen layers on 10 threads (about 51 rows each, its z-layers 64
+ * grains), where a thread's band reaches past the
+ * next thread's rows (checked: the case where a band is copied into two views). 300 steps in one call,
+ * through the check of step 256 inside the fused loop, agree with serial to 1e-10 d in position and 1e-8 in
+ * velocity (tried: copying a band only into the next lower thread's view, or copying a view back into the
+ * shared arrays from the band's end instead of from the end of what went into them at every step, fails it
+ * with |dv| above 1). */
+static void test_fused_views(void)
+{
+    const int threads = 10;
+    struct sim *s1 = threaded_packing_sorted(1, 1, 1), *s5 = threaded_packing_sorted(threads, 1, 1);
+    int failed = 0;
+    step_or_fail(s1, 300, &failed);
+    step_or_fail(s5, 300, &failed);
+    int past = 0; /* a thread u whose band reaches past the rows of thread u + 1 */
+    for (int u = 0; u + 2 <= threads && s5->split_nt == threads; u++) past |= s5->split_band[u] > s5->split_row[u + 2];
+    double dx = 0, dv = 0;
+    for (int i = 0; i < s1->nm && !failed; i++) {
+        dx = fmax(dx, fmax(fabs(s1->x[i] - s5->x[i]), fmax(fabs(s1->y[i] - s5->y[i]), fabs(s1->z[i] - s5->z[i]))));
+        dv = fmax(dv, fmax(fabs(s1->vx[i] - s5->vx[i]), fmax(fabs(s1->wy[i] - s5->wy[i]), fabs(s1->vz[i] - s5->vz[i]))));
+    }
+    const int ok = !failed && past && dx <= 1e-10 && dv <= 1e-8;
+    CHECK(ok, "fused views, %d threads: band past the next thread %d, |dx| %.3e, |dv| %.3e", threads, past, dx, dv);
+    printf("%s fused loop on %d threads, a band reaching past the next thread's rows (%s), 300 steps vs serial: "
+           "max |dx| %.2e d (<= 1e-10), |dv|, |dw| %.2e (<= 1e-8)\n",
+           ok ? "ok  " : "FAIL", threads, past ? "yes" : "NO", dx, dv);
+    sim_destroy(s1);
+    sim_destroy(s5);
+}
+
+/* The energy check every 128 steps inside the fused loop (sim.c fused_energies): with the last check's
+ * energies set to almost nothing, a packing moving at KE above 1 m g d per grain trips the blow-up test at
+ * the next check step, on 2 threads as on 1: same exit status, same step (a multiple of 128), the same
+ * message, and the same state (velocities completed, positions not drifted; to 1e-10 d and 1e-8). */
+static void test_fused_check(void)
+{
+    struct sim *s[2] = {loose_packing(1), loose_packing(2)};
+    int rc[2];
+    for (int a = 0; a < 2; a++) {
+        for (int i = 0; i < s[a]->nm; i++) s[a]->vx[i] *= 3, s[a]->vy[i] *= 3, s[a]->vz[i] *= 3;
+        s[a]->ke_check = 1e-3, s[a]->u_check = 0;
+        rc[a] = sim_run(s[a], 1000);
+    }
+    double dx = 0, dv = 0;
+    for (int i = 0; i < s[0]->nm; i++) {
+        dx = fmax(dx, fmax(fabs(s[0]->x[i] - s[1]->x[i]), fabs(s[0]->z[i] - s[1]->z[i])));
+        dv = fmax(dv, fmax(fabs(s[0]->vx[i] - s[1]->vx[i]), fabs(s[0]->vz[i] - s[1]->vz[i])));
+    }
+    const int same_msg = s[0]->error && s[1]->error && strcmp(s[0]->error, s[1]->error) == 0;
+    const int ok = rc[0] == EXIT_UNSTABLE && rc[1] == EXIT_UNSTABLE && s[0]->step == s[1]->step &&
+                   (s[0]->step & 127) == 0 && same_msg && strstr(s[0]->error, "blow-up") && dx <= 1e-10 && dv <= 1e-8;
+    CHECK(ok, "fused check: rc %d %d, steps %lld %lld, messages \"%s\" / \"%s\", |dx| %.3e |dv| %.3e", rc[0], rc[1],
+          (long long)s[0]->step, (long long)s[1]->step, s[0]->error ? s[0]->error : "-", s[1]->error ? s[1]->error : "-",
+          dx, dv);
+    printf("%s energy check inside the fused loop: 1 and 2 threads stop at step %lld and %lld with %s messages; "
+           "state |dx| %.2e d, |dv| %.2e\n",
+           ok ? "ok  " : "FAIL", (long long)s[0]->step, (long long)s[1]->step, same_msg ? "the same" : "different", dx,
+           dv);
+    sim_destroy(s[0]);
+    sim_destroy(s[1]);
+}
+
 /* A loose 512-grain lattice (spacing 1.05, gaps of about 0.05 d) between a frozen floor and lid, fast random
  * velocities (up to 2 (g d)^1/2) and spins: grains collide, stick (N_c = 100) and part. */
 static struct sim *loose_packing(int threads)
@@ -1088,6 +1152,8 @@ int main(void)
     test_energy_threads();
     test_a11_threads(2, 1);
     test_a11_threads(3, 1);
+    test_fused_views();
+    test_fused_check();
     test_near_list(1);
     test_near_list(2);
     printf("time: %.2f s\n", wall_seconds() - t0);
