@@ -806,7 +806,8 @@ int sim_run(struct sim *s, int64_t nsteps)
         force_evaluate(s, packed); /* the forces are in the rows s->f8 */
         packed = 0;
         /* the velocities are completed (correct) at the end of the call and every 128 steps, for the
-         * checks; in between, correct and the next drift are fused */
+         * checks; in between, correct and the next drift are fused (on threads, fused_steps does the checks
+         * itself and only the steps around a list build and the last step come here) */
         const int last = st == nsteps - 1, check = (s->step & 127) == 0;
         if (last || check || s->max_overlap > s->p.overlap_limit) {
             force_publish(s); /* fx..tz: the forces of this step, for correct, the checks and the caller */
