@@ -509,8 +509,10 @@ static void pack_alloc(struct sim *s)
 {
     if (s->xr_cap < s->cap) {
         free(s->xr);
-        s->xr = aligned_alloc(64, (size_t)s->cap * 4 * sizeof *s->xr);
-        if (!s->xr) die(EXIT_FAILURE, "out of memory");
+        /* 64-byte aligned, as the views' (sim.c): each grain's 32 bytes within one cache line */
+        const size_t bytes = ((size_t)s->cap * 4 * sizeof *s->xr + 63) & ~(size_t)63;
+        s->xr = aligned_alloc(64, bytes);
+        if (!s->xr) die(EXIT_FAILURE, "out of memory (%zu bytes)", bytes);
         s->xr_cap = s->cap;
     }
     if (s->f8_cap < s->cap) {
