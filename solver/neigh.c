@@ -219,6 +219,25 @@ static void derive_rows(struct neigh *nb, int i0, int i1, int64_t kend)
     }
 }
 
+/* Row shares share[0] = 0 <= ... <= share[nt] = nm of the threaded build: equal shares of the previous
+ * list's entries plus one per row (old_start, permuted with the grains: neigh_permute), or of the rows. */
+static void build_shares(const struct neigh *nb, int have_old, int nm, int nt, int *share)
+{
+    share[0] = 0, share[nt] = nm;
+    const double total = have_old ? (double)(nb->old_start[nm] - nb->old_start[0]) + nm : nm;
+    for (int t = 1; t < nt; t++) {
+        const double target = total * t / nt;
+        int lo = share[t - 1], hi = nm;
+        while (lo < hi) { /* the first row whose cumulative cost reaches the target */
+            const int mid = lo + (hi - lo) / 2;
+            const double c = have_old ? (double)(nb->old_start[mid] - nb->old_start[0]) + mid : mid;
+            if (c < target) lo = mid + 1;
+            else hi = mid;
+        }
+        share[t] = lo;
+    }
+}
+
 int neigh_build(struct neigh *nb, const struct neigh_input *in, char **cause)
 {
     const int n = in->n, nm = in->nm;
@@ -258,7 +277,11 @@ int neigh_build(struct neigh *nb, const struct neigh_input *in, char **cause)
         for (int i = 0; i < n; i++) fill[cursor[nb->cell_of[i]]++] = i;
         free(cursor);
     }
-    /* positions and radii in cell order, so that the stencil's candidates are read sequentially */
+    /* positions and radii in cell order, so that the stencil's candidates are read sequentially; on the
+     * build's threads, each packing about the cells of its rows (z-sorted grains: cells and rows both rise
+     * through the pile), so that its stencils mostly read lines it wrote */
+    const int nt = in->threads > 1 ? (in->threads < 64 ? in->threads : 64) : 1;
+#pragma omp parallel for num_threads(nt) schedule(static) if (nt > 1)
     for (int q = 0; q < n; q++) {
         const int j = nb->cell_list[q];
         double *p = nb->cell_xr + 4 * q;
@@ -287,20 +310,23 @@ int neigh_build(struct neigh *nb, const struct neigh_input *in, char **cause)
     }
     const struct grid g = {ax, ay, az, ncx, ncy, ncz};
     int64_t ne = 0;
-    const int nt = in->threads > 1 ? (in->threads < 64 ? in->threads : 64) : 1;
     if (nt == 1) {
         struct entries a = {nb->entry, nb->hist, nb->cap};
         for (int i = 0; i < nm; i++) ne = build_row(nb, in, &g, have_old, i, &a, ne, &nb->start[i]);
         nb->entry = a.e, nb->hist = a.h, nb->cap = a.cap;
     } else {
-        /* Threads: each builds the rows of an even share into its own arrays (start[i] relative to its
-         * part), then the parts are copied one after the other: the same list, bit for bit, as serially. */
+        /* Threads: each builds the rows of a share into its own arrays (start[i] relative to its part), then
+         * the parts are copied one after the other: the same list, bit for bit, as serially, whatever the
+         * shares. The shares balance the previous list's entries (a row's cost follows its neighbours: the
+         * dense bottom of a pile costs more than its surface), even ones for a first build. */
         struct entries part[64] = {{0}};
         int64_t len[64], off[65];
+        int share[65];
+        build_shares(nb, have_old, nm, nt, share);
 #pragma omp parallel num_threads(nt)
         {
             const int t = thread_num();
-            const int i0 = (int)((int64_t)nm * t / nt), i1 = (int)((int64_t)nm * (t + 1) / nt);
+            const int i0 = share[t], i1 = share[t + 1];
             int64_t m = 0;
             for (int i = i0; i < i1; i++) m = build_row(nb, in, &g, have_old, i, &part[t], m, &nb->start[i]);
             len[t] = m;
