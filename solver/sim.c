@@ -521,8 +521,10 @@ static int correct_drift(struct sim *s)
 
 /* Private views (sim.h, view): thread t > 0 of the fused loop reads and writes its grains' packed
  * positions, velocities and spins in a copy of its own, and writes the shared arrays (the view of thread
- * 0) and the views of the other lower threads only for the grains their rows reach. A line of the band so crosses between the cores once per step (to the reader) instead of twice
- * (there, and back when its owner writes it again); docs/performance.md, session 14. */
+ * 0) and the views of the other lower threads only for the grains their rows reach. A band line is so sent
+ * to its reader once per step and never read back or updated in place by its owner, whose integrator
+ * works on its own copy (docs/performance.md, session 14: the far placement's loss was those lines
+ * going back and forth). */
 
 /* The arrays of a view in one 64-byte aligned block of thread t, staggered like grow's (GRAIN_STAGGER). */
 static void view_alloc(struct sim *s, int t)
