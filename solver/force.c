@@ -411,31 +411,6 @@ static void equal_shares(const double *cum, int n, int nt, int *b)
     b[nt] = n;
 }
 
-/* Split of the mobile grains between the nt threads of the integrator (sim.c, correct_drift), from the row
- * split: ranges of equal cost, a grain costing 1 + SHARED_W when it is shared (a j of another thread's rows,
- * whose position and velocity lines that thread reads at every step) and 1 otherwise. A shared grain costs
- * about three times another to integrate, whichever core does it (10,000 grains, 2 threads: 15.7 against
- * 5.5 ns per grain and step; docs/performance.md, session 6), so an even split left the thread holding the
- * band waiting for nothing while the other finished. Boundaries are multiples of 8 grains (whole cache
- * lines). Uses cum (nm + 1 doubles) as scratch. Every grain is integrated by the same operations whatever
- * the split: the results do not depend on it. */
-#define SHARED_W 2.0
-static void integrator_splits(struct sim *s, int nt, double *cum)
-{
-    const struct neigh *nb = &s->nb;
-    const int nm = s->nm;
-    uint8_t *shared = xcalloc((size_t)nm + 1, 1);
-    for (int t = 0; t < nt; t++)
-        for (int64_t k = nb->start[s->split_row[t]]; k < nb->start[s->split_row[t + 1]]; k++) {
-            const int j = (int)(nb->entry[k] & NEIGH_J_MASK);
-            if (j >= s->split_row[t + 1] && j < nm) shared[j] = 1;
-        }
-    cum[0] = 0;
-    for (int i = 0; i < nm; i++) cum[i + 1] = cum[i] + 1.0 + SHARED_W * shared[i];
-    free(shared);
-    equal_shares(cum, nm, nt, s->integ_row);
-}
-
 static void row_splits(struct sim *s, int nt)
 {
     const struct neigh *nb = &s->nb;
@@ -486,7 +461,6 @@ static void row_splits(struct sim *s, int nt)
     s->split_frozen = ffirst < 0 ? 0 : -1;
     for (int t = 0; t < nt && ffirst >= 0; t++)
         if (s->split_row[t] <= ffirst && flast < s->split_row[t + 1]) s->split_frozen = t;
-    integrator_splits(s, nt, cum);
     free(jmax);
     free(cum);
     s->split_nt = nt;

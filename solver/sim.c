@@ -498,9 +498,10 @@ static int drift_rows_f8(struct sim *s, const struct grain_view *gv, int i0, int
 
 /* correct_drift over all mobile grains; returns bit 0 when the list must be rebuilt, bit 1 when the near list
  * must (force.c). With --threads T > 1 (and enough grains) the grains are split into T static contiguous
- * ranges, one per thread: those of force.c's integrator_splits when the force evaluation just made used the
- * row split of the current list for T threads, else even ones (multiples of 8 grains: whole cache lines).
- * Every grain is updated by the same operations whatever the split, so the result does not depend on T. */
+ * ranges, one per thread: each thread's rows (force.c's row split, as in the fused loop, so that a thread
+ * integrates the grains whose forces it wrote) when the force evaluation just made used the row split of the
+ * current list for T threads, else even ones (multiples of 8 grains: whole cache lines). Every grain is
+ * updated by the same operations whatever the split, so the result does not depend on T. */
 static int correct_drift(struct sim *s)
 {
     const int nm = s->nm, nt = sim_threads(s);
@@ -513,7 +514,7 @@ static int correct_drift(struct sim *s)
         const int t = thread_num(), nth = thread_count();
         const int even0 = t == 0 ? 0 : (int)((int64_t)nm * t / nth) & ~7;
         const int even1 = t == nth - 1 ? nm : (int)((int64_t)nm * (t + 1) / nth) & ~7;
-        const int i0 = fitted ? s->integ_row[t] : even0, i1 = fitted ? s->integ_row[t + 1] : even1;
+        const int i0 = fitted ? s->split_row[t] : even0, i1 = fitted ? s->split_row[t + 1] : even1;
         moved |= correct_drift_rows_f8(s, &sv, i0, i1);
     }
     return moved;

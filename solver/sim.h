@@ -103,9 +103,6 @@ struct sim {
     int split_row[SIM_THREADS_MAX + 1];
     int split_frozen;   /* the thread that writes the frozen grains directly, or -1: every thread spills them */
     int split_band[SIM_THREADS_MAX]; /* thread t writes the grains split_row[t + 1] <= j < split_band[t] to its spill */
-    /* thread t integrates integ_row[t] <= i < integ_row[t + 1] in the unfused threaded integrator (sim.c,
-     * correct_drift); the fused loop has each thread integrate its own rows */
-    int integ_row[SIM_THREADS_MAX + 1];
 
     /* The near list (force.c): the pair search of every step scans, instead of the whole Verlet list, the
      * entries that were closer than R_i + R_j + near_skin (or had a live spring) when it was built, one list
