@@ -336,7 +336,19 @@ static inline __attribute__((always_inline)) void pair_loop(struct sim *restrict
     int64_t q = 0;
     o->max_overlap = 0;
     o->ncontacts = 0;
+    /* On threads, the band (the next thread's grains split_row[t + 1] <= j < split_band[t], which its rows
+     * reach near their end: z-sorted) is prefetched from the start, two grain lines (8 grains each) per
+     * batch: its lines come from the other core at every step (sim.c's views), and this hides that trip
+     * behind the batches before (docs/performance.md, session 14: +2-3% on two far vCPUs). */
+    int g = 0, gend = 0;
+    if (s->split_nt > 1 && t + 1 < s->split_nt && o->spill) g = s->split_row[t + 1], gend = s->split_band[t];
+    const struct grain_view *gv = &s->view[t];
     while (q < nq) {
+        for (int c = 0; c < 2 && g < gend; c++, g += 8) {
+            for (int l = 0; l < 4; l++) __builtin_prefetch(gv->xr + 4 * (size_t)g + 8 * l);
+            __builtin_prefetch(gv->vx + g), __builtin_prefetch(gv->vy + g), __builtin_prefetch(gv->vz + g);
+            __builtin_prefetch(gv->wx + g), __builtin_prefetch(gv->wy + g), __builtin_prefetch(gv->wz + g);
+        }
         int nb = collect(s, t, &q, &b);
         if (nb) batch_flush(s, &b, nb, o, model, cohesive);
     }
