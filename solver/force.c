@@ -341,7 +341,7 @@ static inline __attribute__((always_inline)) void pair_loop(struct sim *restrict
      * batch: its lines come from the other core at every step (sim.c's views), and this hides that trip
      * behind the batches before (docs/performance.md, session 14: +2-3% on two far vCPUs). */
     int g = 0, gend = 0;
-    if (s->split_nt > 1 && t + 1 < s->split_nt && o->spill) g = s->split_row[t + 1], gend = s->split_band[t];
+    if (o->spill && t + 1 < s->split_nt) g = s->split_row[t + 1], gend = s->split_band[t]; /* on threads */
     const struct grain_view *gv = &s->view[t];
     while (q < nq) {
         for (int c = 0; c < 2 && g < gend; c++, g += 8) {
@@ -365,12 +365,13 @@ static void add_external_rows(struct sim *s)
 }
 
 /* Thread t's rows i0 <= i < i1: its near list rebuilt first when stale (with the reference positions of
- * the grains g0 <= i < g1), then the model switch, taken once per call. */
-static void pair_rows(struct sim *s, int t, int i0, int i1, int g0, int g1, int near_ok, struct force_out *o)
+ * the grains of those rows: the ones the thread integrates, right after its pair loop in sim.c's fused loop
+ * with no barrier between), then the model switch, taken once per call. */
+static void pair_rows(struct sim *s, int t, int i0, int i1, int near_ok, struct force_out *o)
 {
     if (!near_ok) {
         near_build(s, t, s->nb.start[i0], s->nb.start[i1]);
-        near_reference(s, g0, g1);
+        near_reference(s, i0, i1);
     }
     const int coh = s->cp.Nc > 0;
     switch (s->cp.model) {
@@ -402,26 +403,6 @@ static void pair_rows(struct sim *s, int t, int i0, int i1, int g0, int g1, int 
  * loop (one thread, the standard 10,000-grain chute: docs/performance.md, session 14). sim.c's fused loop
  * has each thread integrate its own rows, so the split weighs both. */
 #define INTEG_W 2.7
-
-/* Bounds b[0] = 0 <= b[1] <= ... <= b[nt] = n of nt ranges of about equal cost, from the cumulative cost cum
- * (n + 1 values, cum[0] = 0): b[t] is the first index whose cumulative cost reaches t/nt of the total,
- * rounded down to a multiple of 8 (whole cache lines of every per-grain array). */
-static void equal_shares(const double *cum, int n, int nt, int *b)
-{
-    b[0] = 0;
-    for (int t = 1; t < nt; t++) {
-        const double target = cum[n] * t / nt;
-        int lo = 0, hi = n;
-        while (lo < hi) {
-            const int mid = lo + (hi - lo) / 2;
-            if (cum[mid] < target) lo = mid + 1;
-            else hi = mid;
-        }
-        lo &= ~7;
-        b[t] = lo < b[t - 1] ? b[t - 1] : lo;
-    }
-    b[nt] = n;
-}
 
 static void row_splits(struct sim *s, int nt)
 {
@@ -604,9 +585,7 @@ void force_thread_pairs(struct sim *s, int t, int near_ok, double *max_overlap, 
      * every batch */
     struct force_out mine = {
         .f8 = s->f8, .spill = s->tbuf[t], .jend = r1, .jfrozen = fown == t ? nm : s->n, .gv = &s->view[t]};
-    /* the near list's reference positions of the grains of its own rows: those it integrates (sim.c's fused
-     * loop integrates a thread's rows right after its pair loop, with no barrier between) */
-    pair_rows(s, t, r0, r1, r0, r1, near_ok, &mine);
+    pair_rows(s, t, r0, r1, near_ok, &mine);
     *max_overlap = mine.max_overlap;
     *ncontacts = mine.ncontacts;
 }
@@ -652,7 +631,7 @@ static void force_run(struct sim *s, int packed, int publish)
         if (!packed) pack_positions(s, 0, s->n);
         zero_rows(s->f8, z0, s->n); /* the mobile rows are zero when packed */
         struct force_out o = {.f8 = s->f8, .jend = s->n, .jfrozen = s->n, .gv = &s->view[0]}; /* every j direct */
-        pair_rows(s, 0, 0, s->nm, 0, s->nm, near_ok, &o);
+        pair_rows(s, 0, 0, s->nm, near_ok, &o);
         s->max_overlap = o.max_overlap;
         s->ncontacts = o.ncontacts;
     } else {

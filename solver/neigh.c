@@ -219,23 +219,15 @@ static void derive_rows(struct neigh *nb, int i0, int i1, int64_t kend)
     }
 }
 
-/* Row shares share[0] = 0 <= ... <= share[nt] = nm of the threaded build: equal shares of the previous
- * list's entries plus one per row (old_start, permuted with the grains: neigh_permute), or of the rows. */
+/* Row shares share[0] = 0 <= ... <= share[nt] = nm of the threaded build (util.h, equal_shares): equal
+ * shares of the previous list's entries plus one per row (old_start, permuted with the grains:
+ * neigh_permute), or of the rows for a first build. */
 static void build_shares(const struct neigh *nb, int have_old, int nm, int nt, int *share)
 {
-    share[0] = 0, share[nt] = nm;
-    const double total = have_old ? (double)(nb->old_start[nm] - nb->old_start[0]) + nm : nm;
-    for (int t = 1; t < nt; t++) {
-        const double target = total * t / nt;
-        int lo = share[t - 1], hi = nm;
-        while (lo < hi) { /* the first row whose cumulative cost reaches the target */
-            const int mid = lo + (hi - lo) / 2;
-            const double c = have_old ? (double)(nb->old_start[mid] - nb->old_start[0]) + mid : mid;
-            if (c < target) lo = mid + 1;
-            else hi = mid;
-        }
-        share[t] = lo;
-    }
+    double *cum = xmalloc(((size_t)nm + 1) * sizeof *cum);
+    for (int i = 0; i <= nm; i++) cum[i] = have_old ? (double)(nb->old_start[i] - nb->old_start[0]) + i : i;
+    equal_shares(cum, nm, nt, share);
+    free(cum);
 }
 
 int neigh_build(struct neigh *nb, const struct neigh_input *in, char **cause)

@@ -2,7 +2,6 @@
 #include "sim.h"
 
 #include <math.h>
-#include <sched.h>
 #include <stdlib.h>
 #include <string.h>
 #include "force.h"
@@ -575,26 +574,27 @@ static int published_end(const struct sim *s, int t, int u)
     return s->split_band[u] <= r0 ? r0 : b < e ? b : e;
 }
 
+/* Thread t's band (its grains from r0 = its first row on that lower threads' rows reach) from its view into
+ * those threads' views. (Non-temporal stores for the copies were no faster with the vCPUs far apart, and
+ * slower with them close: docs/performance.md, session 14.) */
+static void publish_band(struct sim *s, int t, int r0)
+{
+    for (int u = 0; u < t; u++) view_copy(&s->view[u], &s->view[t], r0, published_end(s, t, u));
+}
+
 /* Thread t's grains r0 <= i < e that lower threads' rows reach (e = view_band_end), in its view, then
- * copied to those threads' views. (Non-temporal stores for the copies were no faster with the vCPUs far
- * apart, and slower with them close: docs/performance.md, session 14.) */
+ * published. */
 static int integrate_band(struct sim *s, int t, int r0, int e)
 {
-    const struct grain_view *gv = &s->view[t];
-    const int res = correct_drift_rows_f8(s, gv, r0, e);
-    for (int u = 0; u < t; u++) view_copy(&s->view[u], gv, r0, published_end(s, t, u));
+    const int res = correct_drift_rows_f8(s, &s->view[t], r0, e);
+    publish_band(s, t, r0);
     return res;
 }
 
 /* Wait until *done (another thread's count of finished pair loops) reaches seq. */
 static void wait_pairs(const atomic_llong *done, int64_t seq)
 {
-    for (unsigned spins = 0; atomic_load_explicit(done, memory_order_acquire) < seq; spins++) {
-        if (spins >= 1u << 14) sched_yield();
-#if defined(__x86_64__) || defined(__i386__)
-        else __builtin_ia32_pause();
-#endif
-    }
+    for (unsigned spins = 0; atomic_load_explicit(done, memory_order_acquire) < seq; spins++) spin_turn(spins);
 }
 
 /* Why fused_steps stopped before its k steps (besides a list build being due). */
@@ -722,7 +722,7 @@ static int64_t fused_steps(struct sim *s, int64_t k, int *moved, int *stop, int 
                 team_barrier(&bar, &phase); /* every thread has read ke_check and u_check */
                 if (t == 0) s->ke_check = ke, s->u_check = u;
                 mv = drift_rows_f8(s, gv, i0, i1);
-                for (int w = 0; w < t; w++) view_copy(&s->view[w], gv, i0, published_end(s, t, w));
+                publish_band(s, t, i0);
                 pub[t].mv[par] = mv;
             } else {
                 pub[t].mv[par] = mv | integrate_band(s, t, i0, ib);
@@ -767,10 +767,6 @@ static int64_t fused_steps(struct sim *s, int64_t k, int *moved, int *stop, int 
     return begun;
 }
 
-/* Steps from the next one on that are not the last of the call (st of nsteps): the fused loop may take
- * them. */
-static int64_t fusable_steps(int64_t st, int64_t nsteps) { return nsteps - 1 - st; }
-
 int sim_run(struct sim *s, int64_t nsteps)
 {
     if (nsteps <= 0) return 0;
@@ -790,7 +786,7 @@ int sim_run(struct sim *s, int64_t nsteps)
         }
         if (packed && sim_threads(s) > 1 && s->near_nt == sim_threads(s) && !s->ext && !s->record &&
             s->xr_cap >= s->cap) {
-            const int64_t k = fusable_steps(st, nsteps);
+            const int64_t k = nsteps - 1 - st; /* every step but the last of the call */
             if (k > 0) {
                 int stop = FUSED_RAN, why = CHECK_OK;
                 const int64_t begun = fused_steps(s, k, &moved, &stop, &why);

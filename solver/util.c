@@ -97,10 +97,30 @@ void team_barrier(struct team_barrier *b, int *phase)
         atomic_store_explicit(&b->phase, ph + 1, memory_order_release);
         return;
     }
-    for (unsigned spins = 0; atomic_load_explicit(&b->phase, memory_order_acquire) == ph; spins++) {
-        if (spins >= 1u << 14) sched_yield();
+    for (unsigned spins = 0; atomic_load_explicit(&b->phase, memory_order_acquire) == ph; spins++) spin_turn(spins);
+}
+
+void spin_turn(unsigned spins)
+{
+    if (spins >= 1u << 14) sched_yield();
 #if defined(__x86_64__) || defined(__i386__)
-        else __builtin_ia32_pause();
+    else __builtin_ia32_pause();
 #endif
+}
+
+void equal_shares(const double *cum, int n, int nt, int *b)
+{
+    b[0] = 0;
+    for (int t = 1; t < nt; t++) {
+        const double target = cum[n] * t / nt;
+        int lo = 0, hi = n;
+        while (lo < hi) {
+            const int mid = lo + (hi - lo) / 2;
+            if (cum[mid] < target) lo = mid + 1;
+            else hi = mid;
+        }
+        lo &= ~7;
+        b[t] = lo < b[t - 1] ? b[t - 1] : lo;
     }
+    b[nt] = n;
 }

@@ -35,6 +35,13 @@ struct team_barrier {
 };
 void team_barrier_init(struct team_barrier *b, int n);
 void team_barrier(struct team_barrier *b, int *phase);
+/* One turn of a spin-wait: a pause, or once spins (the turns so far) reaches about 2^14 a yield of the CPU,
+ * so that an oversubscribed machine is slowed, not stalled (team_barrier, sim.c's fused loop). */
+void spin_turn(unsigned spins);
+/* Bounds b[0] = 0 <= b[1] <= ... <= b[nt] = n of nt ranges of about equal cost, from the cumulative cost cum
+ * (n + 1 values, cum[0] = 0, non-decreasing): b[t] is the first index whose cumulative cost reaches t/nt of
+ * the total, rounded down to a multiple of 8 (whole cache lines of every per-grain array). */
+void equal_shares(const double *cum, int n, int nt, int *b);
 /* CPUs in this process's affinity mask (at least 1). */
 int cpus_usable(void);
 
